@@ -1,0 +1,32 @@
+"""Bond-graph modelling: build a graph, assign causality, derive symbolic
+Hamiltonian state equations, generate numeric code, simulate.
+
+The pipeline, one module per stage::
+
+    graph.BondGraph ─► causality.assign_causality ─► equations.derive_equations
+        (builder)          (CausalityResult)             (StateEquations, SymPy)
+                                         ─► numeric.numeric_model ─► simulate.simulate
+                                              (numpy / compiled code)   (SimulationResult)
+"""
+
+from .causality import CausalityResult, assign_causality
+from .elements import (GY, MGY, MTF, TF, C, CField, Element, I, ICField, IField, MSe, MSf,
+                       MultiportTF, One, Port, R, Se, Sf, Zero)
+from .equations import StateEquations, derive_equations
+from .exceptions import (BondGraphError, CacheError, CausalityConflictError, InvalidPortError,
+                         MissingSymbolError, ParameterError, SimulationError,
+                         UnresolvableError, ValidationError)
+from .graph import Bond, BondGraph
+from .symbols import Input, inputs, t
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "BondGraph", "Bond", "Port", "Element", "Se", "Sf", "MSe", "MSf", "R", "C", "I",
+    "CField", "IField", "ICField", "TF", "GY", "MTF", "MGY", "MultiportTF", "Zero", "One",
+    "assign_causality", "CausalityResult", "derive_equations", "StateEquations",
+    "Input", "inputs", "t",
+    "BondGraphError", "ValidationError", "InvalidPortError", "ParameterError",
+    "CausalityConflictError", "UnresolvableError", "MissingSymbolError", "SimulationError",
+    "CacheError",
+]

@@ -1,0 +1,574 @@
+"""Symbolic state equations in Hamiltonian form (SymPy only; no numpy here).
+
+States are the energy variables of the storage in integral causality: ``p``
+of an I, ``q`` of a C, and ``(q, p)`` of an IC-field. The result is a frozen
+:class:`StateEquations` in *staged* form::
+
+    0         = g(t, x, z, u)          algebraic unknowns z (nonlinear loops; rare)
+    M(x) v    = b(x)                   velocities v (Lagrangian IC-fields)
+    dx/dt     = f(t, x, z, v, u)
+
+When there are neither algebraic unknowns nor velocities, ``f`` is the
+explicit right-hand side ``dx/dt = f(t, x, u)``. The mass matrix is never
+inverted symbolically: the numeric layer solves ``M v = b`` (Cholesky).
+
+How the graph becomes equations
+-------------------------------
+Every element's law is written causally (outputs from inputs) for the
+causality assigned; bond variables are resolved in topological order of their
+dependencies. Algebraic loops are the strongly connected components of that
+order: linear ones are solved symbolically, nonlinear ones become algebraic
+unknowns ``z`` with residuals ``g``. Storage in derivative causality is
+eliminated:
+
+* if its imposed variable depends on no IC-field velocity, the storage adds
+  to the rate of the states it depends on; differentiating that imposed
+  variable along the flow gives a linear system in the dependent efforts (or
+  flows), solved symbolically. The states keep their meaning (the momentum of
+  each integral inertia).
+* if it depends on the velocities ``v`` of a Lagrangian IC-field, through
+  ``y = T(q) v + c(t)``, its kinetic co-energy ``½ m y²`` joins the field's:
+  the field's mass matrix gains ``m Tᵀ T`` and its momenta become the total
+  momenta conjugate to ``q`` (a top drive rigidly geared to a drill string).
+
+A storage element that is nonlinear in derivative causality, or whose imposed
+variable needs the time derivative of an input, raises
+:class:`~bondgraph.exceptions.UnresolvableError` naming it.
+"""
+
+from dataclasses import dataclass, field
+
+import networkx as nx
+import sympy
+
+from .causality import assign_causality
+from .elements.fields import ICField
+from .elements.storage import _Storage
+from .exceptions import BondGraphError, UnresolvableError
+from .symbols import Input, t as TIME
+
+__all__ = ["StateEquations", "derive_equations"]
+
+
+@dataclass(frozen=True)
+class StateEquations:
+    """State equations of a bond graph (see the module docstring for the form).
+
+    Attributes
+    ----------
+    name : str
+    time : sympy.Symbol
+    states, inputs, parameters : tuple of sympy.Symbol
+    defaults : dict
+        Default values of parameters given as numbers to elements.
+    rhs : sympy.ImmutableMatrix
+        ``f``, one entry per state.
+    velocities : tuple of sympy.Symbol
+        ``v``, solved from ``mass_matrix * v = momenta``.
+    mass_matrix : sympy.ImmutableMatrix or None
+        Symmetric positive definite ``M(x)``.
+    momenta : sympy.ImmutableMatrix or None
+        ``b(x)``.
+    algebraic : tuple of sympy.Symbol
+        ``z``, solved from ``residuals = 0``.
+    residuals : sympy.ImmutableMatrix or None
+    energy : sympy.Expr
+        Stored energy ``H`` (may contain ``v``).
+    outputs : dict
+        Named expressions: efforts and flows at element ports (``e_<element>``,
+        ``f_<element>``, ``e_<element>.<port>``; flows inward) and the graph's
+        declared outputs.
+    causality : CausalityResult
+    """
+    name: str
+    time: sympy.Symbol
+    states: tuple
+    inputs: tuple
+    parameters: tuple
+    defaults: dict
+    rhs: sympy.ImmutableMatrix
+    velocities: tuple
+    mass_matrix: object
+    momenta: object
+    algebraic: tuple
+    residuals: object
+    energy: sympy.Expr
+    outputs: dict
+    causality: object
+    bond_values: tuple = field(repr=False, default=())
+
+    @property
+    def state_names(self):
+        return tuple(s.name for s in self.states)
+
+    @property
+    def input_names(self):
+        return tuple(s.name for s in self.inputs)
+
+    @property
+    def parameter_names(self):
+        return tuple(s.name for s in self.parameters)
+
+    @property
+    def is_explicit(self):
+        """True when ``dx/dt = f(t, x, u)`` with no solve."""
+        return not self.velocities and not self.algebraic
+
+    @property
+    def graph_version(self):
+        return self.causality.version
+
+    def derivative(self, name):
+        """The right-hand side entry of the state called ``name``."""
+        try:
+            return self.rhs[self.state_names.index(name)]
+        except ValueError:
+            from .exceptions import MissingSymbolError
+            raise MissingSymbolError(f"'{self.name}' has no state '{name}'; its states are "
+                                     f"{list(self.state_names)}") from None
+
+    def __str__(self):
+        lines = [f"state equations of '{self.name}' ({len(self.states)} states):"]
+        if self.algebraic:
+            lines.append(f"  0 = g(z) for z = {list(self.algebraic)}")
+        if self.velocities:
+            lines.append(f"  M(x) v = b(x) for v = {list(self.velocities)}")
+        for s, f in zip(self.states, self.rhs):
+            lines.append(f"  d{s}/dt = {f}")
+        return "\n".join(lines)
+
+    def _repr_latex_(self):
+        from .export.latex import to_latex
+        return "$\\displaystyle " + to_latex(self, environment="aligned") + "$"
+
+
+@dataclass
+class _PortVars:
+    e: sympy.Symbol
+    f: sympy.Expr      # inward flow
+    sign: int
+    bond: int
+
+
+def derive_equations(graph, causality=None):
+    """Derive the state equations of ``graph``.
+
+    Parameters
+    ----------
+    graph : BondGraph or FlatGraph
+    causality : CausalityResult, optional
+        Reused if given; it must come from the graph's current version.
+
+    Returns
+    -------
+    StateEquations
+    """
+    flat = graph.flatten() if hasattr(graph, "flatten") else graph
+    if causality is None:
+        causality = assign_causality(flat)
+    elif causality.version != flat.version:
+        raise BondGraphError(
+            f"the causality given was assigned on version {causality.version} of "
+            f"'{flat.name}', which has since been edited (now version {flat.version}); "
+            f"assign causality again")
+    return _Deriver(flat, causality).run()
+
+
+class _Deriver:
+    def __init__(self, flat, causality):
+        self.flat = flat
+        self.cz = causality
+        self.elements = flat.elements
+        nb = len(flat.bonds)
+        self.e = [sympy.Dummy(f"e{k}") for k in range(nb)]
+        self.f = [sympy.Dummy(f"f{k}") for k in range(nb)]
+        self.all_states = set()
+        self.all_velocities = set()
+        self.order = {}
+        for i, el in enumerate(flat.elements.values()):
+            for sym in el.state_symbols():
+                self.all_states.add(sym)
+                self.order[sym] = i
+            self.all_velocities |= set(getattr(el, "v", ()))
+        self.bond_of = {}
+        for k, b in enumerate(flat.bonds):
+            self.bond_of[b.tail] = (k, -1)
+            self.bond_of[b.head] = (k, +1)
+
+    def pv(self, el):
+        out = {}
+        for pname, port in el._ports.items():
+            k, sign = self.bond_of[port]
+            out[pname] = _PortVars(self.e[k], sign * self.f[k], sign, k)
+        return out
+
+    def run(self):
+        assigned, implicit = {}, []
+        rates = []                     # (state, expr)
+        energy = sympy.S.Zero
+        dependents = []                # (element, placeholder D, input variable)
+        fields = []                    # (field element, port vars)
+        derivative = set(self.cz.derivative)
+
+        def put(var, expr, el):
+            if var in assigned:
+                raise BondGraphError(f"internal error: bond variable set twice (by "
+                                     f"'{el.name}' and before)")
+            assigned[var] = expr
+
+        for el in self.elements.values():
+            pv = self.pv(el)
+            eo = self.cz.effort_out[el.name]
+            if el.name in derivative:
+                self._dependent(el, pv, eo, put, dependents)
+                continue
+            if isinstance(el, ICField):
+                fields.append((el, pv))
+                self._field_outputs(el, pv, put)
+                continue
+            laws = el.laws(pv, eo)
+            if isinstance(laws, tuple):          # storage: (outputs, rates)
+                laws, el_rates = laws
+                rates.extend(el_rates)
+                energy += el.energy
+            for law in laws:
+                (kind, pname), expr = law[0], law[1]
+                k, sign = self.bond_of[el._ports[pname]]
+                var = self.e[k] if kind == "e" else self.f[k]
+                if expr is None:                 # implicit law: 0 = residual
+                    implicit.append((var, law[2], el.name))
+                    put(var, None, el)
+                    continue
+                put(var, expr if kind == "e" else sign * expr, el)
+
+        missing = [k for k in range(len(self.e))
+                   if self.e[k] not in assigned or self.f[k] not in assigned]
+        if missing:
+            raise BondGraphError(f"internal error: bond variables left unassigned on "
+                                 f"bonds {missing}")
+        values, z, residuals = self._resolve(assigned, implicit)
+
+        rates = [(s, _sub(expr, values)) for s, expr in rates]
+        # Fields' port efforts, with dependent placeholders still present.
+        field_eff = {el.name: [_sub(pv[c].e, values) for c in el.coord_names]
+                     for el, pv in fields}
+        dep_inputs = [(el, D, _sub(y, values)) for el, D, y in dependents]
+
+        absorbed, plain = self._split_dependents(dep_inputs, fields)
+        velocities, blocks, momenta, field_rates, field_energy = [], [], [], [], sympy.S.Zero
+        Ds_absorbed = {D: sympy.S.Zero for _, D, _ in absorbed}
+        for el, pv in fields:
+            mine = [(d, D, y) for d, D, y in absorbed if self._owner_field(y, fields) is el]
+            eff = [_sub(e, Ds_absorbed) for e in field_eff[el.name]]
+            r, h, M, b = self._field_equations(el, eff, mine)
+            field_rates.extend(r)
+            field_energy += h
+            if M is not None:
+                velocities.extend(el.v)
+                blocks.append(M)
+                momenta.extend(b)
+        rates = [(s, _sub(expr, Ds_absorbed)) for s, expr in rates]
+        rates = sorted(rates + field_rates, key=lambda r: self.order[r[0]])
+        energy += field_energy
+
+        D_values, dep_energy = self._eliminate(plain, rates)
+        if D_values:
+            rates = [(s, _sub(expr, D_values)) for s, expr in rates]
+        energy += dep_energy
+
+        states = tuple(s for s, _ in rates)
+        rhs = sympy.ImmutableMatrix([expr for _, expr in rates]) if rates \
+            else sympy.ImmutableMatrix(0, 1, [])
+        mass = sympy.ImmutableMatrix(sympy.diag(*blocks)) if blocks else None
+        mom = sympy.ImmutableMatrix(momenta) if momenta else None
+        res = sympy.ImmutableMatrix(residuals) if residuals else None
+
+        all_D = set(Ds_absorbed) | set(D_values)
+        outputs = self._outputs(values, {**Ds_absorbed, **D_values}, set(Ds_absorbed))
+        bond_values = tuple(
+            (str(b.tail), str(b.head),
+             _sub(_sub(values[self.e[k]], D_values), Ds_absorbed),
+             _sub(_sub(values[self.f[k]], D_values), Ds_absorbed))
+            for k, b in enumerate(self.flat.bonds))
+
+        known = set(states) | set(velocities) | set(z) | {TIME}
+        exprs = list(rhs) + (list(mass) if mass is not None else []) + \
+            (list(mom) if mom is not None else []) + list(residuals) + [energy]
+        free = set().union(*(sympy.sympify(x).free_symbols for x in exprs)) if exprs else set()
+        free |= set().union(*(sympy.sympify(x).free_symbols for x in self.flat_outputs()))
+        leftover = [s for s in free if isinstance(s, sympy.Dummy) and s not in z]
+        if leftover or (free & all_D):
+            raise BondGraphError(f"internal error: unresolved variables {leftover} in the "
+                                 f"equations of '{self.flat.name}'")
+        inputs = tuple(sorted((s for s in free if isinstance(s, Input)), key=lambda s: s.name))
+        params = tuple(sorted((s for s in free - known if not isinstance(s, (Input, sympy.Dummy))),
+                              key=lambda s: s.name))
+        clash = {s.name for s in params} & {s.name for s in states}
+        if clash:
+            raise BondGraphError(f"'{self.flat.name}': parameter names {sorted(clash)} are "
+                                 f"also state names; rename the parameters")
+        defaults = {}
+        for el in self.elements.values():
+            defaults.update({k: v for k, v in el.defaults.items() if k in set(params)})
+        return StateEquations(
+            name=self.flat.name, time=TIME, states=states, inputs=inputs, parameters=params,
+            defaults=defaults, rhs=rhs, velocities=tuple(velocities), mass_matrix=mass,
+            momenta=mom, algebraic=tuple(z), residuals=res, energy=energy,
+            outputs=outputs, causality=self.cz, bond_values=bond_values)
+
+    def flat_outputs(self):
+        return list(self.flat.outputs.values())
+
+    # -- pieces ---------------------------------------------------------------------
+    def _field_outputs(self, el, pv, put):
+        for i, c in enumerate(el.coord_names):
+            k, sign = self.bond_of[el._ports[c]]
+            if el.form == "lagrangian":
+                flow = el.v[i]
+            else:
+                flow = sympy.diff(el.hamiltonian, el.p[i])
+            put(self.f[k], sign * flow, el)
+
+    def _dependent(self, el, pv, eo, put, dependents):
+        if not isinstance(el, _Storage):
+            raise UnresolvableError(
+                f"'{el.name}' ({el.kind}) is in derivative causality; multiport fields must "
+                f"keep integral causality. Reorder or add a compliance between it and the "
+                f"element that drives it", [el.name])
+        if not el.is_linear:
+            raise UnresolvableError(
+                f"'{el.name}' ({el.kind}) is nonlinear and in derivative causality; it cannot "
+                f"be eliminated exactly. Give it integral causality (e.g. add a compliance "
+                f"or a small inertia next to it), or make it linear", [el.name])
+        k, sign = self.bond_of[el._ports["p"]]
+        D = sympy.Dummy(f"D_{el.name}")
+        if el.kind == "I":      # flow imposed; the effort is m·df/dt
+            put(self.e[k], D, el)
+            dependents.append((el, D, pv["p"].f))
+        else:                   # C: effort imposed; the inward flow is c·de/dt
+            put(self.f[k], sign * D, el)
+            dependents.append((el, D, pv["p"].e))
+
+    def _resolve(self, assigned, implicit):
+        g = nx.DiGraph()
+        for var, expr in assigned.items():
+            g.add_node(var)
+            if expr is not None:
+                for s in expr.free_symbols:
+                    if s in assigned:
+                        g.add_edge(s, var)
+        for var, residual, _ in implicit:
+            for s in residual.free_symbols:
+                if s in assigned and s is not var:
+                    g.add_edge(s, var)
+        implicit_vars = {var: (res, name) for var, res, name in implicit}
+        values, z, residuals = {}, [], []
+        cond = nx.condensation(g)
+        members = cond.graph["mapping"]
+        comps = {}
+        for node, c in members.items():
+            comps.setdefault(c, []).append(node)
+        for c in nx.topological_sort(cond):
+            nodes = comps[c]
+            if len(nodes) == 1 and not g.has_edge(nodes[0], nodes[0]):
+                var = nodes[0]
+                if var in implicit_vars:
+                    res, _ = implicit_vars[var]
+                    z.append(var)
+                    values[var] = var
+                    residuals.append(_sub(res, values))
+                else:
+                    values[var] = _sub(assigned[var], values)
+                continue
+            self._solve_loop(nodes, assigned, implicit_vars, values, z, residuals)
+        return values, z, residuals
+
+    def _solve_loop(self, nodes, assigned, implicit_vars, values, z, residuals):
+        eqs = []
+        for var in nodes:
+            if var in implicit_vars:
+                eqs.append(_sub(implicit_vars[var][0], values))
+            else:
+                eqs.append(var - _sub(assigned[var], values))
+        names = self._loop_elements(nodes)
+        try:
+            A, b = sympy.linear_eq_to_matrix(eqs, nodes)
+        except (sympy.polys.polyerrors.PolynomialError, ValueError, NotImplementedError):
+            A = None
+        if A is not None and not (A.free_symbols & set(nodes)):
+            sol = _solve_linear(A, b, f"the algebraic loop through {names} is singular (its "
+                                      f"equations are dependent)", names)
+            for var, value in zip(nodes, sol):
+                values[var] = sympy.together(value) if len(nodes) <= 4 else value
+            return
+        # Nonlinear loop: every variable on it is an algebraic unknown.
+        for var in nodes:
+            z.append(var)
+            values[var] = var
+        for var, eq in zip(nodes, eqs):
+            residuals.append(eq.xreplace(values))
+
+    def _loop_elements(self, nodes):
+        bonds = {self.e.index(v) if v in self.e else self.f.index(v) for v in nodes}
+        names = []
+        for k in sorted(bonds):
+            b = self.flat.bonds[k]
+            for p in (b.tail, b.head):
+                if p.element.kind not in ("0", "1") and p.element.name not in names:
+                    names.append(p.element.name)
+        return names
+
+    def _owner_field(self, expr, fields):
+        owners = [el for el, _ in fields
+                  if el.form == "lagrangian" and set(el.v) & expr.free_symbols]
+        return owners[0] if len(owners) == 1 else (owners or None)
+
+    def _split_dependents(self, dep_inputs, fields):
+        all_v = set()
+        for el, _ in fields:
+            if el.form == "lagrangian":
+                all_v |= set(el.v)
+        absorbed, plain = [], []
+        for el, D, y in dep_inputs:
+            if y.free_symbols & all_v:
+                owner = self._owner_field(y, fields)
+                if not isinstance(owner, ICField):
+                    raise UnresolvableError(
+                        f"'{el.name}' ({el.kind}) in derivative causality is driven by the "
+                        f"velocities of several IC-fields ({[o.name for o in owner]}); "
+                        f"merge them into one field or add a compliance", [el.name])
+                if el.kind != "I":
+                    raise UnresolvableError(
+                        f"'{el.name}' (C) in derivative causality depends on IC-field "
+                        f"velocities; only inertias can join a field's mass matrix", [el.name])
+                absorbed.append((el, D, y))
+            else:
+                plain.append((el, D, y))
+        return absorbed, plain
+
+    def _field_equations(self, el, eff, absorbed):
+        """Rates, energy, mass matrix and momenta of one IC-field."""
+        n = len(el.q)
+        if el.form == "hamiltonian":
+            H = el.hamiltonian
+            rates = [(el.q[i], sympy.diff(H, el.p[i])) for i in range(n)]
+            rates += [(el.p[i], eff[i] - sympy.diff(H, el.q[i])) for i in range(n)]
+            return rates, H, None, None
+        v = sympy.Matrix(el.v)
+        M = sympy.Matrix(el.mass_matrix)
+        b = sympy.Matrix(el.p)
+        extra_T = sympy.S.Zero
+        allowed = set(el.q) | {TIME}
+        for dep, D, y in absorbed:
+            m = 1 / sympy.diff(dep.output, dep.state)
+            row = sympy.Matrix([[sympy.diff(y, vi) for vi in el.v]])
+            c = sympy.expand(y - (row * v)[0])
+            used = row.free_symbols | c.free_symbols
+            bad = {s for s in used if s in self.all_states or s in self.all_velocities
+                   or isinstance(s, (Input, sympy.Dummy))} - allowed
+            if bad:
+                raise UnresolvableError(
+                    f"'{dep.name}' (I) in derivative causality is driven by the velocities "
+                    f"of IC-field '{el.name}' through a relation that is not of the form "
+                    f"T(q)·v + c(t) (it involves {sorted(map(str, bad))}); add a compliance "
+                    f"between them", [dep.name, el.name])
+            M = M + m * row.T * row
+            b = b - m * c * row.T
+            extra_T += m * ((row * v)[0] + c) ** 2 / 2
+        if el.kinetic_gradient is not None:
+            base = list(el.kinetic_gradient)
+        else:
+            T0 = _quadratic_form(el.mass_matrix, el.v)
+            base = [sympy.diff(T0, qi) for qi in el.q]
+        dTdq = [base[i] + sympy.diff(extra_T, el.q[i]) for i in range(n)] if absorbed else base
+        V = el.potential
+        rates = [(el.q[i], el.v[i]) for i in range(n)]
+        rates += [(el.p[i], eff[i] + dTdq[i] - sympy.diff(V, el.q[i])) for i in range(n)]
+        energy = _quadratic_form(el.mass_matrix, el.v) + extra_T + V
+        return rates, energy, sympy.ImmutableMatrix(M), list(b)
+
+    def _eliminate(self, plain, rates):
+        """Solve for the efforts (flows) of plain dependent storage."""
+        if not plain:
+            return {}, sympy.S.Zero
+        rate_of = dict(rates)
+        Ds = [D for _, D, _ in plain]
+        eqs, energy = [], sympy.S.Zero
+        for el, D, y in plain:
+            bad = [s for s in y.free_symbols if isinstance(s, Input)]
+            if bad:
+                raise UnresolvableError(
+                    f"'{el.name}' ({el.kind}) is in derivative causality and its imposed "
+                    f"{'flow' if el.kind == 'I' else 'effort'} depends on the input(s) "
+                    f"{sorted(map(str, bad))}; eliminating it needs their time derivative. "
+                    f"Give the element integral causality", [el.name])
+            if y.free_symbols & set(Ds):
+                raise UnresolvableError(
+                    f"'{el.name}' ({el.kind}) in derivative causality depends on another "
+                    f"dependent storage element; the graph has a structurally singular "
+                    f"storage set", [el.name])
+            dydt = sympy.diff(y, TIME)
+            for s in y.free_symbols:
+                if s in rate_of:
+                    dydt += sympy.diff(y, s) * rate_of[s]
+                elif isinstance(s, sympy.Dummy):
+                    raise UnresolvableError(
+                        f"'{el.name}' ({el.kind}) in derivative causality is driven through "
+                        f"a nonlinear algebraic loop; it cannot be eliminated", [el.name])
+            m = 1 / sympy.diff(el.output, el.state)   # inertance or compliance
+            eqs.append(D - m * dydt)
+            energy += m * y ** 2 / 2
+        A, b = sympy.linear_eq_to_matrix(eqs, Ds)
+        names = [el.name for el, _, _ in plain]
+        sol = _solve_linear(A, b, f"the storage in derivative causality {names} cannot be "
+                                  f"eliminated: its equations are singular", names)
+        values = {D: sympy.factor_terms(sympy.together(s)) if len(Ds) <= 3 else s
+                  for D, s in zip(Ds, sol)}
+        return values, energy
+
+    def _outputs(self, values, D_values, absorbed):
+        outputs = {}
+        for el in self.elements.values():
+            if el.kind in ("0", "1"):
+                continue
+            single = len(el._ports) == 1
+            for pname, port in el._ports.items():
+                k, sign = self.bond_of[port]
+                e = _sub(values[self.e[k]], D_values)
+                f = _sub(sign * values[self.f[k]], D_values)
+                if (e.free_symbols | f.free_symbols) & absorbed:
+                    continue
+                tag = el.name if single else f"{el.name}.{pname}"
+                outputs[f"e_{tag}"] = e
+                outputs[f"f_{tag}"] = f
+        outputs.update(self.flat.outputs)
+        return outputs
+
+
+def _solve_linear(A, b, message, names):
+    if A.shape[0] <= 4 and sympy.simplify(A.det(method="berkowitz")) == 0:
+        raise UnresolvableError(message, names)
+    try:
+        return A.LUsolve(b)
+    except (ValueError, ZeroDivisionError):
+        raise UnresolvableError(message, names) from None
+
+
+def _sub(expr, values):
+    if expr is None:
+        return None
+    if not values:
+        return expr
+    return expr.xreplace(values)
+
+
+def _quadratic_form(M, v):
+    n = len(v)
+    terms = []
+    for i in range(n):
+        if M[i, i] != 0:
+            terms.append(M[i, i] * v[i] ** 2 / 2)
+        for j in range(i + 1, n):
+            if M[i, j] != 0:
+                terms.append(M[i, j] * v[i] * v[j])
+    return sympy.Add(*terms)

@@ -1,0 +1,379 @@
+"""The BondGraph builder: elements, bonds, sub-models and validation.
+
+A :class:`BondGraph` is edited freely; everything derived from it (causality,
+state equations) is computed from a snapshot and records the graph's
+``version``, so a result derived before an edit is known to be stale.
+
+Ports are named ``"element.port"``; a one-port element or a junction may be
+named alone (a junction then gets a new port). A sub-model is a BondGraph
+added under an instance name; it exposes some of its ports with
+:meth:`BondGraph.expose`, which the parent reaches as ``"instance.port"``. The
+same sub-model may be added many times: each instance gets its own states and
+its own number-parameters when the graph is flattened.
+
+Example
+-------
+>>> from bondgraph import BondGraph, Se, I, C, R, One
+>>> bg = BondGraph("msd")
+>>> bg.add(Se("F"), One("v"), I("mass", 2.0), C("spring", 0.5), R("damper", 0.1))
+>>> for name in ("mass", "spring", "damper"):
+...     _ = bg.connect("v", name)
+>>> _ = bg.connect("F", "v")
+>>> bg.validate()
+"""
+
+from dataclasses import dataclass
+
+from .elements.base import Element, Port, check_name
+from .exceptions import InvalidPortError, ValidationError
+
+__all__ = ["BondGraph", "Bond", "FlatGraph"]
+
+
+@dataclass(frozen=True)
+class Bond:
+    """A bond from ``tail`` to ``head``: positive power flows tail → head."""
+    tail: Port
+    head: Port
+
+    def __str__(self):
+        return f"{self.tail} → {self.head}"
+
+
+@dataclass(frozen=True)
+class _SubPort:
+    """An exposed port of a sub-model instance (resolved when flattening)."""
+    instance: str
+    name: str
+
+    def __str__(self):
+        return f"{self.instance}.{self.name}"
+
+
+@dataclass(frozen=True)
+class _Unresolved:
+    spec: str
+    problem: str
+
+    def __str__(self):
+        return self.spec
+
+
+@dataclass(frozen=True)
+class FlatGraph:
+    """A flattened snapshot: elements by name (insertion order) and bonds between
+    their ports; sub-model elements are named ``"instance.element"``."""
+    name: str
+    elements: dict
+    bonds: tuple
+    version: int
+    #: element name -> the sub-model instance path it came from ('' at top level)
+    origin: dict
+    #: the graph's declared outputs
+    outputs: dict
+
+
+class BondGraph:
+    """A bond graph under construction.
+
+    Parameters
+    ----------
+    name : str
+        The model's name (used in reports and generated code).
+    """
+
+    def __init__(self, name="model"):
+        self.name = check_name(name, "model")
+        self._elements = {}
+        self._submodels = {}
+        self._bonds = []
+        self._exposed = {}
+        self._outputs = {}
+        self._version = 0
+        self._flat = None
+
+    # -- editing --------------------------------------------------------------
+    def add(self, *items, name=None):
+        """Add elements, or one sub-model (a BondGraph) under ``name``.
+
+        Returns the element (or sub-model) added, or a tuple when several are.
+        """
+        if len(items) == 1 and isinstance(items[0], BondGraph):
+            sub = items[0]
+            inst = check_name(name or sub.name, "sub-model instance")
+            self._check_free(inst)
+            if sub is self:
+                raise ValidationError([f"sub-model '{inst}' is the graph itself"])
+            self._submodels[inst] = sub
+            self._touch()
+            return sub
+        if name is not None:
+            raise ValidationError(["name= is only for adding a sub-model (a BondGraph)"])
+        for item in items:
+            if not isinstance(item, Element):
+                raise ValidationError([f"cannot add {item!r} ({type(item).__name__}); "
+                                       f"expected an Element or a BondGraph"])
+            self._check_free(item.name)
+            self._elements[item.name] = item
+        self._touch()
+        return items[0] if len(items) == 1 else items
+
+    def _check_free(self, name):
+        if name in self._elements or name in self._submodels:
+            raise ValidationError([f"the name '{name}' is already used in '{self.name}'"])
+
+    def remove(self, name):
+        """Remove an element or sub-model and every bond attached to it."""
+        if name in self._elements:
+            el = self._elements.pop(name)
+            self._bonds = [b for b in self._bonds
+                           if not (_owner(b.tail) is el or _owner(b.head) is el)]
+        elif name in self._submodels:
+            del self._submodels[name]
+            self._bonds = [b for b in self._bonds
+                           if not any(isinstance(p, _SubPort) and p.instance == name
+                                      for p in (b.tail, b.head))]
+        else:
+            raise InvalidPortError(f"'{self.name}' has no element or sub-model '{name}'")
+        self._touch()
+
+    def connect(self, tail, head):
+        """Bond ``tail`` to ``head`` (positive power from tail to head).
+
+        Ports are Port objects, elements, or strings ``"element"`` /
+        ``"element.port"`` / ``"instance.port"``. An unknown name does not raise
+        here: it is reported, with every other problem, by :meth:`validate`.
+        """
+        bond = Bond(self._resolve(tail), self._resolve(head))
+        self._bonds.append(bond)
+        self._touch()
+        return bond
+
+    def disconnect(self, bond):
+        """Remove a bond returned by :meth:`connect`."""
+        try:
+            self._bonds.remove(bond)
+        except ValueError:
+            raise InvalidPortError(f"bond {bond} is not in '{self.name}'") from None
+        for p in (bond.tail, bond.head):
+            if isinstance(p, Port) and p.element.grows_ports:
+                p.element._drop_port(p)
+        self._touch()
+
+    def expose(self, name, port):
+        """Make ``port`` (an internal port, or a junction) reachable from a parent
+        graph as ``"<instance>.<name>"``."""
+        check_name(name, "exposed port")
+        if name in self._exposed:
+            raise ValidationError([f"'{self.name}' already exposes a port '{name}'"])
+        self._exposed[name] = port if isinstance(port, str) else str(port)
+        self._touch()
+
+    def output(self, name, expression):
+        """Declare a named output: an expression of states, inputs, parameters and
+        time, evaluated along simulated trajectories."""
+        import sympy
+        self._outputs[check_name(name, "output")] = sympy.sympify(expression)
+        self._touch()
+
+    def _touch(self):
+        self._version += 1
+        self._flat = None
+
+    def _resolve(self, spec):
+        if isinstance(spec, Port):
+            if self._elements.get(spec.element.name) is not spec.element:
+                return _Unresolved(str(spec), f"port {spec} belongs to an element that is "
+                                              f"not in '{self.name}'")
+            return spec
+        if isinstance(spec, Element):
+            spec = spec.name
+        if not isinstance(spec, str):
+            return _Unresolved(repr(spec), f"{spec!r} is not a port; expected a Port, an "
+                                           f"Element or a string 'element.port'")
+        head, _, tail = spec.partition(".")
+        if head in self._elements:
+            el = self._elements[head]
+            try:
+                return el.port(tail or None)
+            except InvalidPortError as exc:
+                return _Unresolved(spec, str(exc))
+        if head in self._submodels:
+            sub = self._submodels[head]
+            if tail in sub._exposed:
+                return _SubPort(head, tail)
+            return _Unresolved(spec, f"sub-model '{head}' exposes no port '{tail}'; it "
+                                     f"exposes {sorted(sub._exposed) or 'none'}")
+        known = sorted(self._elements) + sorted(self._submodels)
+        return _Unresolved(spec, f"unknown element '{head}' in '{spec}'; "
+                                 f"'{self.name}' has {known or 'no elements'}")
+
+    # -- reading ----------------------------------------------------------------
+    @property
+    def version(self):
+        """Increases with every edit."""
+        return self._version
+
+    @property
+    def elements(self):
+        """The top-level elements, by name (a copy)."""
+        return dict(self._elements)
+
+    @property
+    def submodels(self):
+        """The sub-model instances, by name (a copy)."""
+        return dict(self._submodels)
+
+    @property
+    def bonds(self):
+        """The top-level bonds (a tuple)."""
+        return tuple(self._bonds)
+
+    @property
+    def exposed(self):
+        """Exposed port names and the internal ports they stand for."""
+        return dict(self._exposed)
+
+    @property
+    def outputs(self):
+        return dict(self._outputs)
+
+    def __getitem__(self, name):
+        head, _, rest = name.partition(".")
+        if head in self._elements and not rest:
+            return self._elements[head]
+        if head in self._submodels and rest:
+            return self._submodels[head][rest]
+        raise InvalidPortError(f"'{self.name}' has no element '{name}'")
+
+    def __contains__(self, name):
+        try:
+            self[name]
+        except InvalidPortError:
+            return False
+        return True
+
+    def __repr__(self):
+        return (f"BondGraph({self.name!r}: {len(self._elements)} elements, "
+                f"{len(self._submodels)} sub-models, {len(self._bonds)} bonds)")
+
+    # -- validation and flattening -----------------------------------------------
+    def problems(self):
+        """Every structural problem, one line each (empty when valid)."""
+        try:
+            flat = self._flatten(check=False)
+        except ValidationError as exc:
+            return exc.problems
+        return _structural_problems(flat)
+
+    def validate(self):
+        """Raise :class:`ValidationError` listing every structural problem."""
+        found = self.problems()
+        if found:
+            raise ValidationError(found, header=f"bond graph '{self.name}' is invalid")
+
+    def flatten(self):
+        """A validated :class:`FlatGraph` snapshot of the whole hierarchy."""
+        if self._flat is None or self._flat.version != self._version:
+            self.validate()
+            self._flat = self._flatten(check=False)
+        return self._flat
+
+    def _flatten(self, check):
+        elements, bonds, origin, problems = {}, [], {}, []
+        _flatten_into(self, "", {}, elements, bonds, origin, problems)
+        if problems:
+            raise ValidationError(problems, header=f"bond graph '{self.name}' is invalid")
+        return FlatGraph(self.name, elements, tuple(bonds), self._version, origin,
+                         dict(self._outputs))
+
+
+def _owner(port):
+    return port.element if isinstance(port, Port) else None
+
+
+def _flatten_into(graph, prefix, mapping, elements, bonds, origin, problems, stack=()):
+    """Copy graph's elements (renamed with prefix) into `elements`; returns a
+    function mapping the graph's own port objects/specs to flat ports."""
+    if graph in stack:
+        problems.append(f"sub-model '{graph.name}' contains itself")
+        return {}
+    stack = stack + (graph,)
+    local = {}
+    # Rename symbols of the whole instance at once, so that one element's
+    # expression may refer to a sibling's state.
+    renames = dict(mapping)
+    if prefix:
+        for el in graph._elements.values():
+            renames.update(el.symbol_renames(prefix + el.name))
+    for el in graph._elements.values():
+        # A copy even at the top level: the snapshot's ports are its own.
+        flat = el.renamed(prefix + el.name, renames)
+        elements[flat.name] = flat
+        origin[flat.name] = prefix[:-1]
+        local[el.name] = flat
+    sub_ports = {}
+    for inst, sub in graph._submodels.items():
+        sub_ports[inst] = _flatten_into(sub, f"{prefix}{inst}.", renames, elements, bonds,
+                                        origin, problems, stack)
+
+    def flat_port(p):
+        if isinstance(p, _Unresolved):
+            problems.append(f"in '{graph.name}': bond end '{p.spec}': {p.problem}")
+            return None
+        if isinstance(p, _SubPort):
+            resolver = sub_ports.get(p.instance, {})
+            target = resolver.get(p.name) if isinstance(resolver, dict) else None
+            if target is None:
+                problems.append(f"in '{graph.name}': '{p}' is not an exposed port")
+                return None
+            return target()
+        return local[p.element.name]._ports[p.name]
+
+    for b in graph._bonds:
+        t, h = flat_port(b.tail), flat_port(b.head)
+        if t is not None and h is not None:
+            bonds.append(Bond(t, h))
+
+    exposed = {}
+    for name, spec in graph._exposed.items():
+        head, _, rest = spec.partition(".")
+        if head in local:
+            el = local[head]
+            if el.grows_ports and not rest:
+                exposed[name] = (lambda el=el: el._new_port())
+            elif rest in el._ports or (not rest and len(el.port_names) == 1):
+                port = el._ports[rest] if rest else el._ports[el.port_names[0]]
+                exposed[name] = (lambda port=port: port)
+            else:
+                problems.append(f"in '{graph.name}': exposed port '{name}' names '{spec}', "
+                                f"which is not a port of '{head}'")
+        elif head in sub_ports and rest in sub_ports[head]:
+            exposed[name] = sub_ports[head][rest]
+        else:
+            problems.append(f"in '{graph.name}': exposed port '{name}' names '{spec}', "
+                            f"which is not an element port")
+    return exposed
+
+
+def _structural_problems(flat):
+    problems = []
+    count = {}
+    for b in flat.bonds:
+        for p in (b.tail, b.head):
+            count[p] = count.get(p, 0) + 1
+        if b.tail.element is b.head.element:
+            problems.append(f"bond {b} joins element '{b.tail.element.name}' to itself")
+    for el in flat.elements.values():
+        if el.grows_ports:
+            if not el._ports:
+                problems.append(f"junction '{el.name}' has no bonds")
+            continue
+        for p in el._ports.values():
+            n = count.get(p, 0)
+            if n == 0:
+                problems.append(f"port '{p}' ({el.kind}) is dangling: it has no bond")
+            elif n > 1:
+                problems.append(f"port '{p}' ({el.kind}) is bonded {n} times; "
+                                f"expected exactly one bond")
+    return problems
