@@ -1,0 +1,60 @@
+"""LaTeX of state equations: one equation per state, readable symbol names."""
+
+import re
+
+import sympy
+
+__all__ = ["to_latex", "latex_name"]
+
+
+def latex_name(name):
+    """``p_J1`` -> ``p_{J1}``; ``q_ds.theta`` -> ``q_{ds.\\theta}``."""
+    head, sep, rest = name.partition("_")
+    greek = {"theta", "psi", "phi", "omega", "alpha", "beta", "gamma", "delta", "tau",
+             "lambda", "mu", "xi", "zeta", "eta", "rho", "sigma", "kappa", "epsilon"}
+
+    def word(w):
+        return "\\" + w if w in greek else w
+    head = word(head)
+    if not sep:
+        return head
+    parts = [word(p) for p in re.split(r"([.])", rest)]
+    return f"{head}_{{{''.join(parts).replace('_', ',')}}}"
+
+
+def to_latex(eqs, environment="align*"):
+    """LaTeX source for ``eqs``: ``\\dot{x} = f`` per state, with the mass-matrix
+    and algebraic stages stated when present.
+
+    Parameters
+    ----------
+    eqs : StateEquations
+    environment : str
+        ``"align*"`` (a standalone environment) or ``"aligned"`` (for inline use).
+    """
+    symbols = {}
+    for s in (list(eqs.states) + list(eqs.inputs) + list(eqs.parameters)
+              + list(eqs.velocities)):
+        symbols[s] = latex_name(s.name)
+    for i, z in enumerate(eqs.algebraic):
+        symbols[z] = f"z_{{{i + 1}}}"
+
+    def tex(expr):
+        return sympy.latex(expr, symbol_names=symbols)
+
+    rows = []
+    if eqs.algebraic:
+        for i, g in enumerate(eqs.residuals):
+            rows.append(f"0 &= {tex(g)}")
+    if eqs.velocities:
+        v = sympy.Matrix(eqs.velocities)
+        n = len(eqs.velocities)
+        if n <= 6:
+            rows.append(f"{tex(eqs.mass_matrix)}\\,{tex(v)} &= {tex(eqs.momenta)}")
+        else:
+            rows.append(f"M(q)\\,v &= b(q) \\quad ({n}\\times{n},\\ v = "
+                        f"[{tex(v[0])}, \\dots, {tex(v[n - 1])}])")
+    for s, f in zip(eqs.states, eqs.rhs):
+        rows.append(f"\\dot{{{symbols[s]}}} &= {tex(f)}")
+    body = " \\\\\n".join(rows)
+    return f"\\begin{{{environment}}}\n{body}\n\\end{{{environment}}}"

@@ -1,0 +1,253 @@
+"""The numeric model: compiled functions of one StateEquations, and the
+bookkeeping that turns names into vectors (parameters, inputs, states).
+
+Backends are chosen from :data:`BACKENDS`; ``"numpy"`` (generated Python
+source run on ``math``/``numpy``) is always available.
+"""
+
+import math
+import warnings
+
+import numpy as np
+
+from ..exceptions import MissingSymbolError, ParameterError, SimulationError
+from .codegen import python_source
+
+__all__ = ["NumericModel", "numeric_model", "BACKENDS"]
+
+
+def _solve_spd(M, b):
+    # Only the upper triangle is filled by the generated code.
+    M = np.triu(M) + np.triu(M, 1).T
+    try:
+        c = np.linalg.cholesky(M)
+    except np.linalg.LinAlgError:
+        raise SimulationError("the mass matrix is not positive definite at this state "
+                              "(the model left its physical range?)") from None
+    y = np.linalg.solve(c, b)
+    return np.linalg.solve(c.T, y)
+
+
+def _scalar_namespace():
+    ns = {name: getattr(math, name) for name in dir(math) if not name.startswith("_")}
+    ns.update(abs=abs, empty=np.empty, zeros=np.zeros, _solve_spd=_solve_spd,
+              heaviside=lambda x: 1.0 if x > 0 else (0.5 if x == 0 else 0.0),
+              sign=lambda x: math.copysign(1.0, x) if x != 0 else 0.0,
+              Max=max, Min=min, inf=math.inf, nan=math.nan)
+    return ns
+
+
+def _vector_namespace():
+    ns = {name: getattr(np, name) for name in ("sin", "cos", "tan", "exp", "log", "sqrt",
+                                               "arcsin", "arccos", "arctan", "arctan2", "sinh",
+                                               "cosh", "tanh", "pi", "e", "abs", "sign",
+                                               "empty", "zeros", "floor", "ceil")}
+    ns.update(asin=np.arcsin, acos=np.arccos, atan=np.arctan, atan2=np.arctan2,
+              log10=np.log10, heaviside=lambda x: np.heaviside(x, 0.5), inf=np.inf,
+              nan=np.nan, Max=np.maximum, Min=np.minimum, fabs=np.abs)
+    return ns
+
+
+class NumericModel:
+    """Numeric functions of a :class:`~bondgraph.equations.StateEquations`.
+
+    ``rhs(t, x, u, p)`` is the one calling convention: ``x``, ``u``, ``p`` are
+    arrays ordered as ``state_names``, ``input_names``, ``parameter_names``.
+    Use :meth:`parameter_vector`, :meth:`state_vector` and :meth:`input_function`
+    to build them from names.
+    """
+
+    def __init__(self, eqs, backend="numpy"):
+        self.equations = eqs
+        self.backend = backend
+        self.state_names = eqs.state_names
+        self.input_names = eqs.input_names
+        self.parameter_names = eqs.parameter_names
+        self._sources = {}
+        ns = _scalar_namespace()
+        if eqs.algebraic:
+            self._compile(python_source(eqs, "residual"), ns)
+            self._z_guess = np.zeros(len(eqs.algebraic))
+            ns["_solve_algebraic"] = self._solve_algebraic
+        if eqs.velocities:
+            self._compile(python_source(eqs, "stage"), ns)
+        self._compile(python_source(eqs, "rhs"), ns)
+        self._ns = ns
+        self.rhs = ns["rhs"]
+        self._vector_fns = {}
+
+    def _compile(self, source, ns):
+        name = source.split("(", 1)[0].split()[-1]
+        self._sources[name] = source
+        exec(compile(source, f"<bondgraph:{self.equations.name}:{name}>", "exec"), ns)
+
+    @property
+    def sources(self):
+        """The generated Python source, by function name."""
+        return dict(self._sources)
+
+    # -- stage solves -----------------------------------------------------------
+    def _solve_algebraic(self, t, x, u, p):
+        residual = self._ns["residual"]
+        z = self._z_guess.copy()
+        for _ in range(50):
+            g, J = residual(z, t, x, u, p)
+            try:
+                dz = np.linalg.solve(J, -g)
+            except np.linalg.LinAlgError:
+                raise SimulationError(
+                    f"'{self.equations.name}': the Jacobian of the algebraic loop is singular "
+                    f"at t={t}") from None
+            z = z + dz
+            if np.all(np.abs(dz) <= 1e-12 * (1 + np.abs(z))):
+                self._z_guess = z
+                return z
+        raise SimulationError(f"'{self.equations.name}': Newton on the algebraic loop "
+                              f"({', '.join(map(str, self.equations.algebraic))}) did not "
+                              f"converge at t={t}")
+
+    def velocities(self, t, x, u, p):
+        """Solve ``M v = b`` at one state (empty if the model has no velocities)."""
+        if not self.equations.velocities:
+            return np.empty(0)
+        z = self._solve_algebraic(t, x, u, p) if self.equations.algebraic else None
+        M, b = self._ns["stage"](t, x, u, p, z)
+        return _solve_spd(M, b)
+
+    def mass_matrix(self, t, x, u, p):
+        """The full (symmetric) mass matrix at one state."""
+        z = self._solve_algebraic(t, x, u, p) if self.equations.algebraic else None
+        M, _ = self._ns["stage"](t, x, u, p, z)
+        return np.triu(M) + np.triu(M, 1).T
+
+    # -- names to vectors -------------------------------------------------------
+    def parameter_vector(self, params=None):
+        """Parameter values in order, from the defaults overridden by ``params``
+        (a dict keyed by name or symbol)."""
+        eqs = self.equations
+        values = {s.name: v for s, v in eqs.defaults.items()}
+        for k, v in (params or {}).items():
+            key = getattr(k, "name", k)
+            if key not in self.parameter_names:
+                raise MissingSymbolError(
+                    f"'{eqs.name}' has no parameter '{key}'; its parameters are "
+                    f"{list(self.parameter_names)}")
+            values[key] = v
+        missing = [n for n in self.parameter_names if n not in values]
+        if missing:
+            raise MissingSymbolError(
+                f"'{eqs.name}': no value for parameter(s) {missing}; give them in "
+                f"params={{name: value}}")
+        out = np.empty(len(self.parameter_names))
+        for i, n in enumerate(self.parameter_names):
+            try:
+                out[i] = float(values[n])
+            except (TypeError, ValueError):
+                raise ParameterError(f"'{eqs.name}': parameter '{n}' = {values[n]!r}; "
+                                     f"expected a real number") from None
+            if not np.isfinite(out[i]):
+                raise ParameterError(f"'{eqs.name}': parameter '{n}' = {values[n]!r}; "
+                                     f"expected a finite number")
+        return out
+
+    def state_vector(self, x0=None):
+        """Initial state from a dict (missing states are 0), a sequence, or None."""
+        n = len(self.state_names)
+        if x0 is None:
+            return np.zeros(n)
+        if isinstance(x0, dict):
+            out = np.zeros(n)
+            for k, v in x0.items():
+                key = getattr(k, "name", k)
+                if key not in self.state_names:
+                    raise MissingSymbolError(f"'{self.equations.name}' has no state '{key}'; "
+                                             f"its states are {list(self.state_names)}")
+                out[self.state_names.index(key)] = float(v)
+            return out
+        out = np.asarray(x0, dtype=float).reshape(-1)
+        if out.shape != (n,):
+            raise ParameterError(f"'{self.equations.name}': x0 has {out.size} entries; "
+                                 f"expected {n} ({list(self.state_names)})")
+        return out
+
+    def input_function(self, inputs=None):
+        """``u(t)`` from a dict of numbers or functions of time (all inputs needed)."""
+        inputs = {getattr(k, "name", k): v for k, v in (inputs or {}).items()}
+        unknown = [k for k in inputs if k not in self.input_names]
+        if unknown:
+            raise MissingSymbolError(f"'{self.equations.name}' has no input(s) {unknown}; "
+                                     f"its inputs are {list(self.input_names)}")
+        missing = [n for n in self.input_names if n not in inputs]
+        if missing:
+            raise MissingSymbolError(f"'{self.equations.name}': no value for input(s) "
+                                     f"{missing}; give numbers or functions of t in "
+                                     f"inputs={{name: value}}")
+        consts = np.array([0.0 if callable(inputs[n]) else float(inputs[n])
+                           for n in self.input_names])
+        funcs = [(i, inputs[n]) for i, n in enumerate(self.input_names) if callable(inputs[n])]
+        if not funcs:
+            return lambda t: consts
+
+        def u(t):
+            out = consts.copy()
+            for i, fn in funcs:
+                out[i] = fn(t)
+            return out
+        return u
+
+    # -- along trajectories ------------------------------------------------------
+    def evaluate(self, names, t, x, u_of_t, p):
+        """Named quantities (``"H"`` or outputs) along a trajectory ``x`` (n, k)."""
+        eqs = self.equations
+        exprs = {}
+        for name in names:
+            if name == "H":
+                exprs[name] = eqs.energy
+            elif name in eqs.outputs:
+                exprs[name] = eqs.outputs[name]
+            else:
+                raise MissingSymbolError(f"'{eqs.name}' has no output '{name}'; outputs are "
+                                         f"'H' and {sorted(eqs.outputs)[:20]}...")
+        key = tuple(names)
+        if key not in self._vector_fns:
+            ns = _vector_namespace()
+            src = python_source(eqs, "outputs", extra=exprs)
+            exec(compile(src, f"<bondgraph:{eqs.name}:outputs>", "exec"), ns)
+            self._vector_fns[key] = ns["outputs"]
+        fn = self._vector_fns[key]
+        t = np.asarray(t, dtype=float)
+        k = t.size
+        U = np.array([u_of_t(ti) for ti in t]).T if eqs.inputs else np.empty((0, k))
+        V = np.empty((len(eqs.velocities), k))
+        Z = np.empty((len(eqs.algebraic), k))
+        if eqs.velocities or eqs.algebraic:
+            for j in range(k):
+                if eqs.algebraic:
+                    Z[:, j] = self._solve_algebraic(t[j], x[:, j], U[:, j], p)
+                if eqs.velocities:
+                    M, b = self._ns["stage"](t[j], x[:, j], U[:, j], p,
+                                             Z[:, j] if eqs.algebraic else None)
+                    V[:, j] = _solve_spd(M, b)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            try:
+                res = fn(t, x, U, p, V, Z)
+            except (TypeError, ValueError):
+                res = None
+        if res is None:
+            cols = [fn(t[j], x[:, j], U[:, j], p, V[:, j], Z[:, j]) for j in range(k)]
+            res = {n: np.array([c[n] for c in cols], dtype=float) for n in names}
+        return {n: np.broadcast_to(np.asarray(res[n], dtype=float), (k,)).copy()
+                for n in names}
+
+
+#: Backends by name: a factory taking (eqs) and returning a NumericModel-like object.
+BACKENDS = {"numpy": lambda eqs, **kw: NumericModel(eqs, backend="numpy")}
+
+
+def numeric_model(eqs, backend="numpy", **options):
+    """Make the numeric model of ``eqs`` with the named backend."""
+    if backend not in BACKENDS:
+        raise ParameterError(f"unknown backend {backend!r}; expected one of "
+                             f"{sorted(BACKENDS)}")
+    return BACKENDS[backend](eqs, **options)

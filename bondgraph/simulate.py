@@ -1,0 +1,140 @@
+"""``simulate``: a thin wrapper around :func:`scipy.integrate.solve_ivp`.
+
+Solver options pass through unchanged; a failed integration raises
+:class:`~bondgraph.exceptions.SimulationError` (unless ``raise_on_failure`` is
+False); results are indexed by state, output or ``"H"``.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from .exceptions import MissingSymbolError, ParameterError, SimulationError
+
+__all__ = ["simulate", "SimulationResult"]
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """A simulated trajectory.
+
+    ``result["p_J1"]`` is a state, ``result["H"]`` the stored energy and
+    ``result["e_R1"]`` an output, all as arrays over ``result.t``.
+    """
+    t: np.ndarray
+    x: np.ndarray
+    state_names: tuple
+    success: bool
+    message: str
+    nfev: int
+    model: object = field(repr=False)
+    parameters: np.ndarray = field(repr=False)
+    inputs: object = field(repr=False)
+    solver: object = field(repr=False, default=None)
+    _cache: dict = field(repr=False, default_factory=dict)
+
+    def __getitem__(self, name):
+        if name in self.state_names:
+            return self.x[self.state_names.index(name)]
+        if name not in self._cache:
+            self._cache.update(self.model.evaluate([name], self.t, self.x, self.inputs,
+                                                   self.parameters))
+        return self._cache[name]
+
+    def evaluate(self, names):
+        """Several outputs at once (one generated function for all)."""
+        todo = [n for n in names if n not in self._cache and n not in self.state_names]
+        if todo:
+            self._cache.update(self.model.evaluate(todo, self.t, self.x, self.inputs,
+                                                   self.parameters))
+        return {n: self[n] for n in names}
+
+    @property
+    def energy(self):
+        """Stored energy H along the trajectory."""
+        return self["H"]
+
+    def to_dict(self):
+        """States and time as a dict of arrays."""
+        out = {"t": self.t}
+        out.update({n: self.x[i] for i, n in enumerate(self.state_names)})
+        return out
+
+
+def simulate(model, t_span, x0=None, inputs=None, params=None, method="RK45",
+             t_eval=None, rtol=1e-6, atol=1e-9, raise_on_failure=True, backend="numpy",
+             **options):
+    """Integrate a model over ``t_span``.
+
+    Parameters
+    ----------
+    model : BondGraph, StateEquations or NumericModel
+        Graphs are turned into equations and a numeric model first.
+    t_span : (float, float)
+    x0 : dict or sequence, optional
+        Initial state, by state name (missing ones 0) or in state order.
+    inputs : dict, optional
+        Input name -> number or function of time.
+    params : dict, optional
+        Parameter name -> value, overriding the defaults.
+    method, t_eval, rtol, atol, **options
+        Passed to :func:`scipy.integrate.solve_ivp`.
+    raise_on_failure : bool
+        Raise SimulationError when the solver fails (default); else return the
+        partial result with ``success=False``.
+
+    Returns
+    -------
+    SimulationResult
+    """
+    from .numeric.model import numeric_model
+    num = _as_numeric(model, backend, numeric_model)
+    p = num.parameter_vector(params)
+    u = num.input_function(inputs)
+    y0 = num.state_vector(x0)
+    try:
+        t0, t1 = (float(v) for v in t_span)
+    except (TypeError, ValueError):
+        raise ParameterError(f"t_span = {t_span!r}; expected (t0, t1)") from None
+    if not t1 > t0:
+        raise ParameterError(f"t_span = {t_span!r}; expected t1 > t0")
+    rhs = num.rhs
+    if num.input_names:
+        def fun(t, x):
+            return rhs(t, x, u(t), p)
+    else:
+        u0 = np.empty(0)
+
+        def fun(t, x):
+            return rhs(t, x, u0, p)
+    if "jac" not in options and method in ("Radau", "BDF", "LSODA") \
+            and hasattr(num, "jacobian"):
+        options["jac"] = lambda t, x: num.jacobian(t, x, u(t), p)
+    try:
+        sol = solve_ivp(fun, (t0, t1), y0, method=method, t_eval=t_eval, rtol=rtol,
+                        atol=atol, **options)
+    except SimulationError:
+        raise
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+        raise SimulationError(f"simulating '{num.equations.name}' failed: {exc}") from exc
+    if not sol.success and raise_on_failure:
+        reached = sol.t[-1] if sol.t.size else t0
+        raise SimulationError(f"simulating '{num.equations.name}' failed at t = {reached:g} "
+                              f"(of {t1:g}): {sol.message}")
+    return SimulationResult(t=sol.t, x=sol.y, state_names=num.state_names,
+                            success=bool(sol.success), message=str(sol.message),
+                            nfev=int(sol.nfev), model=num, parameters=p, inputs=u,
+                            solver=sol)
+
+
+def _as_numeric(model, backend, numeric_model):
+    from .equations import StateEquations, derive_equations
+    if isinstance(model, StateEquations):
+        return numeric_model(model, backend)
+    if hasattr(model, "flatten"):
+        return numeric_model(derive_equations(model), backend)
+    if hasattr(model, "rhs") and hasattr(model, "parameter_vector"):
+        return model
+    raise ParameterError(f"cannot simulate {model!r}; expected a BondGraph, "
+                         f"StateEquations or NumericModel")
