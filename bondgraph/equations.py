@@ -205,7 +205,9 @@ class _Deriver:
     def run(self):
         assigned, implicit = {}, []
         rates = []                     # (state, expr)
-        energy = sympy.S.Zero
+        # Energy terms are collected and summed once at the end: adding them one
+        # by one re-sorts a growing Add each time (quadratic in the storage count).
+        energy_terms = []
         dependents = []                # (element, placeholder D, input variable)
         fields = []                    # (field element, port vars)
         derivative = set(self.cz.derivative)
@@ -230,7 +232,7 @@ class _Deriver:
             if isinstance(laws, tuple):          # storage: (outputs, rates)
                 laws, el_rates = laws
                 rates.extend(el_rates)
-                energy += el.energy
+                energy_terms.append(el.energy)
             for law in laws:
                 (kind, pname), expr = law[0], law[1]
                 k, sign = self.bond_of[el._ports[pname]]
@@ -255,26 +257,26 @@ class _Deriver:
         dep_inputs = [(el, D, _sub(y, values)) for el, D, y in dependents]
 
         absorbed, plain = self._split_dependents(dep_inputs, fields)
-        velocities, blocks, momenta, field_rates, field_energy = [], [], [], [], sympy.S.Zero
+        velocities, blocks, momenta, field_rates = [], [], [], []
         Ds_absorbed = {D: sympy.S.Zero for _, D, _ in absorbed}
         for el, pv in fields:
             mine = [(d, D, y) for d, D, y in absorbed if self._owner_field(y, fields) is el]
             eff = [_sub(e, Ds_absorbed) for e in field_eff[el.name]]
             r, h, M, b = self._field_equations(el, eff, mine)
             field_rates.extend(r)
-            field_energy += h
+            energy_terms.append(h)
             if M is not None:
                 velocities.extend(el.v)
                 blocks.append(M)
                 momenta.extend(b)
         rates = [(s, _sub(expr, Ds_absorbed)) for s, expr in rates]
         rates = sorted(rates + field_rates, key=lambda r: self.order[r[0]])
-        energy += field_energy
 
         D_values, dep_energy = self._eliminate(plain, rates)
         if D_values:
             rates = [(s, _sub(expr, D_values)) for s, expr in rates]
-        energy += dep_energy
+        energy_terms.append(dep_energy)
+        energy = sympy.Add(*energy_terms)
 
         states = tuple(s for s, _ in rates)
         rhs = sympy.ImmutableMatrix([expr for _, expr in rates]) if rates \
@@ -284,11 +286,12 @@ class _Deriver:
         res = sympy.ImmutableMatrix(residuals) if residuals else None
 
         all_D = set(Ds_absorbed) | set(D_values)
-        outputs = self._outputs(values, {**Ds_absorbed, **D_values}, set(Ds_absorbed))
+        outputs = self._outputs(values, D_values, set(Ds_absorbed))
+        # Efforts of inertias absorbed into a field are not functions of the
+        # state (they need dv/dt); their placeholders stay in bond_values.
         bond_values = tuple(
-            (str(b.tail), str(b.head),
-             _sub(_sub(values[self.e[k]], D_values), Ds_absorbed),
-             _sub(_sub(values[self.f[k]], D_values), Ds_absorbed))
+            (str(b.tail), str(b.head), _sub(values[self.e[k]], D_values),
+             _sub(values[self.f[k]], D_values))
             for k, b in enumerate(self.flat.bonds))
 
         known = set(states) | set(velocities) | set(z) | {TIME}
@@ -493,7 +496,7 @@ class _Deriver:
             return {}, sympy.S.Zero
         rate_of = dict(rates)
         Ds = [D for _, D, _ in plain]
-        eqs, energy = [], sympy.S.Zero
+        eqs, energy = [], []
         for el, D, y in plain:
             bad = [s for s in y.free_symbols if isinstance(s, Input)]
             if bad:
@@ -517,14 +520,14 @@ class _Deriver:
                         f"a nonlinear algebraic loop; it cannot be eliminated", [el.name])
             m = 1 / sympy.diff(el.output, el.state)   # inertance or compliance
             eqs.append(D - m * dydt)
-            energy += m * y ** 2 / 2
+            energy.append(m * y ** 2 / 2)
         A, b = sympy.linear_eq_to_matrix(eqs, Ds)
         names = [el.name for el, _, _ in plain]
         sol = _solve_linear(A, b, f"the storage in derivative causality {names} cannot be "
                                   f"eliminated: its equations are singular", names)
         values = {D: sympy.factor_terms(sympy.together(s)) if len(Ds) <= 3 else s
                   for D, s in zip(Ds, sol)}
-        return values, energy
+        return values, sympy.Add(*energy)
 
     def _outputs(self, values, D_values, absorbed):
         outputs = {}
@@ -536,11 +539,12 @@ class _Deriver:
                 k, sign = self.bond_of[port]
                 e = _sub(values[self.e[k]], D_values)
                 f = _sub(sign * values[self.f[k]], D_values)
-                if (e.free_symbols | f.free_symbols) & absorbed:
-                    continue
                 tag = el.name if single else f"{el.name}.{pname}"
-                outputs[f"e_{tag}"] = e
-                outputs[f"f_{tag}"] = f
+                # Efforts that carry an absorbed inertia's reaction need dv/dt: omitted.
+                if not e.free_symbols & absorbed:
+                    outputs[f"e_{tag}"] = e
+                if not f.free_symbols & absorbed:
+                    outputs[f"f_{tag}"] = f
         outputs.update(self.flat.outputs)
         return outputs
 

@@ -10,7 +10,9 @@ the builtin exception that fits, so callers may catch either.
     │                                      cannot be resolved exactly, nor implicitly
     ├── MissingSymbolError (KeyError)      a symbol without a value or a declaration
     ├── SimulationError (RuntimeError)     the integrator failed
-    └── CacheError                         a model-cache entry that cannot be used
+    ├── CacheError                         a model-cache entry that cannot be used
+    ├── ModelFileError (ValueError)        a malformed or unsafe model file
+    └── MissingDependencyError (ImportError) an optional dependency is not installed
 """
 
 __all__ = [
@@ -23,6 +25,8 @@ __all__ = [
     "MissingSymbolError",
     "SimulationError",
     "CacheError",
+    "ModelFileError",
+    "MissingDependencyError",
 ]
 
 
@@ -94,3 +98,14 @@ class SimulationError(BondGraphError, RuntimeError):
 
 class CacheError(BondGraphError):
     """A model-cache entry is corrupt or stale."""
+
+
+class ModelFileError(BondGraphError, ValueError):
+    """A model file (or model specification) that cannot be read: malformed,
+    truncated, of another version, or with an expression outside the safe
+    subset; the message names the offending entry."""
+
+
+class MissingDependencyError(BondGraphError, ImportError):
+    """An optional dependency needed for the requested feature is not installed;
+    the message says what to install."""

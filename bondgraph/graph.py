@@ -260,11 +260,11 @@ class BondGraph:
     # -- validation and flattening -----------------------------------------------
     def problems(self):
         """Every structural problem, one line each (empty when valid)."""
-        try:
-            flat = self._flatten(check=False)
-        except ValidationError as exc:
-            return exc.problems
-        return _structural_problems(flat)
+        # Unresolvable bond ends are reported together with the dangling and
+        # doubly bonded ports of the bonds that did resolve, so that one
+        # validation pass lists every problem (not only the first kind found).
+        flat, found = self._flatten_collect()
+        return found + _structural_problems(flat)
 
     def validate(self):
         """Raise :class:`ValidationError` listing every structural problem."""
@@ -280,12 +280,17 @@ class BondGraph:
         return self._flat
 
     def _flatten(self, check):
-        elements, bonds, origin, problems = {}, [], {}, []
-        _flatten_into(self, "", {}, elements, bonds, origin, problems)
+        flat, problems = self._flatten_collect()
         if problems:
             raise ValidationError(problems, header=f"bond graph '{self.name}' is invalid")
+        return flat
+
+    def _flatten_collect(self):
+        """The flat snapshot of the bonds that resolve, and the problems found."""
+        elements, bonds, origin, problems = {}, [], {}, []
+        _flatten_into(self, "", {}, elements, bonds, origin, problems)
         return FlatGraph(self.name, elements, tuple(bonds), self._version, origin,
-                         dict(self._outputs))
+                         dict(self._outputs)), problems
 
 
 def _owner(port):

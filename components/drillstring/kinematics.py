@@ -105,6 +105,8 @@ def default_quad_nodes(n_lateral: int, n_sine: int) -> int:
     -------
     int
     """
+    if n_sine == 0:
+        return 24  # no twist, no twist-dependent integral: the count is moot
     b = lateral_betas(n_lateral)[-1] if n_lateral else 0.0
     g = sine_wavenumbers(n_sine)[-1] if n_sine else 0.0
     omega = max(b + g, 2.0 * g)
@@ -300,9 +302,14 @@ class StringEnergy:
             critical speed (PHYSICS item 10).
         """
         k, m = self.modal_stiffness(), self.modal_mass()
-        xi = np.broadcast_to(np.asarray(xi, dtype=float), k.shape)
+        given = xi
+        try:
+            xi = np.broadcast_to(np.asarray(xi, dtype=float), k.shape)
+        except ValueError:
+            raise ParameterError(
+                f"xi={given!r}; expected a scalar or {k.size} damping ratios") from None
         if np.any(xi < 0) or not np.all(np.isfinite(xi)):
-            raise ParameterError(f"xi={xi!r}; expected finite damping ratios >= 0")
+            raise ParameterError(f"xi={given!r}; expected finite damping ratios >= 0")
         return 2.0 * xi * np.sqrt(k * m)
 
 
@@ -562,7 +569,6 @@ def string_energy(section: PipeSection | None = None, n_x: int = 4, n_y: int = 4
     K[np.ix_(gs["qz"], gs["qz"])] = section.EA / L * ints.sine_slope[:n_z, :n_z]
     K[np.ix_(gs["qpsi"], gs["qpsi"])] = section.GI_p / L * ints.sine_slope[:n_r, :n_r]
     K.setflags(write=False)
-    qv = sp.Matrix(q)
     nz = np.nonzero(K)
     v_strain = sp.Rational(1, 2) * sp.Add(*[sp.Float(K[a, b]) * q[a] * q[b] for a, b in zip(*nz)])
 
@@ -571,7 +577,6 @@ def string_energy(section: PipeSection | None = None, n_x: int = 4, n_y: int = 4
     v_dens = -g * (mu * centreline[2] + (B * m1)[2])
     v_grav = integrate(reduce(v_dens.xreplace(to_placeholders).xreplace(psi_sub)))
     v_grav = v_grav.xreplace(from_placeholders)
-    del qv
 
     return StringEnergy(
         section=section, n_x=n_x, n_y=n_y, n_z=n_z, n_r=n_r, rotation=rotation,

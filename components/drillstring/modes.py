@@ -10,7 +10,7 @@ The string is described in the normalised coordinate ``s = z / L`` in
       sigma_n = (cos b + cosh b) / (sin b + sinh b),   b = beta_n,
 
   with ``cos(beta_n) cosh(beta_n) = -1``. This normalisation gives
-  ``int_0^1 N_m N_n ds = delta_mn`` and ``|N_n(1)| = 2``;
+  ``int_0^1 N_m N_n ds = delta_mn`` and ``N_n(1) = 2 (-1)^n``;
 
 * axial (bar) and torsional (shaft) fixed-free modes (eq. 5 with the index
   corrected, PHYSICS item 1)::
@@ -120,8 +120,8 @@ def lateral_betas(n: int) -> np.ndarray:
 
     Examples
     --------
-    >>> lateral_betas(2).round(12)
-    array([1.875104068712, 4.694091132974])
+    >>> [round(float(b), 12) for b in lateral_betas(2)]
+    [1.875104068712, 4.694091132974]
     """
     n = int(n)
     if n < 0:
@@ -190,8 +190,8 @@ def lateral_shapes(n: int, s, derivative: int = 0) -> np.ndarray:
 
     Examples
     --------
-    >>> float(lateral_shapes(1, 1.0)[0].round(12))
-    2.0
+    >>> [round(float(v), 12) for v in lateral_shapes(3, 1.0)]   # tip: (-1)^k 2
+    [-2.0, 2.0, -2.0]
     """
     derivative = int(derivative)
     if not 0 <= derivative <= 4:

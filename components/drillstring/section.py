@@ -15,16 +15,10 @@ from numbers import Real
 
 import numpy as np
 
+# Re-exported: callers of this module may catch it from here or from the root.
+from bondgraph.exceptions import ParameterError
+
 __all__ = ["ParameterError", "PipeSection", "CROSS_SECTIONS"]
-
-
-class ParameterError(ValueError):
-    """A physical parameter is out of its admissible range.
-
-    Defined here until the library's exception root exists; the lead will
-    rebase it onto that root, keeping ``ValueError`` as a base so callers
-    that catch ``ValueError`` keep working.
-    """
 
 
 #: Named cross-section mass models (PHYSICS item 5).

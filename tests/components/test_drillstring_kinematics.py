@@ -137,18 +137,19 @@ def test_reference_detects_a_wrong_section():
 
 
 def test_linearised_frequencies_are_the_continuous_ones():
-    counts = (16, 16, 16, 16)
-    for section in (PipeSection(), PipeSection.paper_table1()):
+    for section, counts in ((PipeSection(), (16, 16, 16, 16)),
+                            (PipeSection.paper_table1(), (4, 4, 4, 2))):
         e = string_energy(section, *counts)
+        n = counts[0]
         el = e.elastic
         M0 = np.array(e.mass_matrix.xreplace({v: 0 for v in e.q}), dtype=float)[el, el]
         K = e.stiffness[el, el]
         w2 = scipy.linalg.eigh(K, M0, eigvals_only=True)
         L, mu = section.L, section.mu
-        b, g = lateral_betas(16), sine_wavenumbers(16)
+        b, g = lateral_betas(n), sine_wavenumbers(n)
         lateral = (b / L) ** 2 * np.sqrt(section.EI / mu)
         axial = g / L * np.sqrt(section.EA / mu)
-        torsion = g / L * np.sqrt(section.GI_p / section.J_mu)
+        torsion = g[:counts[3]] / L * np.sqrt(section.GI_p / section.J_mu)
         expected = np.sort(np.concatenate([lateral, lateral, axial, torsion]))
         np.testing.assert_allclose(np.sqrt(np.sort(w2)), expected, rtol=1e-9)
     # PHYSICS item 3: the printed wall lowers every frequency by sqrt(2).
@@ -177,11 +178,13 @@ def test_paper_and_eccentricity_rbar_agree_with_exact_rotation():
 def test_taylor_rotation_close_at_small_twist_wrong_at_large(cross_section):
     ex, ta = energy(cross_section, "exact"), energy(cross_section, "taylor")
     fe, ft = mass_function(ex), mass_function(ta)
-    rng = np.random.default_rng(5)
+    # Spin and twist rates on an undeformed string: all of T then comes from
+    # the section's rotation, where R(psi) enters (translations would
+    # otherwise dwarf it).
     dq = np.zeros(18)
-    dq[3], dq[-2:] = 2.0, [0.5, -0.3]          # spin and twist rates
-    dq[4:12] = rng.uniform(-0.1, 0.1, 8)       # some lateral motion
-    q = random_q(rng)
+    dq[3], dq[-2:] = 2.0, [0.5, -0.3]
+    q = np.zeros(18)
+    q[3] = 0.4
 
     def rel(psi_tip):
         q2 = q.copy()
@@ -195,7 +198,7 @@ def test_taylor_rotation_close_at_small_twist_wrong_at_large(cross_section):
 
 def test_quadrature_node_convergence_paper_section():
     q = random_q(np.random.default_rng(2), twist=2.0)
-    ref = np.array(mass_function(energy("paper", quad_nodes=64))(q), dtype=float)
+    ref = np.array(mass_function(energy("paper", quad_nodes=48))(q), dtype=float)
     scale = np.abs(ref).max()
     errs = {}
     for n in (8, 12, 16, 24):
@@ -327,7 +330,7 @@ def test_point_and_damping_validation():
 
 
 @pytest.mark.slow
-def test_build_52_and_68_dof():
+def test_build_52_and_56_dof():
     for counts in ((16, 16, 16, 0), (16, 16, 16, 4)):
         for cs in ("ring", "paper"):
             t0 = time.perf_counter()

@@ -221,5 +221,7 @@ def test_section_validation(kwargs, match):
         PipeSection(**kwargs)
 
 
-def test_parameter_error_is_value_error():
-    assert issubclass(ParameterError, ValueError)
+def test_parameter_error_is_the_library_one():
+    from bondgraph.exceptions import BondGraphError, ParameterError as RootParameterError
+    assert ParameterError is RootParameterError
+    assert issubclass(ParameterError, BondGraphError) and issubclass(ParameterError, ValueError)

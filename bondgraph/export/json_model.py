@@ -1,0 +1,606 @@
+"""Model files: a bond graph saved as versioned JSON, and loaded back safely.
+
+A model file holds the elements (their constitutive laws as expressions and
+the defaults of their parameters), the sub-model hierarchy, the bonds, the
+exposed ports and the declared outputs::
+
+    {
+      "format": "bondgraph-model",
+      "version": 1,
+      "name": "msd",
+      "inputs": ["F"],
+      "elements": [
+        {"name": "F", "type": "Se", "value": "F"},
+        {"name": "v", "type": "One"},
+        {"name": "mass", "type": "I", "m": "I_mass", "defaults": {"I_mass": 2.0}},
+        {"name": "spring", "type": "C", "energy": "k*q_spring**4/4",
+         "law": "k*q_spring**3", "defaults": {"k": 100.0}},
+        {"name": "damper", "type": "R", "law": "b*f_damper", "defaults": {"b": 0.1}}
+      ],
+      "submodels": [{"instance": "arm", "model": {"name": "link", "elements": ...}}],
+      "bonds": [["F.p", "v"], ["v", "mass.p"], ["v", "arm.shaft"]],
+      "exposed": {},
+      "outputs": [{"name": "x", "expression": "q_spring"}]
+    }
+
+Bond ends are ``"element.port"``, a junction's name alone (each bond makes
+the junction a new port, in file order), or ``"instance.port"`` for a
+sub-model's exposed port. Every name in an expression is a parameter, a state
+(``q_spring``, ``p_field.theta``), time ``t``, or an input listed in
+``"inputs"``; a nonlinear resistor's law is written in its flow ``f_<name>``
+(and its inverse in its effort ``e_<name>``).
+
+Saving is deterministic (sorted keys, file order = graph order), so loading a
+file and saving it again gives the same bytes. Loading never executes code:
+expressions go through :mod:`bondgraph.export.expr_parser`, and every problem
+raises :class:`~bondgraph.exceptions.ModelFileError` naming the entry (element
+and field) at fault.
+
+Examples
+--------
+>>> from bondgraph import BondGraph, Se, One, I
+>>> bg = BondGraph("push")
+>>> bg.add(Se("F", 1.0), One("v"), I("m", 2.0))
+(Se('F'), One('v'), I('m'))
+>>> _ = bg.connect("F", "v"); _ = bg.connect("v", "m")
+>>> dumps(loads(dumps(bg))) == dumps(bg)
+True
+"""
+
+import json
+import os
+
+import sympy
+
+from ..elements import (GY, MGY, MTF, TF, C, CField, I, ICField, IField, MSe, MSf,
+                        MultiportTF, One, R, Se, Sf, Zero)
+from ..elements.base import Element, Port
+from ..exceptions import BondGraphError, ModelFileError
+from ..graph import BondGraph
+from ..symbols import Input
+from .expr_parser import parse_expression, to_text
+
+__all__ = ["FORMAT", "VERSION", "save", "load", "dumps", "loads", "to_dict", "from_dict"]
+
+FORMAT = "bondgraph-model"
+VERSION = 1
+#: Largest model file read, in bytes.
+MAX_FILE_SIZE = 50_000_000
+
+_GRAPH_KEYS = {"name", "elements", "submodels", "bonds", "exposed", "outputs", "inputs"}
+_TOP_KEYS = _GRAPH_KEYS | {"format", "version"}
+
+
+# -- element types ----------------------------------------------------------------
+# Each entry: the class, the fields it writes, and how to build it from fields.
+
+def _source_fields(el, text):
+    return {"value": text(el.value, "value")}
+
+
+def _storage_fields(el, text):
+    pname = el._param_name
+    if el.parameter is not None:
+        return {pname: text(el.parameter, pname)}
+    return {"energy": text(el.energy, "energy"), "law": text(el.output, "law")}
+
+
+def _resistor_fields(el, text):
+    if el.r is not None:
+        return {"r": text(el.r, "r")}
+    flow, effort = sympy.Symbol(f"f_{el.name}"), sympy.Symbol(f"e_{el.name}")
+    law = el.effort_law
+    if flow in law.free_symbols:
+        raise ModelFileError(f"element '{el.name}' (R): its law uses a symbol named "
+                             f"'{flow}', which model files reserve for the resistor's flow")
+    out = {"law": text(law.xreplace({el._flow: flow}), "law")}
+    if el.flow_law is not None:
+        if effort in el.flow_law.free_symbols:
+            raise ModelFileError(f"element '{el.name}' (R): its inverse law uses a symbol "
+                                 f"named '{effort}', which model files reserve for the "
+                                 f"resistor's effort")
+        out["inverse"] = text(el.flow_law.xreplace({el._effort: effort}), "inverse")
+    return out
+
+
+def _twoport_fields(el, text):
+    return {"modulus": text(el.modulus, "modulus")}
+
+
+def _multiport_fields(el, text):
+    return {"matrix": _matrix_text(el.matrix, text, "matrix"),
+            "a_ports": list(el.a_ports), "b_ports": list(el.b_ports)}
+
+
+def _field_fields(el, text):
+    return {"coords": list(el.coord_names), "energy": text(el.energy, "energy")}
+
+
+def _icfield_fields(el, text):
+    out = {"coords": list(el.coord_names)}
+    if el.form == "hamiltonian":
+        out["hamiltonian"] = text(el.hamiltonian, "hamiltonian")
+    else:
+        out["mass_matrix"] = _matrix_text(el.mass_matrix, text, "mass_matrix")
+        out["potential"] = text(el.potential, "potential")
+        if el.kinetic_gradient is not None:
+            out["kinetic_gradient"] = [text(g, f"kinetic_gradient[{i}]")
+                                       for i, g in enumerate(el.kinetic_gradient)]
+    return out
+
+
+def _matrix_text(M, text, what):
+    return [[text(M[i, j], f"{what}[{i}][{j}]") for j in range(M.shape[1])]
+            for i in range(M.shape[0])]
+
+
+def _build_source(cls):
+    def build(name, f):
+        return cls(name, f.expr("value"))
+    return build
+
+
+def _build_storage(cls):
+    def build(name, f):
+        pname = "c" if cls is C else "m"
+        if f.has(pname):
+            f.exclusive(pname, ("energy", "law"))
+            return cls(name, **{pname: f.expr(pname)})
+        if f.has("energy"):
+            el = cls(name, energy=_constant(f.expr("energy")))
+            if f.has("law"):
+                # The saved law is the element's own (it may be written differently
+                # from d(energy)/d(state), e.g. when the energy was integrated from it).
+                el.output = f.expr("law")
+            return el
+        if f.has("law"):
+            return cls(name, law=_constant(f.expr("law")))
+        raise f.error(f"needs '{pname}' (linear) or 'energy' and/or 'law' (nonlinear)")
+    return build
+
+
+def _build_resistor(name, f):
+    if f.has("r"):
+        f.exclusive("r", ("law", "inverse"))
+        return R(name, f.expr("r"))
+    if not f.has("law"):
+        raise f.error("needs 'r' (linear) or 'law' (effort as an expression of the flow "
+                      f"f_{name})")
+    flow, effort = sympy.Symbol(f"f_{name}"), sympy.Symbol(f"e_{name}")
+    law = f.expr("law")
+    inverse = f.expr("inverse") if f.has("inverse") else None
+    return R(name, law=lambda x: law.xreplace({flow: x}),
+             inverse=None if inverse is None else (lambda y: inverse.xreplace({effort: y})))
+
+
+def _build_twoport(cls):
+    def build(name, f):
+        return cls(name, f.expr("modulus"))
+    return build
+
+
+def _build_multiport(name, f):
+    return MultiportTF(name, f.matrix("matrix"), f.names("a_ports"), f.names("b_ports"))
+
+
+def _build_field(cls):
+    def build(name, f):
+        return cls(name, f.names("coords"), energy=f.expr("energy"))
+    return build
+
+
+def _build_icfield(name, f):
+    coords = f.names("coords")
+    if f.has("hamiltonian"):
+        f.exclusive("hamiltonian", ("mass_matrix", "potential", "kinetic_gradient"))
+        return ICField(name, coords, hamiltonian=f.expr("hamiltonian"))
+    if not f.has("mass_matrix"):
+        raise f.error("needs 'hamiltonian' or 'mass_matrix' (with 'potential')")
+    return ICField(name, coords, mass_matrix=f.matrix("mass_matrix"),
+                   potential=f.expr("potential") if f.has("potential") else None,
+                   kinetic_gradient=f.expr_list("kinetic_gradient")
+                   if f.has("kinetic_gradient") else None)
+
+
+def _constant(expr):
+    return lambda _state: expr
+
+
+#: type name in the file -> (class, writer, builder, fields allowed)
+ELEMENT_TYPES = {
+    "Se": (Se, _source_fields, _build_source(Se), {"value"}),
+    "Sf": (Sf, _source_fields, _build_source(Sf), {"value"}),
+    "MSe": (MSe, _source_fields, _build_source(MSe), {"value"}),
+    "MSf": (MSf, _source_fields, _build_source(MSf), {"value"}),
+    "R": (R, _resistor_fields, _build_resistor, {"r", "law", "inverse"}),
+    "C": (C, _storage_fields, _build_storage(C), {"c", "energy", "law"}),
+    "I": (I, _storage_fields, _build_storage(I), {"m", "energy", "law"}),
+    "TF": (TF, _twoport_fields, _build_twoport(TF), {"modulus"}),
+    "GY": (GY, _twoport_fields, _build_twoport(GY), {"modulus"}),
+    "MTF": (MTF, _twoport_fields, _build_twoport(MTF), {"modulus"}),
+    "MGY": (MGY, _twoport_fields, _build_twoport(MGY), {"modulus"}),
+    "MultiportTF": (MultiportTF, _multiport_fields, _build_multiport,
+                    {"matrix", "a_ports", "b_ports"}),
+    "Zero": (Zero, lambda el, text: {}, lambda name, f: Zero(name), set()),
+    "One": (One, lambda el, text: {}, lambda name, f: One(name), set()),
+    "CField": (CField, _field_fields, _build_field(CField), {"coords", "energy"}),
+    "IField": (IField, _field_fields, _build_field(IField), {"coords", "energy"}),
+    "ICField": (ICField, _icfield_fields, _build_icfield,
+                {"coords", "hamiltonian", "mass_matrix", "potential", "kinetic_gradient"}),
+}
+_TYPE_OF_CLASS = {cls: name for name, (cls, *_rest) in ELEMENT_TYPES.items()}
+# Methods that define an element's behaviour: a subclass that overrides none of
+# them is saved as its core type.
+_BEHAVIOUR = ("laws", "causal_rule", "state_symbols", "expressions", "symbol_renames",
+              "dissipation", "__init__")
+
+
+def _type_name(el):
+    cls = type(el)
+    if cls in _TYPE_OF_CLASS:
+        return _TYPE_OF_CLASS[cls]
+    for base in cls.__mro__[1:]:
+        if base in _TYPE_OF_CLASS:
+            same = all(getattr(cls, m, None) is getattr(base, m, None) for m in _BEHAVIOUR
+                       if m != "__init__")
+            if same:
+                return _TYPE_OF_CLASS[base]
+            break
+    raise ModelFileError(
+        f"element '{el.name}' is a {cls.__name__}, which cannot be saved to a model file: "
+        f"it defines its own behaviour; model files hold the core element types "
+        f"{sorted(ELEMENT_TYPES)}")
+
+
+# -- saving -------------------------------------------------------------------------
+def to_dict(graph):
+    """The model-file content of ``graph`` as a JSON-ready dict.
+
+    Raises
+    ------
+    ModelFileError
+        If an element cannot be saved (a custom element type, a law outside
+        the expression subset); the message names the element and the field.
+    """
+    if not isinstance(graph, BondGraph):
+        raise ModelFileError(f"cannot save {graph!r}; expected a BondGraph")
+    doc = {"format": FORMAT, "version": VERSION}
+    doc.update(_graph_dict(graph, graph.name, ()))
+    return doc
+
+
+def _graph_dict(graph, path, stack):
+    if graph in stack:
+        raise ModelFileError(f"sub-model '{path}' contains itself")
+    stack = stack + (graph,)
+    elements = [_element_dict(el, path) for el in graph.elements.values()]
+    input_names, symbol_names = set(), set()
+
+    def collect(expr):
+        for s in expr.free_symbols:
+            (input_names if isinstance(s, Input) else symbol_names).add(s.name)
+    for el in graph.elements.values():
+        for expr in _all_expressions(el):
+            collect(expr)
+    outputs = []
+    for name, expr in graph.outputs.items():
+        collect(sympy.sympify(expr))
+        outputs.append({"name": name,
+                        "expression": to_text(expr, f"in '{path}': output '{name}'")})
+    clash = sorted(input_names & symbol_names)
+    if clash:
+        raise ModelFileError(f"in '{path}': {clash} name both an input and a parameter or "
+                             f"state; a model file cannot tell them apart")
+    bonds = []
+    for k, b in enumerate(graph.bonds):
+        bonds.append([_end_text(b.tail, path, k, b), _end_text(b.head, path, k, b)])
+    submodels = [{"instance": inst, "model": _graph_dict(sub, f"{path}.{inst}", stack)}
+                 for inst, sub in graph.submodels.items()]
+    return {"name": graph.name, "elements": elements, "submodels": submodels,
+            "bonds": bonds, "exposed": dict(graph.exposed), "outputs": outputs,
+            "inputs": sorted(input_names)}
+
+
+def _all_expressions(el):
+    exprs = list(el.expressions())
+    if isinstance(el, R):
+        exprs = [e.xreplace({el._flow: sympy.S.Zero, el._effort: sympy.S.Zero})
+                 for e in exprs]
+    return [sympy.sympify(e) for e in exprs]
+
+
+def _element_dict(el, path):
+    kind = _type_name(el)
+    where = f"in '{path}': element '{el.name}' ({kind})"
+
+    def text(expr, field):
+        return to_text(expr, f"{where}, field '{field}'")
+    entry = {"name": el.name, "type": kind}
+    entry.update(ELEMENT_TYPES[kind][1](el, text))
+    if el.defaults:
+        defaults = {}
+        for sym, value in el.defaults.items():
+            try:
+                value = float(value)
+            except (TypeError, ValueError):
+                raise ModelFileError(f"{where}: the default of '{sym}' is {value!r}; "
+                                     f"expected a number") from None
+            if value != value or value in (float("inf"), float("-inf")):
+                raise ModelFileError(f"{where}: the default of '{sym}' is {value}; "
+                                     f"expected a finite number")
+            defaults[sym.name] = value
+        entry["defaults"] = defaults
+    return entry
+
+
+def _end_text(end, path, k, bond):
+    if isinstance(end, Port):
+        if end.element.grows_ports:
+            return end.element.name
+        return f"{end.element.name}.{end.name}"
+    if hasattr(end, "instance"):
+        return str(end)
+    raise ModelFileError(f"in '{path}': bond {k} ({bond}) has an unresolved end "
+                         f"'{end}': {getattr(end, 'problem', 'unknown port')}")
+
+
+def dumps(graph):
+    """The model file text of ``graph`` (deterministic: sorted keys, two-space indent)."""
+    return _dump_doc(to_dict(graph))
+
+
+def _dump_doc(doc):
+    return json.dumps(doc, sort_keys=True, indent=2, allow_nan=False, ensure_ascii=False) + "\n"
+
+
+def save(graph, path):
+    """Write ``graph`` to the model file ``path`` atomically (a temporary file in
+    the same directory, then :func:`os.replace`); returns the path."""
+    from ..results import atomic_write
+    text = dumps(graph)
+    with atomic_write(path, "w", encoding="utf-8") as fh:
+        fh.write(text)
+    return path
+
+
+# -- loading ------------------------------------------------------------------------
+def load(path):
+    """Read a model file; returns the BondGraph.
+
+    Raises
+    ------
+    ModelFileError
+        If the file is missing, unreadable, not JSON, of another format or
+        version, or has an invalid entry (named in the message).
+    """
+    path = os.fspath(path)
+    try:
+        size = os.path.getsize(path)
+        if size > MAX_FILE_SIZE:
+            raise ModelFileError(f"model file '{path}' is {size} bytes; at most "
+                                 f"{MAX_FILE_SIZE} are read")
+        with open(path, encoding="utf-8") as fh:
+            text = fh.read()
+    except FileNotFoundError:
+        raise ModelFileError(f"model file '{path}' does not exist") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ModelFileError(f"model file '{path}' cannot be read: {exc}") from None
+    return loads(text, source=path)
+
+
+def loads(text, source="<string>"):
+    """Parse model file text; see :func:`load`."""
+    try:
+        doc = json.loads(text, parse_constant=_reject_constant)
+    except json.JSONDecodeError as exc:
+        raise ModelFileError(f"model file '{source}' is not valid JSON (truncated?): "
+                             f"{exc.msg} at line {exc.lineno}, column {exc.colno}") from None
+    except (ValueError, RecursionError) as exc:
+        raise ModelFileError(f"model file '{source}': {exc}") from None
+    return from_dict(doc, source=source)
+
+
+def _reject_constant(name):
+    raise ValueError(f"the number {name} is not allowed; expected finite numbers")
+
+
+def from_dict(doc, source="<dict>"):
+    """Build a BondGraph from model-file content (a dict); see :func:`load`."""
+    where = f"model file '{source}'"
+    if not isinstance(doc, dict):
+        raise ModelFileError(f"{where}: expected a JSON object at the top level; got "
+                             f"{_json_type(doc)}")
+    fmt = doc.get("format")
+    if fmt != FORMAT:
+        raise ModelFileError(f"{where}: 'format' is {fmt!r}; expected {FORMAT!r}")
+    version = doc.get("version")
+    if version != VERSION or isinstance(version, bool):
+        raise ModelFileError(f"{where}: 'version' is {version!r}; this library reads "
+                             f"version {VERSION}")
+    _check_keys(doc, _TOP_KEYS, {"name", "elements"}, where)
+    try:
+        return _graph_from(doc, where, depth=0)
+    except RecursionError:
+        raise ModelFileError(f"{where}: sub-models are nested too deeply") from None
+
+
+def _graph_from(doc, where, depth):
+    if depth > 50:
+        raise ModelFileError(f"{where}: sub-models are nested more than 50 deep")
+    name = doc["name"]
+    if not isinstance(name, str) or not name.isidentifier():
+        raise ModelFileError(f"{where}: 'name' is {name!r}; expected an identifier")
+    here = f"{where}, model '{name}'"
+    inputs = _string_list(doc.get("inputs", []), f"{here}: 'inputs'")
+    try:
+        bg = BondGraph(name)
+    except BondGraphError as exc:
+        raise ModelFileError(f"{here}: {exc}") from None
+    for i, entry in enumerate(_list(doc["elements"], f"{here}: 'elements'")):
+        bg.add(_element_from(entry, i, inputs, here))
+    for i, sub in enumerate(_list(doc.get("submodels", []), f"{here}: 'submodels'")):
+        sw = f"{here}: submodels[{i}]"
+        if not isinstance(sub, dict):
+            raise ModelFileError(f"{sw}: expected an object with 'instance' and 'model'; "
+                                 f"got {_json_type(sub)}")
+        _check_keys(sub, {"instance", "model"}, {"instance", "model"}, sw)
+        if not isinstance(sub["model"], dict):
+            raise ModelFileError(f"{sw}: 'model' must be an object; got "
+                                 f"{_json_type(sub['model'])}")
+        _check_keys(sub["model"], _GRAPH_KEYS, {"name", "elements"}, f"{sw}.model")
+        child = _graph_from(sub["model"], f"{sw}.model", depth + 1)
+        try:
+            bg.add(child, name=sub["instance"])
+        except BondGraphError as exc:
+            raise ModelFileError(f"{sw}: {exc}") from None
+    for k, pair in enumerate(_list(doc.get("bonds", []), f"{here}: 'bonds'")):
+        bw = f"{here}: bonds[{k}]"
+        if not (isinstance(pair, list) and len(pair) == 2
+                and all(isinstance(p, str) for p in pair)):
+            raise ModelFileError(f"{bw}: expected [tail, head] as two strings; got "
+                                 f"{json.dumps(pair)[:80]}")
+        bond = bg.connect(*pair)
+        for end in (bond.tail, bond.head):
+            if hasattr(end, "problem"):
+                raise ModelFileError(f"{bw} ({pair[0]} → {pair[1]}): {end.problem}")
+    exposed = doc.get("exposed", {})
+    if not isinstance(exposed, dict):
+        raise ModelFileError(f"{here}: 'exposed' must be an object {{name: port}}; got "
+                             f"{_json_type(exposed)}")
+    for pname, spec in exposed.items():
+        if not isinstance(spec, str):
+            raise ModelFileError(f"{here}: exposed port '{pname}' must name a port as a "
+                                 f"string; got {_json_type(spec)}")
+        try:
+            bg.expose(pname, spec)
+        except BondGraphError as exc:
+            raise ModelFileError(f"{here}: exposed port {pname!r}: {exc}") from None
+    for i, out in enumerate(_list(doc.get("outputs", []), f"{here}: 'outputs'")):
+        ow = f"{here}: outputs[{i}]"
+        if not isinstance(out, dict):
+            raise ModelFileError(f"{ow}: expected {{'name': ..., 'expression': ...}}; got "
+                                 f"{_json_type(out)}")
+        _check_keys(out, {"name", "expression"}, {"name", "expression"}, ow)
+        ow = f"{here}: output {out['name']!r}"
+        expr = parse_expression(out["expression"], inputs, ow)
+        try:
+            bg.output(out["name"], expr)
+        except BondGraphError as exc:
+            raise ModelFileError(f"{ow}: {exc}") from None
+    return bg
+
+
+class _Fields:
+    """An element entry's fields, read with errors that name the entry."""
+
+    def __init__(self, entry, where, inputs):
+        self.entry = entry
+        self.where = where
+        self.inputs = inputs
+
+    def has(self, key):
+        return key in self.entry
+
+    def error(self, text, field=None):
+        at = f", field '{field}'" if field else ""
+        return ModelFileError(f"{self.where}{at}: {text}")
+
+    def exclusive(self, key, others):
+        both = [o for o in others if o in self.entry]
+        if both:
+            raise self.error(f"'{key}' cannot be given together with {both}")
+
+    def expr(self, key):
+        if key not in self.entry:
+            raise self.error("is missing", key)
+        return parse_expression(self.entry[key], self.inputs, f"{self.where}, field '{key}'")
+
+    def expr_list(self, key):
+        value = self.entry[key]
+        if not isinstance(value, list):
+            raise self.error(f"expected a list of expressions; got {_json_type(value)}", key)
+        return [parse_expression(v, self.inputs, f"{self.where}, field '{key}[{i}]'")
+                for i, v in enumerate(value)]
+
+    def matrix(self, key):
+        rows = self.entry.get(key)
+        if not (isinstance(rows, list) and rows and all(isinstance(r, list) for r in rows)
+                and len({len(r) for r in rows}) == 1 and rows[0]):
+            raise self.error("expected a non-empty list of equal-length rows of expressions",
+                             key)
+        return sympy.Matrix([[parse_expression(v, self.inputs,
+                                               f"{self.where}, field '{key}[{i}][{j}]'")
+                              for j, v in enumerate(row)] for i, row in enumerate(rows)])
+
+    def names(self, key):
+        if key not in self.entry:
+            raise self.error("is missing", key)
+        return _string_list(self.entry[key], f"{self.where}, field '{key}'")
+
+
+def _element_from(entry, index, inputs, where):
+    if not isinstance(entry, dict):
+        raise ModelFileError(f"{where}: elements[{index}]: expected an object; got "
+                             f"{_json_type(entry)}")
+    name, kind = entry.get("name"), entry.get("type")
+    if not isinstance(name, str) or not name.isidentifier():
+        raise ModelFileError(f"{where}: elements[{index}]: 'name' is {name!r}; expected "
+                             f"an identifier")
+    ew = f"{where}: element '{name}'"
+    if kind not in ELEMENT_TYPES:
+        raise ModelFileError(f"{ew}: unknown element type {kind!r}; expected one of "
+                             f"{sorted(ELEMENT_TYPES)}")
+    ew = f"{where}: element '{name}' ({kind})"
+    _, _, build, allowed = ELEMENT_TYPES[kind]
+    _check_keys(entry, allowed | {"name", "type", "defaults"}, {"name", "type"}, ew)
+    fields = _Fields(entry, ew, inputs)
+    try:
+        el = build(name, fields)
+    except ModelFileError:
+        raise
+    except BondGraphError as exc:
+        raise ModelFileError(f"{ew}: {exc}") from None
+    except (TypeError, ValueError, ArithmeticError, AttributeError) as exc:
+        raise ModelFileError(f"{ew}: cannot build the element: {exc}") from None
+    defaults = entry.get("defaults", {})
+    if not isinstance(defaults, dict):
+        raise ModelFileError(f"{ew}, field 'defaults': expected an object "
+                             f"{{parameter: number}}; got {_json_type(defaults)}")
+    el.defaults = {}
+    for pname, value in defaults.items():
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ModelFileError(f"{ew}, field 'defaults': '{pname}' is {value!r:.40}; "
+                                 f"expected a number")
+        if not all(p.isidentifier() for p in pname.split(".")):
+            raise ModelFileError(f"{ew}, field 'defaults': {pname!r} is not a parameter name")
+        el.defaults[sympy.Symbol(pname)] = float(value)
+    return el
+
+
+def _check_keys(obj, allowed, required, where):
+    unknown = sorted(set(obj) - set(allowed))
+    if unknown:
+        raise ModelFileError(f"{where}: unknown field(s) {unknown}; expected "
+                             f"{sorted(allowed)}")
+    missing = sorted(set(required) - set(obj))
+    if missing:
+        raise ModelFileError(f"{where}: missing field(s) {missing}")
+
+
+def _list(value, where):
+    if not isinstance(value, list):
+        raise ModelFileError(f"{where} must be a list; got {_json_type(value)}")
+    return value
+
+
+def _string_list(value, where):
+    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+        raise ModelFileError(f"{where} must be a list of strings; got "
+                             f"{json.dumps(value)[:80]}")
+    return list(value)
+
+
+def _json_type(value):
+    return {dict: "an object", list: "a list", str: "a string", bool: "a boolean",
+            int: "a number", float: "a number", type(None): "null"}.get(type(value),
+                                                                       type(value).__name__)

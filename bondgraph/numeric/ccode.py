@@ -1,0 +1,452 @@
+"""C source for the right-hand side (and its Jacobian) of any StateEquations.
+
+The generated code follows the library's one calling convention, extended by
+the warm start of the algebraic unknowns::
+
+    int PREFIX_rhs(double t, const double *x, const double *u, const double *p,
+                   double *z, double *dx);
+    int PREFIX_jacobian(double t, const double *x, const double *u,
+                        const double *p, double *z, double *J);   /* row-major */
+
+``x``, ``u``, ``p`` are ordered as the StateEquations' ``states``, ``inputs``
+and ``parameters`` (the names are written into the source as comments). ``z``
+is the Newton warm start of the algebraic unknowns, updated in place on
+success; it may be NULL when the model has none. The return value is
+``BG_OK`` (0), ``BG_NOT_SPD`` (1: the mass matrix is not positive definite
+at this state) or ``BG_NEWTON_FAILED`` (2).
+
+The staged form is evaluated stage by stage, each with its own common
+subexpressions (``sympy.cse`` on one stage at a time keeps CSE tractable for
+big models and keeps every temporary local to the stage that needs it):
+
+1. algebraic unknowns ``z``: Newton on ``g(t, x, z, u) = 0`` with the
+   symbolic ``dg/dz``, LU with partial pivoting;
+2. velocities: ``M(x) v = b(x)`` by an in-place Cholesky factorisation
+   (``M`` is symmetric positive definite; only its upper triangle is
+   generated);
+3. ``dx/dt = f(t, x, z, v, u)``.
+
+The Jacobian ``d(dx/dt)/dx`` is analytic. For the mass-matrix form, with
+``v = M⁻¹ b`` and ``W = ∂(b − M v)/∂x`` evaluated at fixed ``v`` (that is
+``∂b/∂x − (∂M/∂x) v``), ``dv/dx = M⁻¹ W`` and
+``J = ∂f/∂x + ∂f/∂v · dv/dx``; the Cholesky factor of the right-hand side is
+reused. Models with algebraic unknowns get a central finite-difference
+Jacobian in C instead (2n right-hand sides, relative accuracy ~1e-10), because
+the implicit-function derivative of ``z`` through every stage is rarely worth
+its code size for the few such models.
+"""
+
+import sympy
+from sympy.printing.c import C99CodePrinter
+
+from .codegen import check_symbols, safe_identifier, symbol_table
+
+__all__ = ["c_source", "c_header", "c_symbol_table"]
+
+
+class _CPrinter(C99CodePrinter):
+    """C99 with exact doubles and cheap integer powers."""
+
+    def __init__(self):
+        super().__init__({"strict": True})
+
+    def _print_Float(self, expr):
+        # repr round-trips the double exactly, which the 1e-12 agreement needs.
+        value = float(expr)
+        if value != value:
+            return "NAN"
+        if value in (float("inf"), float("-inf")):
+            return "INFINITY" if value > 0 else "(-INFINITY)"
+        s = repr(value)
+        return s if any(c in s for c in ".eE") else s + ".0"
+
+    def _print_Integer(self, expr):
+        # Integers are printed as doubles so that no C integer division occurs.
+        return f"{int(expr)}.0"
+
+    def _print_Pow(self, expr, rational=False):
+        base, exp = expr.as_base_exp()
+        if exp == sympy.S.Half:
+            return f"sqrt({self._print(base)})"
+        if exp == -sympy.S.Half:
+            return f"(1.0/sqrt({self._print(base)}))"
+        if exp.is_Integer and exp != 0 and abs(int(exp)) <= 4:
+            b = self.parenthesize(base, 60)
+            prod = "*".join([b] * abs(int(exp)))
+            return prod if exp > 0 else f"(1.0/({prod}))"
+        return super()._print_Pow(expr, rational=rational)
+
+    def _print_Heaviside(self, expr):
+        return f"bg_heaviside({self._print(expr.args[0])})"
+
+    def _print_sign(self, expr):
+        return f"bg_sign({self._print(expr.args[0])})"
+
+
+def c_symbol_table(eqs):
+    """C names for every symbol: ``x[i]``, ``u[i]``, ``p[i]``, ``v[i]``, ``z[i]``, ``t``."""
+    return {s: sympy.Symbol(f"{c.name[0]}[{c.name[2:]}]") if c.name != "t" else c
+            for s, c in symbol_table(eqs).items()}
+
+
+def _block(exprs, table, printer, targets, indent="    ", tag="c"):
+    """CSE'd C assignments of ``exprs`` to ``targets`` (strings)."""
+    exprs = [sympy.sympify(e).xreplace(table) for e in exprs]
+    if not exprs:
+        return []
+    temps, reduced = sympy.cse(exprs, symbols=sympy.numbered_symbols(f"{tag}_"),
+                               optimizations=None, order="none")
+    lines = [f"{indent}const double {s} = {printer.doprint(e)};" for s, e in temps]
+    lines += [f"{indent}{tgt} = {printer.doprint(e)};" for tgt, e in zip(targets, reduced)]
+    return lines
+
+
+def _comment_lists(eqs):
+    lines = []
+    for label, syms in (("x (states)", eqs.states), ("u (inputs)", eqs.inputs),
+                        ("p (parameters)", eqs.parameters),
+                        ("v (velocities, from M v = b)", eqs.velocities),
+                        ("z (algebraic unknowns)", eqs.algebraic)):
+        if syms:
+            lines.append(f" * {label}:")
+            for i, s in enumerate(syms):
+                extra = ""
+                if s in eqs.defaults:
+                    extra = f"   default {float(eqs.defaults[s])!r}"
+                lines.append(f" *   [{i}] {_c_comment(s.name)}{extra}")
+    return lines
+
+
+def _c_comment(text):
+    return str(text).replace("*/", "* /")
+
+
+_HELPERS = r"""
+static double bg_heaviside(double a) { return a > 0.0 ? 1.0 : (a < 0.0 ? 0.0 : 0.5); }
+static double bg_sign(double a) { return a > 0.0 ? 1.0 : (a < 0.0 ? -1.0 : 0.0); }
+"""
+
+_CHOLESKY = r"""
+/* In-place Cholesky M = U^T U of the upper triangle (row-major n x n), then
+   solves U^T U v = b; b is overwritten with v. Returns BG_NOT_SPD if a pivot
+   is not positive (the model left its physical range). */
+static int PREFIX_chol(int n, double *M)
+{
+    for (int j = 0; j < n; ++j) {
+        double s = M[j*n + j];
+        for (int k = 0; k < j; ++k) s -= M[k*n + j] * M[k*n + j];
+        if (!(s > 0.0)) return BG_NOT_SPD;
+        const double d = sqrt(s);
+        M[j*n + j] = d;
+        for (int i = j + 1; i < n; ++i) {
+            double r = M[j*n + i];
+            for (int k = 0; k < j; ++k) r -= M[k*n + j] * M[k*n + i];
+            M[j*n + i] = r / d;
+        }
+    }
+    return BG_OK;
+}
+
+static void PREFIX_chol_solve(int n, const double *U, double *b)
+{
+    for (int i = 0; i < n; ++i) {
+        double s = b[i];
+        for (int k = 0; k < i; ++k) s -= U[k*n + i] * b[k];
+        b[i] = s / U[i*n + i];
+    }
+    for (int i = n - 1; i >= 0; --i) {
+        double s = b[i];
+        for (int k = i + 1; k < n; ++k) s -= U[i*n + k] * b[k];
+        b[i] = s / U[i*n + i];
+    }
+}
+"""
+
+_NEWTON = r"""
+/* Newton on g(z) = 0, warm-started from z (updated only on success). The
+   convergence test is the numpy backend's: |dz| <= 1e-12 (1 + |z|). */
+static int PREFIX_solve_algebraic(double t, const double *x, const double *u,
+                                  const double *p, double *z_io)
+{
+    double z[PREFIX_NZ], g[PREFIX_NZ], J[PREFIX_NZ * PREFIX_NZ];
+    int piv[PREFIX_NZ];
+    const int m = PREFIX_NZ;
+    for (int i = 0; i < m; ++i) z[i] = z_io ? z_io[i] : 0.0;
+    for (int it = 0; it < 50; ++it) {
+        PREFIX_residual(t, x, u, p, z, g, J);
+        /* LU with partial pivoting, solving J dz = -g in place in g. */
+        for (int i = 0; i < m; ++i) { piv[i] = i; g[i] = -g[i]; }
+        for (int c = 0; c < m; ++c) {
+            int best = c;
+            for (int r = c + 1; r < m; ++r)
+                if (fabs(J[r*m + c]) > fabs(J[best*m + c])) best = r;
+            if (J[best*m + c] == 0.0) return BG_NEWTON_FAILED;
+            if (best != c) {
+                for (int k = 0; k < m; ++k) {
+                    double tmp = J[c*m + k]; J[c*m + k] = J[best*m + k]; J[best*m + k] = tmp;
+                }
+                double tmp = g[c]; g[c] = g[best]; g[best] = tmp;
+            }
+            for (int r = c + 1; r < m; ++r) {
+                const double f = J[r*m + c] / J[c*m + c];
+                if (f == 0.0) continue;
+                for (int k = c; k < m; ++k) J[r*m + k] -= f * J[c*m + k];
+                g[r] -= f * g[c];
+            }
+        }
+        int done = 1;
+        for (int i = m - 1; i >= 0; --i) {
+            double s = g[i];
+            for (int k = i + 1; k < m; ++k) s -= J[i*m + k] * g[k];
+            g[i] = s / J[i*m + i];
+        }
+        for (int i = 0; i < m; ++i) {
+            z[i] += g[i];
+            if (!(fabs(g[i]) <= 1e-12 * (1.0 + fabs(z[i])))) done = 0;
+        }
+        if (done) {
+            if (z_io) for (int i = 0; i < m; ++i) z_io[i] = z[i];
+            return BG_OK;
+        }
+    }
+    return BG_NEWTON_FAILED;
+}
+"""
+
+
+def _pre(prefix, text):
+    return text.replace("PREFIX", prefix)
+
+
+def _upper_entries(eqs):
+    """Nonzero upper-triangle entries of M and the momenta, with C targets."""
+    n = len(eqs.velocities)
+    M = eqs.mass_matrix
+    entries, targets = [], []
+    for i in range(n):
+        for j in range(i, n):
+            if M[i, j] != 0:
+                entries.append(M[i, j])
+                targets.append(f"M[{i*n + j}]")
+    entries += list(eqs.momenta)
+    targets += [f"b[{i}]" for i in range(n)]
+    return entries, targets
+
+
+def _sparse_jacobian(exprs, wrt):
+    """``[(row, col, d expr_row / d wrt_col)]`` for the nonzero entries only:
+    each expression is differentiated by the symbols it contains, which keeps
+    big sparse models (a chain of 200 bodies) fast to differentiate."""
+    index = {s: j for j, s in enumerate(wrt)}
+    out = []
+    for i, e in enumerate(exprs):
+        e = sympy.sympify(e)
+        for s in sorted(e.free_symbols & set(index), key=lambda s: index[s]):
+            d = sympy.diff(e, s)
+            if d != 0:
+                out.append((i, index[s], d))
+    return out
+
+
+def c_source(eqs, prefix="bg", jacobian=True):
+    """C99 source of the right-hand side (and its Jacobian) of ``eqs``.
+
+    Parameters
+    ----------
+    eqs : StateEquations
+    prefix : str
+        Prefix of every exported name (``PREFIX_rhs``, ``PREFIX_NX``...).
+    jacobian : bool
+        Also generate ``PREFIX_jacobian``.
+
+    Returns
+    -------
+    str
+        A translation unit that needs only ``<math.h>`` and ``<string.h>``;
+        see the module docstring for the functions it defines.
+    """
+    prefix = safe_identifier(prefix)
+    table = c_symbol_table(eqs)
+    printer = _CPrinter()
+    nx, nu, npar = len(eqs.states), len(eqs.inputs), len(eqs.parameters)
+    nv, nz = len(eqs.velocities), len(eqs.algebraic)
+    check_symbols(eqs, list(eqs.rhs), "the right-hand side")
+    if nv:
+        check_symbols(eqs, _upper_entries(eqs)[0], "the mass matrix")
+    if nz:
+        check_symbols(eqs, list(eqs.residuals), "the algebraic residuals")
+    P = prefix.upper()
+    out = ["/*", f" * Generated by bondgraph from the state equations of "
+                 f"'{_c_comment(eqs.name)}'.", " *",
+           f" *   int {prefix}_rhs(double t, const double *x, const double *u, "
+           f"const double *p, double *z, double *dx);"]
+    if jacobian:
+        out.append(f" *   int {prefix}_jacobian(double t, const double *x, const double *u, "
+                   f"const double *p, double *z, double *J);  /* J[i*NX + j] = d dx_i/d x_j */")
+    out += [" *", " * z: warm start of the algebraic unknowns (in/out; NULL if NZ == 0).",
+            " * Returns 0 (BG_OK), 1 (mass matrix not positive definite) or 2 (Newton on "
+            "the", " * algebraic unknowns failed).", " *"]
+    if nv:
+        out.append(" * Staged form: M(x) v = b(x) (Cholesky), then dx/dt = f(t, x, z, v, u).")
+    out += _comment_lists(eqs) + [" */", "#include <math.h>", "#include <string.h>", ""]
+    out += [f"#define {P}_NX {nx}", f"#define {P}_NU {nu}", f"#define {P}_NP {npar}",
+            f"#define {P}_NV {nv}", f"#define {P}_NZ {nz}",
+            "#ifndef BG_OK", "#define BG_OK 0", "#define BG_NOT_SPD 1",
+            "#define BG_NEWTON_FAILED 2", "#endif"]
+    # Parameters unused by a function are still part of its signature.
+    unused = "(void)t; (void)x; (void)u; (void)p; (void)z;"
+    out.append(_HELPERS)
+    # Silence unused-function warnings (the helpers are used only by some models).
+    keep = ["(void)bg_heaviside; (void)bg_sign;"]
+    if nz:
+        res = list(eqs.residuals)
+        jz = sympy.Matrix(res).jacobian(list(eqs.algebraic))
+        out.append(f"static void {prefix}_residual(double t, const double *x, const double *u, "
+                   f"const double *p, const double *z, double *g, double *J)\n{{")
+        out.append("    " + unused.replace(" (void)z;", " (void)z;"))
+        out += _block(res + list(jz), table, printer,
+                      [f"g[{i}]" for i in range(nz)] +
+                      [f"J[{i*nz + j}]" for i in range(nz) for j in range(nz)], tag="r")
+        out.append("}")
+        out.append(_pre(prefix, _NEWTON).replace(f"{prefix}_NZ", f"{P}_NZ"))
+    if nv:
+        entries, targets = _upper_entries(eqs)
+        out.append(f"static void {prefix}_stage(double t, const double *x, const double *u, "
+                   f"const double *p, const double *z, double *M, double *b)\n{{")
+        out.append("    " + unused)
+        out.append(f"    memset(M, 0, sizeof(double) * {nv * nv});")
+        out += _block(entries, table, printer, targets, tag="s")
+        out.append("}")
+        out.append(_pre(prefix, _CHOLESKY))
+
+    def solve_stages(lines, z_arg="z"):
+        if nz:
+            lines += [f"    double zl[{P}_NZ];",
+                      f"    for (int i = 0; i < {P}_NZ; ++i) zl[i] = z ? z[i] : 0.0;",
+                      f"    int rc = {prefix}_solve_algebraic(t, x, u, p, zl);",
+                      "    if (rc) return rc;",
+                      f"    if (z) for (int i = 0; i < {P}_NZ; ++i) z[i] = zl[i];"]
+        if nv:
+            lines += [f"    double M[{nv * nv}], v[{nv}];",
+                      f"    {prefix}_stage(t, x, u, p, {'zl' if nz else 'z'}, M, v);",
+                      f"    if ({prefix}_chol({nv}, M)) return BG_NOT_SPD;",
+                      f"    {prefix}_chol_solve({nv}, M, v);"]
+
+    # Right-hand side.
+    out.append(f"int {prefix}_rhs(double t, const double *x, const double *u, const double *p, "
+               f"double *z, double *dx)\n{{")
+    out.append("    " + unused)
+    body = []
+    solve_stages(body)
+    out += body
+    rhs_table = dict(table)
+    if nz:
+        rhs_table.update({s: sympy.Symbol(f"zl[{i}]") for i, s in enumerate(eqs.algebraic)})
+    out += _block(list(eqs.rhs), rhs_table, printer, [f"dx[{i}]" for i in range(nx)], tag="c")
+    out += ["    return BG_OK;", "}"]
+
+    if jacobian:
+        out.append(f"\nint {prefix}_jacobian(double t, const double *x, const double *u, "
+                   f"const double *p, double *z, double *J)\n{{")
+        out.append("    " + unused)
+        if nz:
+            out += _fd_jacobian(prefix, P, nx)
+        else:
+            out += _analytic_jacobian(eqs, prefix, table, printer, nx, nv)
+        out.append("}")
+    out.append(f"\nvoid {prefix}_sizes(int *n)\n{{\n    n[0] = {P}_NX; n[1] = {P}_NU; "
+               f"n[2] = {P}_NP; n[3] = {P}_NV; n[4] = {P}_NZ;\n    {' '.join(keep)}\n}}\n")
+    return "\n".join(out) + "\n"
+
+
+def _analytic_jacobian(eqs, prefix, table, printer, nx, nv):
+    lines = [f"    memset(J, 0, sizeof(double) * {nx * nx});"]
+    xs = list(eqs.states)
+    if not nv:
+        ent = _sparse_jacobian(list(eqs.rhs), xs)
+        lines += _block([d for _, _, d in ent], table, printer,
+                        [f"J[{i*nx + j}]" for i, j, _ in ent], tag="j")
+        lines.append("    return BG_OK;")
+        return lines
+    vs = list(eqs.velocities)
+    Mv = eqs.mass_matrix * sympy.Matrix(vs)
+    resid = [eqs.momenta[i] - Mv[i] for i in range(nv)]
+    w_ent = _sparse_jacobian(resid, xs)          # W = d(b - M v)/dx at fixed v
+    fx_ent = _sparse_jacobian(list(eqs.rhs), xs)
+    fv_ent = _sparse_jacobian(list(eqs.rhs), vs)
+    lines += [f"    double M[{nv * nv}], v[{nv}];",
+              f"    {prefix}_stage(t, x, u, p, z, M, v);",
+              f"    if ({prefix}_chol({nv}, M)) return BG_NOT_SPD;",
+              f"    {prefix}_chol_solve({nv}, M, v);",
+              f"    static const int fv_n = {len(fv_ent)};",
+              f"    double W[{nv * nx}], Fv[{max(1, len(fv_ent))}], col[{nv}];",
+              f"    memset(W, 0, sizeof(W));"]
+    lines += _block([d for _, _, d in w_ent] + [d for _, _, d in fx_ent] +
+                    [d for _, _, d in fv_ent], table, printer,
+                    [f"W[{i*nx + j}]" for i, j, _ in w_ent] +
+                    [f"J[{i*nx + j}]" for i, j, _ in fx_ent] +
+                    [f"Fv[{k}]" for k in range(len(fv_ent))], tag="j")
+    if fv_ent:
+        rows = ", ".join(str(i) for i, _, _ in fv_ent)
+        cols = ", ".join(str(j) for _, j, _ in fv_ent)
+        lines += [f"    static const int fv_row[] = {{{rows}}};",
+                  f"    static const int fv_col[] = {{{cols}}};",
+                  # dv/dx column by column: M dv/dx_j = W[:, j], reusing the factor.
+                  f"    for (int j = 0; j < {nx}; ++j) {{",
+                  "        int any = 0;",
+                  f"        for (int i = 0; i < {nv}; ++i) {{ col[i] = W[i*{nx} + j]; "
+                  "any |= col[i] != 0.0; }",
+                  "        if (!any) continue;",
+                  f"        {prefix}_chol_solve({nv}, M, col);",
+                  "        for (int k = 0; k < fv_n; ++k)",
+                  f"            J[fv_row[k]*{nx} + j] += Fv[k] * col[fv_col[k]];",
+                  "    }"]
+    else:
+        lines.append("    (void)fv_n; (void)Fv; (void)col;")
+    lines.append("    return BG_OK;")
+    return lines
+
+
+def _fd_jacobian(prefix, P, nx):
+    # Central differences, step eps^(1/3) scaled by the state: truncation and
+    # rounding errors balance at a relative accuracy of about 1e-10.
+    return [f"    double xp[{nx}], fp[{nx}], fm[{nx}];",
+            f"    memcpy(xp, x, sizeof(xp));",
+            f"    for (int j = 0; j < {nx}; ++j) {{",
+            "        const double h = 6.0554544523933395e-06 * (fabs(x[j]) > 1.0 ? fabs(x[j]) : 1.0);",
+            "        xp[j] = x[j] + h;",
+            f"        int rc = {prefix}_rhs(t, xp, u, p, z, fp);",
+            "        if (rc) return rc;",
+            "        xp[j] = x[j] - h;",
+            f"        rc = {prefix}_rhs(t, xp, u, p, z, fm);",
+            "        if (rc) return rc;",
+            "        xp[j] = x[j];",
+            f"        for (int i = 0; i < {nx}; ++i) J[i*{nx} + j] = (fp[i] - fm[i]) / (2.0 * h);",
+            "    }",
+            "    return BG_OK;"]
+
+
+def c_header(eqs, prefix="bg", jacobian=True):
+    """The header declaring what :func:`c_source` defines."""
+    prefix = safe_identifier(prefix)
+    P = prefix.upper()
+    guard = f"{P}_MODEL_H"
+    lines = [f"/* Right-hand side of '{_c_comment(eqs.name)}', generated by bondgraph.", " *"]
+    lines += _comment_lists(eqs) + [" */", f"#ifndef {guard}", f"#define {guard}", "",
+                                     "#ifdef __cplusplus", 'extern "C" {', "#endif", ""]
+    lines += [f"#define {P}_NX {len(eqs.states)}", f"#define {P}_NU {len(eqs.inputs)}",
+              f"#define {P}_NP {len(eqs.parameters)}", f"#define {P}_NV {len(eqs.velocities)}",
+              f"#define {P}_NZ {len(eqs.algebraic)}",
+              "#ifndef BG_OK", "#define BG_OK 0", "#define BG_NOT_SPD 1",
+              "#define BG_NEWTON_FAILED 2", "#endif", "",
+              "/* dx/dt at (t, x, u, p); z is the warm start of the algebraic unknowns",
+              "   (in/out, may be NULL when NZ == 0). */",
+              f"int {prefix}_rhs(double t, const double *x, const double *u, const double *p, "
+              f"double *z, double *dx);"]
+    if jacobian:
+        lines += ["/* J[i*NX + j] = d(dx_i/dt)/d x_j. */",
+                  f"int {prefix}_jacobian(double t, const double *x, const double *u, "
+                  f"const double *p, double *z, double *J);"]
+    lines += ["/* n[0..4] = NX, NU, NP, NV, NZ. */", f"void {prefix}_sizes(int *n);", "",
+              "#ifdef __cplusplus", "}", "#endif", f"#endif /* {guard} */", ""]
+    return "\n".join(lines)

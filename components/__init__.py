@@ -1,0 +1,1 @@
+"""Component library: the flexible drill string and what attaches to it."""

@@ -1,0 +1,141 @@
+"""Top drive: drive inertia, gear, drive damping and a PID speed controller
+(paper eq. 38, PHYSICS item 11).
+
+Eq. 38, ``I_td ω̇ = T_m − T_0/k_g − R_d ω``, with the pipe turning at
+``θ̇ = ω/k_g`` (so that the pipe torque ``T_0`` reflects as ``T_0/k_g``), and the
+PID torque on the *measured* drive speed::
+
+    T_m = K (ω_sp − ω) + K_i ∫(ω_sp − ω) dt − K_d ω̇,     K_d = K t_d.
+
+As a bond graph, the PI part is a spring (compliance 1/K_i) and a damper (K)
+between a set-point flow source and the drive; the derivative acts on the
+measured speed only, which is an inertia ``K_d`` on the drive's 1-junction, so
+no ω̇ input is ever needed::
+
+    Sf:ω_sp ──⇀ 0 ──⇀ 1_err {C: 1/K_i, R: K}
+                │
+                ⇀ 1_drive {I: I_td, I: K_d, R: R_d} ──⇀ TF: 1/k_g ──⇀ shaft
+
+With the rigid coupling (default) the drive inertias and the pipe's θ are one
+rigid body: the drive is in derivative causality and the core adds
+``k_g² (I_td + K_d)`` to the string's θ entry of M(q). With ``coupling=k`` a
+torsional spring of stiffness ``k`` [N·m/rad] joins them instead, and every
+element keeps integral causality; as ``k`` grows it tends to the rigid model.
+
+Defaults (paper, Table 1 pipe): ``K = 10 ζ_d`` with the characteristic
+impedance ``ζ_d = I_p √(Gρ)`` [N·m·s/rad], ``K_i = 5 I_td``, ``t_d = 0.1 s``,
+``I_td = 90 kg·m²``, ``k_g = 1`` (not given in the paper), and ``R_d = 0``
+(not given in the paper; stated here as a default).
+"""
+
+import math
+import numbers
+
+import sympy
+
+from bondgraph import C, I, R, TF, BondGraph, One, Sf, Zero
+from bondgraph.exceptions import ParameterError
+from bondgraph.symbols import Input, t
+
+__all__ = ["TopDrive", "characteristic_impedance"]
+
+
+def characteristic_impedance(section):
+    """``ζ_d = I_p √(G ρ)`` [N·m·s/rad] of a pipe section (paper, after eq. 38)."""
+    return section.I_p * math.sqrt(section.G * section.rho)
+
+
+class TopDrive(BondGraph):
+    """Top drive with PID speed control, exposing the port ``shaft``.
+
+    Parameters
+    ----------
+    name : str
+    setpoint : number, SymPy expression of ``t``, callable or None
+        Drive speed set-point ω_sp [rad/s]: a constant (a step at t = 0), an
+        expression of time, or a Python function of time (then it becomes the
+        input ``omega_sp``, supplied at simulation time; see :meth:`inputs`).
+    K, K_i, t_d : float
+        Proportional gain [N·m·s/rad], integral gain [N·m/rad], derivative time [s].
+    I_td : float
+        Drive inertia [kg·m²].
+    k_g : float
+        Gear ratio, drive speed / pipe speed.
+    R_d : float
+        Drive damping [N·m·s/rad].
+    coupling : None or float
+        None: rigid coupling; a stiffness [N·m/rad]: a torsional spring.
+    """
+
+    def __init__(self, name="drive", setpoint=5.0, K=2769.0, K_i=None, t_d=0.1, I_td=90.0,
+                 k_g=1.0, R_d=0.0, coupling=None):
+        super().__init__(name)
+        for pname, value, positive in (("K", K, False), ("t_d", t_d, False),
+                                       ("I_td", I_td, True), ("k_g", k_g, True),
+                                       ("R_d", R_d, False)):
+            _check_number(name, pname, value, positive)
+        K_i = 5.0 * I_td if K_i is None else K_i
+        _check_number(name, "K_i", K_i, True)
+        self.setpoint_function = None
+        value = self._setpoint(name, setpoint)
+        self.gains = dict(K=float(K), K_i=float(K_i), K_d=float(K) * float(t_d), I_td=float(I_td),
+                          k_g=float(k_g), R_d=float(R_d))
+        self.add(Sf("setpoint", value), Zero("pid"), One("err"), C("integral", 1.0 / K_i),
+                 R("proportional", K), One("speed"), I("inertia", I_td), R("damping", R_d),
+                 TF("gear", 1.0 / k_g))
+        self.connect("setpoint", "pid")
+        self.connect("pid", "err")
+        self.connect("err", "integral")
+        self.connect("err", "proportional")
+        self.connect("pid", "speed")
+        self.connect("speed", "inertia")
+        self.connect("speed", "damping")
+        if K * t_d > 0:
+            self.add(I("derivative", K * t_d))
+            self.connect("speed", "derivative")
+        self.connect("speed", "gear.p1")
+        if coupling is None:
+            self.expose("shaft", "gear.p2")
+        else:
+            _check_number(name, "coupling", coupling, True)
+            self.add(Zero("coupling"), C("spring", 1.0 / coupling), One("shaft_speed"))
+            self.connect("gear.p2", "coupling")
+            self.connect("coupling", "spring")
+            self.connect("coupling", "shaft_speed")
+            self.expose("shaft", "shaft_speed")
+
+    def _setpoint(self, name, setpoint):
+        if callable(setpoint) and not isinstance(setpoint, sympy.Basic):
+            for probe in (0.0, 1.0, 10.0):
+                try:
+                    value = float(setpoint(probe))
+                except Exception as exc:  # the user's function
+                    raise ParameterError(
+                        f"top drive '{name}': the set-point function failed at t = {probe}: "
+                        f"{exc!r}; expected a function of time returning rad/s") from exc
+                if not math.isfinite(value):
+                    raise ParameterError(
+                        f"top drive '{name}': the set-point function returned {value!r} at "
+                        f"t = {probe}; expected a finite speed in rad/s")
+            self.setpoint_function = setpoint
+            return Input("omega_sp")
+        if isinstance(setpoint, sympy.Basic):
+            extra = setpoint.free_symbols - {t}
+            if extra:
+                raise ParameterError(
+                    f"top drive '{name}': the set-point expression has symbols "
+                    f"{sorted(map(str, extra))}; expected an expression of t only")
+            return setpoint
+        _check_number(name, "setpoint", setpoint, False)
+        return float(setpoint)
+
+    def inputs(self):
+        """Input values for :func:`bondgraph.simulate` (the set-point function, if any)."""
+        return {"omega_sp": self.setpoint_function} if self.setpoint_function else {}
+
+
+def _check_number(name, pname, value, positive):
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) \
+            or not math.isfinite(value) or (positive and value <= 0) or value < 0:
+        want = "a positive number" if positive else "a number >= 0"
+        raise ParameterError(f"top drive '{name}': {pname}={value!r}; expected {want}")

@@ -1,0 +1,53 @@
+"""Top support: restoring spring-dampers on the top's x, y, z and the hook load
+(PHYSICS item 12).
+
+The paper only calls the top forces "restoring". The string hangs from the
+hook: on each translation of the top point a spring ``k`` [N/m] and a damper
+``c`` [N·s/m] to the fixed derrick, and on ``z`` (down) the hook load
+``F_h = −W``, the string's weight ``W = μ L g`` (off-bottom rotation), so that
+the rigid z-translation is in equilibrium at ``z = 0``::
+
+    string.x ── 1 ─┬─ C: 1/k        string.z ── 1 ─┬─ C: 1/k
+                   └─ R: c                         ├─ R: c
+                                                   └─ Se: −W  (upward)
+"""
+
+import math
+
+from bondgraph import C, R, Se
+from bondgraph.exceptions import ParameterError
+
+__all__ = ["add_top_support", "DEFAULT_STIFFNESS", "DEFAULT_DAMPING"]
+
+#: Stiff but not numerically stiff: the 21.5 t string on 1e7 N/m rings at ~3.4 Hz.
+DEFAULT_STIFFNESS = 1.0e7
+#: Near critical damping for the rigid translations of the Table 1 string.
+DEFAULT_DAMPING = 8.0e5
+
+
+def add_top_support(string, stiffness=DEFAULT_STIFFNESS, damping=DEFAULT_DAMPING,
+                    hook_load=True, axes=("x", "y", "z")):
+    """Add the top support to a :class:`~components.drillstring.DrillString`.
+
+    The elements are added inside the string's sub-model, on the coordinate
+    junctions of ``x``, ``y``, ``z`` (the top point is ``r``), named
+    ``support_k<axis>``, ``support_c<axis>`` and ``hook``.
+    """
+    for pname, value in (("stiffness", stiffness), ("damping", damping)):
+        if not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
+            raise ParameterError(f"top support: {pname}={value!r}; expected a number >= 0")
+    for axis in axes:
+        if axis not in ("x", "y", "z"):
+            raise ParameterError(f"top support: axis {axis!r}; expected 'x', 'y' or 'z'")
+        if stiffness > 0:
+            string.add(C(f"support_k{axis}", 1.0 / stiffness))
+            string.connect(f"j_{axis}", f"support_k{axis}")
+        if damping > 0:
+            string.add(R(f"support_c{axis}", damping))
+            string.connect(f"j_{axis}", f"support_c{axis}")
+    if hook_load:
+        sec = string.section
+        weight = sec.mu * sec.L * sec.g
+        string.add(Se("hook", -weight))
+        string.connect("hook", "j_z")
+    return string

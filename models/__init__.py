@@ -1,0 +1,30 @@
+"""Assembled case studies, as factory functions.
+
+Each case module (``models.case1``, ...) has
+
+* ``build(**options) -> BondGraph``: the model, used alike by examples, tests
+  and benchmarks;
+* ``run(out_dir, t_end=None, **options) -> dict``: simulate, write figures (PNG)
+  and tables (CSV) into ``out_dir`` and return a summary;
+* ``main()``: ``python -m models.caseN`` runs it with defaults and prints the summary.
+"""
+
+import importlib
+
+__all__ = ["CASES", "get_case"]
+
+#: Registered case studies: name -> module.
+CASES = {
+    "case1": "models.case1",
+    "case2": "models.case2",
+    "case3": "models.case3",
+}
+
+
+def get_case(name):
+    """The module of a registered case study (``"case1"``) or of a
+    ``"module:function"`` factory's module."""
+    from bondgraph.exceptions import ParameterError
+    if name in CASES:
+        return importlib.import_module(CASES[name])
+    raise ParameterError(f"unknown case {name!r}; registered cases are {sorted(CASES)}")

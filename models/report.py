@@ -1,0 +1,116 @@
+"""Shared post-processing of the drill-string cases: modal RMS tables, twist
+fields, speeds along the string, and atomic CSV/PNG writing."""
+
+import os
+import tempfile
+
+import numpy as np
+
+from components.drillstring.modes import sine_shapes
+
+__all__ = ["coordinate_names", "modal_rms", "twist_field", "spin_speeds", "write_csv",
+           "save_figure", "lateral_tip"]
+
+
+def coordinate_names(eqs):
+    """The string's coordinate names, in order (``x, y, z, theta, qx1, ...``)."""
+    prefix = "q_string.ds."
+    return [s[len(prefix):] for s in eqs.state_names if s.startswith(prefix)]
+
+
+def modal_rms(result, eqs):
+    """RMS over the run of each modal coordinate, by group: the Table 2 analogue.
+
+    Returns ``{group: [rms of mode 1, mode 2, ...]}`` for groups ``qx, qy, qz, qpsi``.
+    """
+    out = {}
+    for c in coordinate_names(eqs):
+        for group in ("qpsi", "qx", "qy", "qz"):
+            if c.startswith(group) and c[len(group):].isdigit():
+                out.setdefault(group, []).append(
+                    float(np.sqrt(np.mean(result[f"q_string.ds.{c}"] ** 2))))
+                break
+    return out
+
+
+def _psi_coords(eqs):
+    return [c for c in coordinate_names(eqs) if c.startswith("qpsi")]
+
+
+def twist_field(result, eqs, depths, L):
+    """``ψ(z, t)`` and ``ψ̇(z, t)`` on ``depths`` (rows) × time (columns)."""
+    coords = _psi_coords(eqs)
+    Y = sine_shapes(len(coords), np.asarray(depths, dtype=float) / L)  # (n_r, n_z)
+    q = np.array([result[f"q_string.ds.{c}"] for c in coords])
+    v = np.array(list(result.evaluate([f"f_string.ds.{c}" for c in coords]).values()))
+    return Y.T @ q, Y.T @ v
+
+
+def spin_speeds(result, eqs, L):
+    """Absolute spin rate at the top and at the bit: ``θ̇`` and ``θ̇ + ψ̇(L)``."""
+    coords = _psi_coords(eqs)
+    names = ["f_string.ds.theta"] + [f"f_string.ds.{c}" for c in coords]
+    vals = result.evaluate(names)
+    top = vals["f_string.ds.theta"]
+    Y = sine_shapes(len(coords), np.array([1.0]))[:, 0]
+    bit = top + sum(Y[i] * vals[f"f_string.ds.{c}"] for i, c in enumerate(coords))
+    return top, bit
+
+
+def lateral_tip(result, model, z=None):
+    """Centre-line lateral position at depth ``z`` (default the bit) over time."""
+    import sympy
+    string = model.string
+    z = string.section.L if z is None else z
+    X, Y, _ = string.position(z)
+    prefix = "q_string."
+    names = result.state_names
+    # The expressions are in the sub-model's symbols (q_ds.*); rename to the run's.
+    subs = {s: sympy.Symbol(prefix + s.name[2:]) for s in (X.free_symbols | Y.free_symbols)}
+    args = sorted({subs[s] for s in subs}, key=lambda s: s.name)
+    fx = sympy.lambdify(args, X.xreplace(subs), "numpy")
+    fy = sympy.lambdify(args, Y.xreplace(subs), "numpy")
+    vals = [result.x[names.index(a.name)] for a in args]
+    return np.broadcast_to(fx(*vals), result.t.shape), np.broadcast_to(fy(*vals), result.t.shape)
+
+
+def _atomic(path, write):
+    directory = os.path.dirname(os.path.abspath(path))
+    os.makedirs(directory, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=directory, prefix=".tmp-", suffix=os.path.splitext(path)[1])
+    os.close(fd)
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def write_csv(path, header, rows):
+    """Write a CSV table atomically (a temporary file, then a rename)."""
+    def write(tmp):
+        with open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(",".join(header) + "\n")
+            for row in rows:
+                fh.write(",".join(_fmt(v) for v in row) + "\n")
+    _atomic(path, write)
+
+
+def _fmt(v):
+    if isinstance(v, (float, np.floating)):
+        return f"{v:.10g}"
+    return str(v)
+
+
+def save_figure(fig, path):
+    """Save a matplotlib figure atomically, then close it."""
+    import matplotlib.pyplot as plt
+
+    def write(tmp):
+        fig.savefig(tmp, dpi=110, format=os.path.splitext(path)[1][1:] or "png")
+    try:
+        _atomic(path, write)
+    finally:
+        plt.close(fig)
