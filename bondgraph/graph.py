@@ -257,6 +257,11 @@ class BondGraph:
         return (f"BondGraph({self.name!r}: {len(self._elements)} elements, "
                 f"{len(self._submodels)} sub-models, {len(self._bonds)} bonds)")
 
+    def _repr_svg_(self):
+        """Jupyter display: the causal bond graph (see :mod:`bondgraph.export.draw`)."""
+        from .export.draw import to_svg
+        return to_svg(self)
+
     # -- validation and flattening -----------------------------------------------
     def problems(self):
         """Every structural problem, one line each (empty when valid)."""

@@ -64,11 +64,23 @@ def atomic_write(path, mode="w", encoding=None):
             yield fh
             fh.flush()
             os.fsync(fh.fileno())
+        os.chmod(tmp, _file_mode(path))
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(OSError):
             os.unlink(tmp)
         raise
+
+
+def _file_mode(path):
+    """The mode of the existing file, else what a new file gets under the umask
+    (mkstemp makes its file private)."""
+    try:
+        return os.stat(path).st_mode & 0o7777
+    except OSError:
+        mask = os.umask(0)
+        os.umask(mask)
+        return 0o666 & ~mask
 
 
 def columns(result, names=None, energy=False):

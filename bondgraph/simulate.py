@@ -64,7 +64,7 @@ class SimulationResult:
 
 def simulate(model, t_span, x0=None, inputs=None, params=None, method="RK45",
              t_eval=None, rtol=1e-6, atol=1e-9, raise_on_failure=True, backend="numpy",
-             **options):
+             solver="auto", **options):
     """Integrate a model over ``t_span``.
 
     Parameters
@@ -83,6 +83,20 @@ def simulate(model, t_span, x0=None, inputs=None, params=None, method="RK45",
     raise_on_failure : bool
         Raise SimulationError when the solver fails (default); else return the
         partial result with ``success=False``.
+    backend : {"numpy", "compiled"}
+        How the right-hand side is evaluated (see
+        :data:`bondgraph.numeric.BACKENDS`). ``"compiled"`` generates C, and
+        also supplies the analytic Jacobian to implicit methods (Radau, BDF,
+        LSODA) unless ``jac`` is given.
+    solver : {"auto", "scipy", "c"}
+        Who runs the stepping loop. ``"auto"`` (default) runs it in C when the
+        backend offers a C loop for ``method`` (the compiled backend: ``RK45``,
+        the same algorithm and step control as scipy's), every input is a
+        number or a table ``(t_k, u_k)`` and no option other than
+        ``max_step``/``first_step`` is given; otherwise ``solve_ivp``.
+        ``"scipy"`` always uses ``solve_ivp``; ``"c"`` requires the C loop and
+        raises ParameterError, saying why, if it cannot be used.
+        ``result.solver.path`` tells which ran.
 
     Returns
     -------
@@ -99,8 +113,24 @@ def simulate(model, t_span, x0=None, inputs=None, params=None, method="RK45",
         raise ParameterError(f"t_span = {t_span!r}; expected (t0, t1)") from None
     if not t1 > t0:
         raise ParameterError(f"t_span = {t_span!r}; expected t1 > t0")
+    if solver not in ("auto", "scipy", "c"):
+        raise ParameterError(f"solver = {solver!r}; expected 'auto', 'scipy' or 'c'")
+    use_c = False
+    if solver != "scipy":
+        if hasattr(num, "c_integration_possible"):
+            use_c, why = num.c_integration_possible(method, inputs, options)
+        else:
+            why = f"the {getattr(num, 'backend', '?')!r} backend has no C loop"
+        if solver == "c" and not use_c:
+            raise ParameterError(f"solver='c' cannot be used: {why}")
+    if use_c:
+        sol = num.integrate((t0, t1), y0, p, inputs, method=method, t_eval=t_eval,
+                            rtol=rtol, atol=atol, **options)
+        return _result(sol, num, p, u, t0, t1, raise_on_failure)
     rhs = num.rhs
-    if num.input_names:
+    if hasattr(num, "ode_function"):
+        fun = num.ode_function(u, p)
+    elif num.input_names:
         def fun(t, x):
             return rhs(t, x, u(t), p)
     else:
@@ -110,7 +140,10 @@ def simulate(model, t_span, x0=None, inputs=None, params=None, method="RK45",
             return rhs(t, x, u0, p)
     if "jac" not in options and method in ("Radau", "BDF", "LSODA") \
             and hasattr(num, "jacobian"):
-        options["jac"] = lambda t, x: num.jacobian(t, x, u(t), p)
+        if hasattr(num, "ode_function"):
+            options["jac"] = num.ode_function(u, p, jac=True)
+        else:
+            options["jac"] = lambda t, x: num.jacobian(t, x, u(t), p)
     try:
         sol = solve_ivp(fun, (t0, t1), y0, method=method, t_eval=t_eval, rtol=rtol,
                         atol=atol, **options)
@@ -118,8 +151,15 @@ def simulate(model, t_span, x0=None, inputs=None, params=None, method="RK45",
         raise
     except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
         raise SimulationError(f"simulating '{num.equations.name}' failed: {exc}") from exc
+    sol.path = f"solve_ivp {method}"
+    return _result(sol, num, p, u, t0, t1, raise_on_failure)
+
+
+def _result(sol, num, p, u, t0, t1, raise_on_failure):
     if not sol.success and raise_on_failure:
-        reached = sol.t[-1] if sol.t.size else t0
+        reached = getattr(sol, "t_last", None)
+        if reached is None:
+            reached = sol.t[-1] if sol.t.size else t0
         raise SimulationError(f"simulating '{num.equations.name}' failed at t = {reached:g} "
                               f"(of {t1:g}): {sol.message}")
     return SimulationResult(t=sol.t, x=sol.y, state_names=num.state_names,

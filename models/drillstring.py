@@ -29,7 +29,8 @@ __all__ = ["build", "section_for", "derive", "simulate_case", "DEFAULTS"]
 DEFAULTS = dict(
     n_x=4, n_y=4, n_z=4, n_r=2, cross_section="ring", rotation="exact", parameters="geometry",
     gravity=True, contact=True, contact_shape="axis", damping=True, bottom_damping=65.0,
-    setpoint=5.0, K_factor=1.0, I_td=90.0, coupling=None, quad_nodes=None,
+    setpoint=5.0, K_factor=1.0, I_td=90.0, coupling=None, quad_nodes=None, drive=True,
+    support=True,
 )
 
 
@@ -53,7 +54,9 @@ def build(**options):
     "radial"); ``bottom_damping`` R_f [N·m·s/rad] (0 for none); ``setpoint``
     [rad/s] (number, expression of t, or function of t); ``K_factor`` (scales
     the proportional gain K = 10 ζ_d); ``I_td`` [kg·m²]; ``coupling`` (None:
-    rigid; else a stiffness [N·m/rad]); ``quad_nodes``.
+    rigid; else a stiffness [N·m/rad]); ``quad_nodes``; ``drive`` and
+    ``support`` (bool) leave out the top drive or the top support, for studies
+    of the free string.
     """
     unknown = set(options) - set(DEFAULTS)
     if unknown:
@@ -65,20 +68,22 @@ def build(**options):
     string = DrillString("string", section, n_x=o["n_x"], n_y=o["n_y"], n_z=o["n_z"],
                          n_r=o["n_r"], rotation=o["rotation"], quad_nodes=o["quad_nodes"],
                          gravity=o["gravity"])
-    add_top_support(string, hook_load=o["gravity"])
+    if o["support"]:
+        add_top_support(string, hook_load=o["gravity"])
     if o["damping"]:
         add_modal_damping(string)
     if o["bottom_damping"]:
         add_bottom_damping(string, o["bottom_damping"])
     if o["contact"]:
         add_wall_contact(string, shape=o["contact_shape"])
-    K = 10.0 * characteristic_impedance(section) * o["K_factor"]
-    drive = TopDrive("drive", setpoint=o["setpoint"], K=K, I_td=o["I_td"],
-                     coupling=o["coupling"])
     model.add(string, name="string")
-    model.add(drive, name="drive")
-    model.connect("drive.shaft", "string.theta")
-    model.string, model.drive = string, drive
+    model.string, model.drive = string, None
+    if o["drive"]:
+        K = 10.0 * characteristic_impedance(section) * o["K_factor"]
+        model.drive = TopDrive("drive", setpoint=o["setpoint"], K=K, I_td=o["I_td"],
+                               coupling=o["coupling"])
+        model.add(model.drive, name="drive")
+        model.connect("drive.shaft", "string.theta")
     return model
 
 
@@ -106,7 +111,8 @@ def simulate_case(t_end=20.0, method="RK45", rtol=1e-6, atol=1e-8, t_eval=None,
     if t_eval is None:
         t_eval = np.linspace(0.0, t_end, int(round(t_end * 50)) + 1)
     t1 = time.perf_counter()
-    result = simulate(num, (0.0, t_end), inputs=model.drive.inputs(), params=params,
+    inputs = model.drive.inputs() if model.drive is not None else {}
+    result = simulate(num, (0.0, t_end), inputs=inputs, params=params,
                       method=method, rtol=rtol, atol=atol, t_eval=t_eval)
     t_run = time.perf_counter() - t1
     info = dict(model=model, equations=eqs, numeric=num, build_time=t_build, run_time=t_run,

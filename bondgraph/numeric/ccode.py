@@ -74,7 +74,7 @@ class _CPrinter(C99CodePrinter):
             b = self.parenthesize(base, 60)
             prod = "*".join([b] * abs(int(exp)))
             return prod if exp > 0 else f"(1.0/({prod}))"
-        return super()._print_Pow(expr, rational=rational)
+        return super()._print_Pow(expr)
 
     def _print_Heaviside(self, expr):
         return f"bg_heaviside({self._print(expr.args[0])})"
@@ -169,13 +169,12 @@ static int PREFIX_solve_algebraic(double t, const double *x, const double *u,
                                   const double *p, double *z_io)
 {
     double z[PREFIX_NZ], g[PREFIX_NZ], J[PREFIX_NZ * PREFIX_NZ];
-    int piv[PREFIX_NZ];
     const int m = PREFIX_NZ;
     for (int i = 0; i < m; ++i) z[i] = z_io ? z_io[i] : 0.0;
     for (int it = 0; it < 50; ++it) {
         PREFIX_residual(t, x, u, p, z, g, J);
         /* LU with partial pivoting, solving J dz = -g in place in g. */
-        for (int i = 0; i < m; ++i) { piv[i] = i; g[i] = -g[i]; }
+        for (int i = 0; i < m; ++i) g[i] = -g[i];
         for (int c = 0; c < m; ++c) {
             int best = c;
             for (int r = c + 1; r < m; ++r)
@@ -282,7 +281,7 @@ def c_source(eqs, prefix="bg", jacobian=True):
            f"const double *p, double *z, double *dx);"]
     if jacobian:
         out.append(f" *   int {prefix}_jacobian(double t, const double *x, const double *u, "
-                   f"const double *p, double *z, double *J);  /* J[i*NX + j] = d dx_i/d x_j */")
+                   f"const double *p, double *z, double *J);   J[i*NX + j] = d dx_i/d x_j")
     out += [" *", " * z: warm start of the algebraic unknowns (in/out; NULL if NZ == 0).",
             " * Returns 0 (BG_OK), 1 (mass matrix not positive definite) or 2 (Newton on "
             "the", " * algebraic unknowns failed).", " *"]

@@ -32,7 +32,9 @@ class _Printer(PythonCodePrinter):
             return f"(1/{self.parenthesize(base, 50)})"
         if exp.is_Integer and 1 < exp <= 4:
             b = self.parenthesize(base, 60)
-            return "*".join([b] * int(exp))
+            # Parenthesised: the printer puts a Pow in a denominator without
+            # brackets (x/y**2 -> "x/y**2"), so a bare "y*y" would print x/y*y.
+            return "(" + "*".join([b] * int(exp)) + ")"
         return super()._print_Pow(expr, rational=rational)
 
     def _print_Heaviside(self, expr):

@@ -241,8 +241,15 @@ class NumericModel:
                 for n in names}
 
 
+def _compiled_backend(eqs, **options):
+    # Imported on use: the compiled backend needs a C compiler, numpy does not.
+    from .compiled import compiled_model
+    return compiled_model(eqs, **options)
+
+
 #: Backends by name: a factory taking (eqs) and returning a NumericModel-like object.
-BACKENDS = {"numpy": lambda eqs, **kw: NumericModel(eqs, backend="numpy")}
+BACKENDS = {"numpy": lambda eqs, **kw: NumericModel(eqs, backend="numpy"),
+            "compiled": _compiled_backend}
 
 
 def numeric_model(eqs, backend="numpy", **options):

@@ -337,3 +337,13 @@ def test_build_52_and_56_dof():
             e = string_energy(PipeSection(cross_section=cs), *counts)
             assert time.perf_counter() - t0 < 60.0
             assert e.mass_matrix.is_symmetric()
+
+
+@pytest.mark.slow
+def test_mass_matrix_56_dof_paper_matches_direct_quadrature():
+    counts = (16, 16, 16, 4)
+    e = energy("paper", "exact", counts=counts)
+    q = random_q(np.random.default_rng(9), counts=counts, twist=1.0)
+    M = np.array(mass_function(e)(q), dtype=float)
+    ref = reference_mass(e.section, q, counts=counts, n_s=200)
+    np.testing.assert_allclose(M, ref, rtol=1e-10, atol=1e-10 * np.abs(ref).max())

@@ -1,0 +1,413 @@
+"""The ``bondgraph`` command line.
+
+::
+
+    bondgraph run CASE [--out DIR] [--set name=value ...]
+    bondgraph check MODEL
+    bondgraph equations MODEL [--format latex|python|c|json] [-o FILE]
+    bondgraph draw MODEL -o FILE.svg|png|pdf [--expand]
+
+``CASE`` is a registered case study (``case1``, ``case2``, ``case3``), a
+``module:function`` factory or a model file; ``MODEL`` is a model file
+(``*.json``, see :mod:`bondgraph.export.json_model`), a registered case (its
+``build()``) or a ``module:function`` factory returning a BondGraph.
+
+Exit status: 0 on success; 2 for bad arguments (one line on standard error);
+1 when the library reports an error (its message; the traceback with
+``--debug``) and when ``check`` finds a causal conflict.
+"""
+
+import argparse
+import importlib
+import json
+import os
+import sys
+import traceback
+
+from .exceptions import BondGraphError, ModelFileError, ParameterError
+
+__all__ = ["main", "resolve_model", "parse_settings"]
+
+
+class _UsageError(Exception):
+    """A bad command line (exit status 2)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        # One line, and the status argparse uses.
+        self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
+
+# -- models ------------------------------------------------------------------------------
+def _is_file_spec(spec):
+    return spec.endswith(".json") or os.sep in spec or (os.altsep or "/") in spec \
+        or os.path.isfile(spec)
+
+
+def resolve_model(spec, options=None):
+    """The BondGraph named by ``spec``: a model file, a registered case (its
+    ``build(**options)``) or a ``module:function`` factory (called with
+    ``options``)."""
+    options = options or {}
+    if _is_file_spec(spec) and ":" not in spec.replace(":\\", ""):
+        from .export.json_model import load
+        if options:
+            raise _UsageError(f"--set {sorted(options)} given, but a model file takes no "
+                              f"build options")
+        return load(spec)
+    if ":" in spec:
+        factory = _factory(spec)
+        return _check_graph(_call(factory, options, spec), spec)
+    module = _case_module(spec)
+    return _check_graph(_call(module.build, options, spec), spec)
+
+
+def _case_module(name):
+    try:
+        from models import CASES, get_case
+    except ImportError:
+        raise ModelFileError(f"model {name!r}: the case-study package 'models' is not "
+                             f"importable; give a model file or a module:function") from None
+    if name not in CASES:
+        raise ModelFileError(
+            f"model {name!r} is not a file, a registered case ({', '.join(sorted(CASES))}) "
+            f"or a module:function factory")
+    try:
+        return get_case(name)
+    except ModuleNotFoundError as exc:
+        raise ModelFileError(f"case {name!r} is registered but its module cannot be "
+                             f"imported: {exc}") from None
+
+
+def _factory(spec):
+    module_name, _, func_name = spec.partition(":")
+    if not module_name or not func_name:
+        raise _UsageError(f"{spec!r}: expected module:function, e.g. models.demo:msd")
+    if os.getcwd() not in sys.path and "" not in sys.path:
+        sys.path.insert(0, os.getcwd())
+    try:
+        module = importlib.import_module(module_name)
+    except ModuleNotFoundError as exc:
+        raise ModelFileError(f"{spec!r}: cannot import module {module_name!r}: {exc}") \
+            from None
+    try:
+        factory = getattr(module, func_name)
+    except AttributeError:
+        raise ModelFileError(f"{spec!r}: module {module_name!r} has no {func_name!r}") \
+            from None
+    if not callable(factory):
+        raise ModelFileError(f"{spec!r}: {func_name!r} is not callable")
+    return factory
+
+
+def _call(fn, options, spec):
+    try:
+        return fn(**options)
+    except TypeError as exc:
+        if options and "argument" in str(exc):
+            raise _UsageError(f"{spec}: {exc}") from None
+        raise
+
+
+def _check_graph(obj, spec):
+    from .graph import BondGraph
+    if not isinstance(obj, BondGraph):
+        raise ModelFileError(f"{spec!r} returned {type(obj).__name__}; expected a BondGraph")
+    return obj
+
+
+def parse_settings(items):
+    """``["t_end=0.5", "mode=fast"]`` -> ``{"t_end": 0.5, "mode": "fast"}``: values
+    are int, float, true/false, none, or else strings."""
+    out = {}
+    for item in items or ():
+        name, sep, text = item.partition("=")
+        name = name.strip()
+        if not sep or not name.isidentifier():
+            raise _UsageError(f"--set {item!r}: expected name=value with an identifier name")
+        out[name] = _value(text.strip())
+    return out
+
+
+def _value(text):
+    low = text.lower()
+    if low in ("true", "false"):
+        return low == "true"
+    if low in ("none", "null"):
+        return None
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
+
+
+# -- commands ------------------------------------------------------------------------------
+def _cmd_run(args):
+    settings = parse_settings(args.set)
+    spec = args.case
+    if ":" in spec or _is_file_spec(spec):
+        return _run_graph(spec, settings, args.out)
+    module = _case_module(spec)
+    if not hasattr(module, "run"):
+        raise ModelFileError(f"case {spec!r} has no run(out_dir, ...) function")
+    out = args.out or os.path.join("out", spec)
+    t_end = settings.pop("t_end", None)
+    kwargs = dict(settings)
+    if t_end is not None:
+        kwargs["t_end"] = t_end
+    summary = _call(lambda **kw: module.run(out, **kw), kwargs, spec)
+    formatter = getattr(module, "format_summary", None)
+    if callable(formatter) and isinstance(summary, dict):
+        print(formatter(summary))
+    else:
+        _print_summary(summary)
+    print(f"results in {out}")
+    return 0
+
+
+def _print_summary(summary):
+    if isinstance(summary, dict):
+        width = max((len(str(k)) for k in summary), default=0)
+        for k, v in summary.items():
+            print(f"{str(k):<{width}} : {v}")
+    elif summary is not None:
+        print(summary)
+
+
+def _run_graph(spec, settings, out_dir):
+    """Simulate a factory's (or file's) BondGraph with its defaults; write
+    ``states.csv`` and ``states.png``; print a summary."""
+    import numpy as np
+
+    from . import progress
+    from .equations import derive_equations
+    from .plotting import plot
+    from .results import to_csv
+    t_end = float(settings.pop("t_end", 10.0))
+    points = int(settings.pop("points", 501))
+    method = settings.pop("method", "RK45")
+    if not t_end > 0 or points < 2:
+        raise _UsageError(f"--set t_end={t_end:g} points={points}: expected t_end > 0 "
+                          f"and points >= 2")
+    graph = resolve_model(spec)
+    eqs = derive_equations(graph)
+    params, x0, inputs = {}, {}, {}
+    for name, value in settings.items():
+        if name in eqs.parameter_names:
+            params[name] = value
+        elif name in eqs.state_names:
+            x0[name] = value
+        elif name in eqs.input_names:
+            inputs[name] = value
+        else:
+            raise _UsageError(
+                f"--set {name}: not t_end, points, method, a parameter "
+                f"{list(eqs.parameter_names)}, a state {list(eqs.state_names)} or an input "
+                f"{list(eqs.input_names)}")
+    zero_inputs = [n for n in eqs.input_names if n not in inputs]
+    inputs.update({n: 0.0 for n in zero_inputs})
+    result = progress.simulate(eqs, (0.0, t_end), x0=x0 or None, inputs=inputs,
+                               params=params, method=method,
+                               t_eval=np.linspace(0.0, t_end, points))
+    out = out_dir or os.path.join("out", graph.name)
+    os.makedirs(out, exist_ok=True)
+    csv_path = to_csv(result, os.path.join(out, "states.csv"), energy=True)
+    png_path = os.path.join(out, "states.png")
+    names = list(result.state_names) + ["H"]
+    plot(result, names, title=f"{graph.name}", path=png_path)
+    final = result.evaluate(names)
+    print(f"model {graph.name}: {len(eqs.states)} states, simulated 0 .. {t_end:g} s "
+          f"({result.nfev} rhs evaluations, {method})")
+    if zero_inputs:
+        print(f"inputs set to 0: {', '.join(zero_inputs)}")
+    for n in names:
+        print(f"  {n} at t = {t_end:g}: {final[n][-1]:.6g}")
+    print(f"wrote {csv_path}")
+    print(f"wrote {png_path}")
+    return 0
+
+
+def _cmd_check(args):
+    from .causality import assign_causality
+    from .exceptions import CausalityConflictError, ValidationError
+    graph = resolve_model(args.model, parse_settings(args.set))
+    try:
+        result = assign_causality(graph)
+    except CausalityConflictError as exc:
+        print(f"causality of '{graph.name}':")
+        print(f"  conflicts ({len(exc.conflicts)}):")
+        for line in str(exc).splitlines()[1:]:
+            print(f"  {line.strip()}" if line.strip().startswith("-") else f"  {line}")
+        print("causal conflict: no causality can be assigned", file=sys.stderr)
+        return 1
+    except ValidationError as exc:
+        print(str(exc))
+        print("the graph is invalid", file=sys.stderr)
+        return 1
+    print(result.report())
+    return 0
+
+
+def _equations_json(eqs):
+    def s(expr):
+        return str(expr)
+    doc = {"name": eqs.name,
+           "states": list(eqs.state_names),
+           "inputs": list(eqs.input_names),
+           "parameters": {p.name: eqs.defaults.get(p) for p in eqs.parameters},
+           "rhs": [s(f) for f in eqs.rhs],
+           "explicit": eqs.is_explicit,
+           "energy": s(eqs.energy)}
+    if eqs.velocities:
+        doc["velocities"] = [v.name for v in eqs.velocities]
+        doc["mass_matrix"] = [[s(eqs.mass_matrix[i, j]) for j in range(eqs.mass_matrix.cols)]
+                              for i in range(eqs.mass_matrix.rows)]
+        doc["momenta"] = [s(b) for b in eqs.momenta]
+    if eqs.algebraic:
+        doc["algebraic"] = [z.name for z in eqs.algebraic]
+        doc["residuals"] = [s(g) for g in eqs.residuals]
+    return json.dumps(doc, indent=2, sort_keys=False) + "\n"
+
+
+def _to_c(eqs):
+    try:
+        from .export.c import to_c
+    except ModuleNotFoundError as exc:
+        if exc.name in ("bondgraph.export.c",):
+            raise BondGraphError("the C exporter (bondgraph.export.c) is not available in "
+                                 "this installation; use --format python") from None
+        raise
+    return to_c(eqs)
+
+
+_FORMATS = {
+    "latex": lambda eqs: __import__("bondgraph.export.latex", fromlist=["to_latex"])
+    .to_latex(eqs) + "\n",
+    "python": lambda eqs: __import__("bondgraph.export.python", fromlist=["to_python"])
+    .to_python(eqs),
+    "c": _to_c,
+    "json": _equations_json,
+}
+
+
+def _cmd_equations(args):
+    from .equations import derive_equations
+    graph = resolve_model(args.model, parse_settings(args.set))
+    text = _FORMATS[args.format](derive_equations(graph))
+    header = None
+    if isinstance(text, tuple):           # C: (source, header)
+        text, header = text
+    if args.output:
+        from .results import atomic_write
+        files = [(args.output, text)]
+        if header is not None:
+            files.append((os.path.splitext(args.output)[0] + ".h", header))
+        for path, content in files:
+            with atomic_write(path, "w") as fh:
+                fh.write(content)
+            print(f"wrote {path}")
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
+def _cmd_draw(args):
+    from .export.draw import draw
+    ext = os.path.splitext(args.output)[1].lower()
+    if ext not in (".svg", ".png", ".pdf"):
+        raise _UsageError(f"-o {args.output!r}: expected a .svg, .png or .pdf file name")
+    graph = resolve_model(args.model, parse_settings(args.set))
+    draw(graph, args.output, expand=args.expand, causality=not args.no_causality,
+         layout=args.layout)
+    print(f"wrote {args.output}")
+    return 0
+
+
+# -- parser -----------------------------------------------------------------------------------
+def _parser():
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                        help="show the traceback of a library error")
+    p = _Parser(prog="bondgraph", parents=[common],
+                description="Bond-graph models: run case studies, check causality, print "
+                            "state equations, draw graphs.",
+                epilog="MODEL is a model file (*.json), a registered case (case1, case2, "
+                       "case3) or a module:function factory returning a BondGraph.")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+    model_help = "a model file (*.json), a registered case name or module:function"
+    set_help = "a build option (or, for run, a setting) name=value; may repeat"
+
+    r = sub.add_parser("run", parents=[common], help="run a case study; write figures, tables",
+                       description="Run a registered case study (its run()), or simulate a "
+                                   "module:function factory's / a model file's graph with "
+                                   "its defaults (--set t_end=.., points=.., method=.., "
+                                   "parameter, state or input values) and write states.csv "
+                                   "and states.png.")
+    r.add_argument("case", metavar="CASE", help="case1, case2, case3, module:function or a "
+                                                "model file")
+    r.add_argument("--out", metavar="DIR", help="output directory (default out/<name>)")
+    r.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
+    r.set_defaults(func=_cmd_run)
+
+    c = sub.add_parser("check", parents=[common], help="print the causality report",
+                       description="Assign causality and print the report: states, storage "
+                                   "in derivative causality, algebraic loops, conflicts. "
+                                   "Exits with status 1 on a causal conflict.")
+    c.add_argument("model", metavar="MODEL", help=model_help)
+    c.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
+    c.set_defaults(func=_cmd_check)
+
+    e = sub.add_parser("equations", parents=[common], help="print the state equations",
+                       description="Derive the state equations and print them as LaTeX, "
+                                   "Python, C or JSON (states, inputs, parameters, rhs).")
+    e.add_argument("model", metavar="MODEL", help=model_help)
+    e.add_argument("--format", "-f", choices=sorted(_FORMATS), default="latex",
+                   help="output format (default latex)")
+    e.add_argument("-o", "--output", metavar="FILE",
+                   help="write to FILE instead of stdout (for c, also FILE's .h header)")
+    e.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
+    e.set_defaults(func=_cmd_equations)
+
+    d = sub.add_parser("draw", parents=[common], help="draw the causal bond graph",
+                       description="Draw the bond graph with causal strokes and power "
+                                   "half-arrows into an SVG, PNG or PDF file.")
+    d.add_argument("model", metavar="MODEL", help=model_help)
+    d.add_argument("-o", "--output", metavar="FILE", required=True,
+                   help="FILE.svg, FILE.png or FILE.pdf")
+    d.add_argument("--expand", action="store_true",
+                   help="draw sub-models flattened instead of as boxes")
+    d.add_argument("--no-causality", action="store_true", help="omit the causal strokes")
+    d.add_argument("--layout", choices=["auto", "dot", "kamada_kawai", "spring"],
+                   default="auto", help="layout engine (default: dot if installed)")
+    d.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
+    d.set_defaults(func=_cmd_draw)
+    return p
+
+
+def main(argv=None):
+    """Run the command line; returns the exit status."""
+    parser = _parser()
+    args = parser.parse_args(argv)
+    debug = getattr(args, "debug", False)
+    prog = f"bondgraph {args.command}"
+    try:
+        return args.func(args)
+    except _UsageError as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return 2
+    except (BondGraphError, OSError) as exc:
+        if debug:
+            traceback.print_exc()
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,449 @@
+"""The ``"compiled"`` backend: generated C, built at run time with the system
+compiler (``cc -O2 -shared -fPIC``) and loaded with :mod:`ctypes`.
+
+ctypes is in the standard library, so this backend adds no dependency; the
+only requirement is a C compiler (``$BONDGRAPH_CC``, ``$CC``, else ``cc``,
+``gcc`` or ``clang`` on the PATH). Without one, :func:`compiled_model` warns
+once with :class:`CompilerWarning` and returns the numpy model.
+
+The library holds the right-hand side, its analytic Jacobian (see
+:mod:`bondgraph.numeric.ccode`) and the C integration loop
+(:mod:`bondgraph.numeric.integrators`). It is cached on disk
+(:mod:`bondgraph.numeric.cache`), keyed on the model's structure, the options,
+the library version, the generator's own source and the compiler and flags.
+
+Outputs, energy and velocities along a trajectory are evaluated by the numpy
+model (vectorised, once per simulation), built lazily on first use.
+"""
+
+import ctypes
+import hashlib
+import os
+import shutil
+import subprocess
+import tempfile
+import time
+import warnings
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+
+from ..exceptions import BondGraphError, ParameterError, SimulationError
+from . import cache as _cache
+from .ccode import c_source
+from .integrators import C_METHODS, INTEGRATOR_C, STATUS_MESSAGES, CSolution
+from .model import NumericModel
+
+__all__ = ["CompiledModel", "compiled_model", "find_compiler", "CompilerWarning",
+           "DEFAULT_CFLAGS"]
+
+#: Flags of every build. No -ffast-math: it would break IEEE semantics that the
+#: agreement with the numpy backend (1e-12) and NaN detection rely on.
+DEFAULT_CFLAGS = ("-O2", "-shared", "-fPIC", "-std=c99")
+
+
+class CompilerWarning(UserWarning):
+    """No C compiler was found; the numpy backend is used instead."""
+
+
+def find_compiler():
+    """Path of the C compiler, or None (``$BONDGRAPH_CC``, ``$CC``, cc, gcc, clang)."""
+    for env in ("BONDGRAPH_CC", "CC"):
+        if os.environ.get(env):
+            found = shutil.which(os.environ[env])
+            if found:
+                return found
+    for name in ("cc", "gcc", "clang"):
+        found = shutil.which(name)
+        if found:
+            return found
+    return None
+
+
+_COMPILER_IDS = {}
+
+
+def _compiler_id(cc):
+    if cc not in _COMPILER_IDS:
+        try:
+            out = subprocess.run([cc, "--version"], capture_output=True, text=True,
+                                 timeout=30).stdout
+            _COMPILER_IDS[cc] = f"{cc}|{out.splitlines()[0] if out else ''}"
+        except (OSError, subprocess.SubprocessError):
+            _COMPILER_IDS[cc] = cc
+    return _COMPILER_IDS[cc]
+
+
+def _generator_version():
+    # The cache must be invalidated when the generator changes, even if the
+    # library's version number does not (development builds).
+    here = Path(__file__).parent
+    h = hashlib.sha256()
+    for name in ("ccode.py", "integrators.py", "codegen.py"):
+        h.update((here / name).read_bytes())
+    return h.hexdigest()[:16]
+
+
+def compile_shared(source, out_path, cc=None, cflags=DEFAULT_CFLAGS):
+    """Compile C ``source`` to the shared library ``out_path``."""
+    cc = cc or find_compiler()
+    if cc is None:
+        raise BondGraphError("no C compiler found; install one (e.g. gcc) or set $CC")
+    with tempfile.TemporaryDirectory(prefix="bondgraph-cc-") as tmp:
+        src = Path(tmp) / "model.c"
+        src.write_text(source)
+        tmp_out = Path(tmp) / "model.so"
+        proc = subprocess.run([cc, *cflags, "-o", str(tmp_out), str(src), "-lm"],
+                              capture_output=True, text=True)
+        if proc.returncode != 0:
+            raise BondGraphError(f"compiling the generated C code failed ({cc}):\n"
+                                 f"{proc.stderr[-4000:]}")
+        shutil.move(str(tmp_out), str(out_path))
+    return out_path
+
+
+def build_library(eqs, cflags=DEFAULT_CFLAGS, use_cache=True, cache_root=None,
+                  jacobian=True):
+    """Generate, compile (or fetch from the cache) the library of ``eqs``.
+
+    Returns
+    -------
+    SimpleNamespace
+        ``path``, ``source`` (C), ``from_cache`` (bool), ``key`` and
+        ``build_time`` (seconds spent generating and compiling; 0 if cached).
+    """
+    from .. import __version__
+    cc = find_compiler()
+    if cc is None:
+        raise BondGraphError("no C compiler found")
+    key = _cache.digest("compiled", _cache.equations_key(eqs), __version__,
+                        _generator_version(), _compiler_id(cc), tuple(cflags),
+                        {"jacobian": bool(jacobian)})
+    if use_cache:
+        hit = _cache.load_library_entry(key, cache_root)
+        if hit is not None:
+            path, source, _ = hit
+            return SimpleNamespace(path=path, source=source, from_cache=True, key=key,
+                                   build_time=0.0)
+    start = time.perf_counter()
+    source = c_source(eqs, prefix="bg", jacobian=True) + INTEGRATOR_C
+    with tempfile.TemporaryDirectory(prefix="bondgraph-build-") as tmp:
+        built = compile_shared(source, Path(tmp) / "model.so", cc, cflags)
+        elapsed = time.perf_counter() - start
+        if use_cache:
+            try:
+                path = _cache.store_library_entry(
+                    key, source, built, {"model": eqs.name, "version": __version__,
+                                         "compiler": _compiler_id(cc),
+                                         "cflags": list(cflags)}, cache_root)
+                return SimpleNamespace(path=path, source=source, from_cache=False,
+                                       key=key, build_time=elapsed)
+            except OSError as exc:
+                warnings.warn(f"cannot write the model cache ({exc}); set "
+                              f"BONDGRAPH_CACHE_DIR to a writable directory",
+                              _cache.CacheWarning, stacklevel=3)
+        # Uncached: keep the library in a private directory for this process.
+        keep = Path(tempfile.mkdtemp(prefix="bondgraph-lib-")) / "model.so"
+        shutil.copy(built, keep)
+    return SimpleNamespace(path=keep, source=source, from_cache=False, key=key,
+                           build_time=elapsed)
+
+
+_dbl, _vp = ctypes.c_double, ctypes.c_void_p
+
+
+def _ptr(a):
+    return a.ctypes.data
+
+
+class CompiledModel(NumericModel):
+    """A :class:`NumericModel` whose ``rhs`` and ``jacobian`` run compiled C,
+    with a C integration loop (:meth:`integrate`).
+
+    Same calling convention: ``rhs(t, x, u, p)`` and ``jacobian(t, x, u, p)``
+    (``d(dx/dt)/dx``, shape (n, n)). Inputs may also be given as
+    piecewise-linear tables ``(t_k, u_k)``, in both the Python and the C loop.
+    """
+
+    def __init__(self, eqs, build):
+        # Not NumericModel.__init__: the Python sources are built lazily, only
+        # if outputs are evaluated (they are the costly part for big models).
+        self.equations = eqs
+        self.backend = "compiled"
+        self.state_names = eqs.state_names
+        self.input_names = eqs.input_names
+        self.parameter_names = eqs.parameter_names
+        self.build = build
+        self._numpy = None
+        self._lib = lib = ctypes.CDLL(str(build.path))
+        sig = [_dbl, _vp, _vp, _vp, _vp, _vp]
+        for name in ("bg_rhs", "bg_jacobian"):
+            fn = getattr(lib, name)
+            fn.argtypes, fn.restype = sig, ctypes.c_int
+        lib.bg_integrate_rk45.argtypes = [_dbl, _dbl, _vp, _vp, _vp, _vp, _vp, _vp, _dbl,
+                                          _vp, _dbl, _dbl, ctypes.c_long, _vp,
+                                          ctypes.POINTER(CSolution)]
+        lib.bg_integrate_rk45.restype = ctypes.c_int
+        lib.bg_free_solution.argtypes = [ctypes.POINTER(CSolution)]
+        lib.bg_free_solution.restype = None
+        self._c_rhs, self._c_jac = lib.bg_rhs, lib.bg_jacobian
+        self._n = len(eqs.states)
+        # Newton warm start of the algebraic unknowns, shared by all calls.
+        self._z = np.zeros(max(1, len(eqs.algebraic)))
+        self._zp = _ptr(self._z)
+
+    @property
+    def sources(self):
+        """The generated C source."""
+        return {"c": self.build.source}
+
+    @property
+    def numpy_model(self):
+        """The numpy model of the same equations (for outputs along trajectories)."""
+        if self._numpy is None:
+            self._numpy = NumericModel(self.equations)
+        return self._numpy
+
+    # -- calls ----------------------------------------------------------------
+    def _check(self, rc, t):
+        if rc == 1:
+            raise SimulationError("the mass matrix is not positive definite at this state "
+                                  "(the model left its physical range?)")
+        if rc == 2:
+            raise SimulationError(
+                f"'{self.equations.name}': Newton on the algebraic loop "
+                f"({', '.join(map(str, self.equations.algebraic))}) did not converge at "
+                f"t={t}")
+        raise SimulationError(f"'{self.equations.name}': the compiled right-hand side "
+                              f"returned error code {rc} at t={t}")
+
+    def rhs(self, t, x, u, p):
+        """dx/dt at one state (compiled)."""
+        x = np.ascontiguousarray(x, dtype=np.float64)
+        u = np.ascontiguousarray(u, dtype=np.float64)
+        p = np.ascontiguousarray(p, dtype=np.float64)
+        dx = np.empty(self._n)
+        rc = self._c_rhs(t, _ptr(x), _ptr(u), _ptr(p), self._zp, _ptr(dx))
+        if rc:
+            self._check(rc, t)
+        return dx
+
+    def jacobian(self, t, x, u, p):
+        """``d(dx/dt)/dx`` at one state, shape (n, n) (analytic; see ccode)."""
+        x = np.ascontiguousarray(x, dtype=np.float64)
+        u = np.ascontiguousarray(u, dtype=np.float64)
+        p = np.ascontiguousarray(p, dtype=np.float64)
+        J = np.empty((self._n, self._n))
+        rc = self._c_jac(t, _ptr(x), _ptr(u), _ptr(p), self._zp, _ptr(J))
+        if rc:
+            self._check(rc, t)
+        return J
+
+    def ode_function(self, u_of_t, p, jac=False):
+        """``fun(t, x)`` (or the Jacobian) for :func:`solve_ivp`, with the
+        parameter and constant-input pointers bound once (saves ~1 µs a call)."""
+        p = np.ascontiguousarray(p, dtype=np.float64)
+        pp, zp, n, c = _ptr(p), self._zp, self._n, (self._c_jac if jac else self._c_rhs)
+        shape = (n, n) if jac else (n,)
+        check = self._check
+        const = getattr(u_of_t, "constant", None)
+        if const is not None or not self.input_names:
+            ubuf = np.ascontiguousarray(const if const is not None else np.zeros(1),
+                                        dtype=np.float64)
+            up = _ptr(ubuf)
+
+            def fun(t, x):
+                x = np.ascontiguousarray(x, dtype=np.float64)
+                out = np.empty(shape)
+                rc = c(t, x.ctypes.data, up, pp, zp, out.ctypes.data)
+                if rc:
+                    check(rc, t)
+                return out
+        else:
+            def fun(t, x):
+                x = np.ascontiguousarray(x, dtype=np.float64)
+                u = np.ascontiguousarray(u_of_t(t), dtype=np.float64)
+                out = np.empty(shape)
+                rc = c(t, x.ctypes.data, u.ctypes.data, pp, zp, out.ctypes.data)
+                if rc:
+                    check(rc, t)
+                return out
+        fun.p_ref = p       # keep the parameter buffer alive with the closure
+        return fun
+
+    # -- inputs ----------------------------------------------------------------
+    def _normalise_inputs(self, inputs):
+        inputs = {getattr(k, "name", k): v for k, v in (inputs or {}).items()}
+        out = {}
+        for k, v in inputs.items():
+            if isinstance(v, tuple) and len(v) == 2 and not callable(v):
+                tt = np.asarray(v[0], dtype=float).reshape(-1)
+                uu = np.asarray(v[1], dtype=float).reshape(-1)
+                if tt.size == 0 or tt.shape != uu.shape or np.any(np.diff(tt) < 0):
+                    raise ParameterError(
+                        f"'{self.equations.name}': input '{k}' table has {tt.size} times "
+                        f"and {uu.size} values; expected two equal-length sequences with "
+                        f"non-decreasing times")
+                out[k] = (tt, uu)
+            else:
+                out[k] = v
+        return out
+
+    def input_function(self, inputs=None):
+        """``u(t)`` from numbers, functions of time, or tables ``(t_k, u_k)``
+        (piecewise linear, constant outside; :func:`numpy.interp`)."""
+        norm = self._normalise_inputs(inputs)
+        plain = {k: ((lambda tt, uu: (lambda t: float(np.interp(t, tt, uu))))(*v)
+                     if isinstance(v, tuple) else v) for k, v in norm.items()}
+        u = NumericModel.input_function(self, plain)
+        if all(not callable(v) and not isinstance(v, tuple) for v in norm.values()):
+            u.constant = u(0.0)
+        return u
+
+    def input_tables(self, inputs=None):
+        """``(counts, times, values)`` arrays for the C loop, or None if an input
+        is a Python callable (which the C loop cannot call)."""
+        norm = self._normalise_inputs(inputs)
+        self.input_function(inputs)            # the same checks of names
+        counts, ts, vs = [], [], []
+        for name in self.input_names:
+            v = norm[name]
+            if isinstance(v, tuple):
+                tt, uu = v
+            elif callable(v):
+                return None
+            else:
+                tt, uu = np.zeros(1), np.array([float(v)])
+            counts.append(tt.size)
+            ts.append(tt)
+            vs.append(uu)
+        if not counts:
+            return np.zeros(1, dtype=np.int_), np.zeros(1), np.zeros(1)
+        return (np.array(counts, dtype=np.int_), np.ascontiguousarray(np.concatenate(ts)),
+                np.ascontiguousarray(np.concatenate(vs)))
+
+    def c_integration_possible(self, method, inputs, options):
+        """``(True, "")`` if :meth:`integrate` can run this case, else
+        ``(False, reason)``."""
+        if method not in C_METHODS:
+            return False, f"method {method!r} has no C loop (C loops: {list(C_METHODS)})"
+        extra = set(options) - {"max_step", "first_step"}
+        if extra:
+            return False, f"options {sorted(extra)} are only supported by solve_ivp"
+        if not self._n:
+            return False, "the model has no states"
+        if self.input_tables(inputs) is None:
+            return False, ("an input is a Python function; give inputs as numbers or "
+                           "tables (t, u) for the C loop")
+        return True, ""
+
+    # -- the C loop --------------------------------------------------------------
+    def integrate(self, t_span, y0, p, inputs=None, method="RK45", t_eval=None,
+                  rtol=1e-3, atol=1e-6, max_step=np.inf, first_step=None):
+        """Integrate in C; returns an object like :func:`solve_ivp`'s result
+        (``t``, ``y``, ``nfev``, ``njev``, ``nlu``, ``status``, ``message``,
+        ``success``) plus ``nsteps`` and ``nrejected``.
+
+        Same semantics as ``solve_ivp(method="RK45")`` for ``rtol``, ``atol``
+        (scalar or per state), ``max_step``, ``first_step`` and ``t_eval``.
+        """
+        if method not in C_METHODS:
+            raise ParameterError(f"method {method!r} has no C loop; expected one of "
+                                 f"{list(C_METHODS)}")
+        t0, t1 = (float(v) for v in t_span)
+        if not t1 > t0:
+            raise ParameterError(f"t_span = {t_span!r}; expected t1 > t0")
+        n = self._n
+        y0 = np.ascontiguousarray(y0, dtype=np.float64).reshape(-1)
+        if y0.shape != (n,):
+            raise ParameterError(f"y0 has {y0.size} entries; expected {n}")
+        p = np.ascontiguousarray(p, dtype=np.float64)
+        rtol = float(rtol)
+        if rtol < 100 * np.finfo(float).eps:
+            warnings.warn(f"`rtol` is too low, setting to {100 * np.finfo(float).eps}",
+                          stacklevel=2)
+            rtol = 100 * np.finfo(float).eps
+        atol_v = np.ascontiguousarray(np.broadcast_to(np.asarray(atol, dtype=float), (n,)))
+        if np.any(atol_v < 0):
+            raise ParameterError("`atol` must be positive")
+        max_step = float(np.inf if max_step is None else max_step)
+        if not max_step > 0:
+            raise ParameterError("`max_step` must be positive")
+        fs = 0.0 if first_step is None else float(first_step)
+        if first_step is not None and not (0 < fs <= t1 - t0):
+            raise ParameterError("`first_step` must be positive and within t_span")
+        if t_eval is not None:
+            te = np.ascontiguousarray(t_eval, dtype=np.float64).reshape(-1)
+            if np.any(te < t0) or np.any(te > t1):
+                raise ParameterError("values in `t_eval` are not within `t_span`")
+            if np.any(np.diff(te) <= 0):
+                raise ParameterError("values in `t_eval` are not properly sorted")
+            n_eval = te.size
+        else:
+            te, n_eval = np.zeros(1), 0
+        tables = self.input_tables(inputs)
+        if tables is None:
+            raise ParameterError("the C loop needs inputs as numbers or tables (t, u); "
+                                 "an input is a Python function")
+        counts, ut, uv = tables
+        counts = np.ascontiguousarray(counts, dtype=np.dtype("l"))   # C long
+        z = np.zeros(max(1, len(self.equations.algebraic)))
+        sol = CSolution()
+        status = self._lib.bg_integrate_rk45(
+            t0, t1, _ptr(y0), _ptr(p), _ptr(counts), _ptr(ut), _ptr(uv), _ptr(z), rtol,
+            _ptr(atol_v), max_step, fs, n_eval, _ptr(te), ctypes.byref(sol))
+        try:
+            k = sol.n
+            if k:
+                t = np.ctypeslib.as_array(sol.t, shape=(k,)).copy()
+                y = np.ctypeslib.as_array(sol.y, shape=(k, n)).T.copy()
+            else:
+                t, y = np.empty(0), np.empty((n, 0))
+        finally:
+            self._lib.bg_free_solution(ctypes.byref(sol))
+        if status == -2:
+            # An RHS failure is an exception in the Python loop too.
+            try:
+                self._check(sol.rhs_code, sol.t_last)
+            except SimulationError as exc:
+                raise SimulationError(f"simulating '{self.equations.name}' failed at "
+                                      f"t = {sol.t_last:g}: {exc}") from None
+        message = STATUS_MESSAGES.get(status, f"status {status}")
+        return SimpleNamespace(t=t, y=y, nfev=int(sol.nfev), njev=int(sol.njev),
+                               nlu=int(sol.nlu), nsteps=int(sol.nsteps),
+                               nrejected=int(sol.nrejected), status=int(status),
+                               message=message, success=status >= 0, t_last=sol.t_last,
+                               path=f"C {method}")
+
+    # -- along trajectories: the numpy model ---------------------------------------
+    def evaluate(self, names, t, x, u_of_t, p):
+        return self.numpy_model.evaluate(names, t, x, u_of_t, p)
+
+    def velocities(self, t, x, u, p):
+        return self.numpy_model.velocities(t, x, u, p)
+
+    def mass_matrix(self, t, x, u, p):
+        return self.numpy_model.mass_matrix(t, x, u, p)
+
+
+def compiled_model(eqs, use_cache=True, cflags=DEFAULT_CFLAGS, cache_root=None):
+    """The compiled model of ``eqs``; the numpy model, with one
+    :class:`CompilerWarning`, when no C compiler is available.
+
+    Parameters
+    ----------
+    eqs : StateEquations
+    use_cache : bool
+        Reuse (and store) the compiled library in the on-disk cache.
+    cflags : tuple of str
+        Compiler flags (part of the cache key).
+    cache_root : path, optional
+        Overrides :func:`bondgraph.numeric.cache.cache_dir`.
+    """
+    if find_compiler() is None:
+        warnings.warn("no C compiler found (looked for $BONDGRAPH_CC, $CC, cc, gcc, "
+                      "clang); using the numpy backend instead. Install a C compiler "
+                      "for the compiled backend.", CompilerWarning, stacklevel=3)
+        return NumericModel(eqs)
+    return CompiledModel(eqs, build_library(eqs, tuple(cflags), use_cache, cache_root))

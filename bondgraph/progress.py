@@ -1,0 +1,140 @@
+"""Progress bars for long simulations and batches of runs (tqdm, optional).
+
+``progress=None`` (the default everywhere) shows a bar only when tqdm is
+installed *and* standard error is a terminal, and only once the work has
+taken more than :data:`DELAY` seconds; in a pipe, a log file or a test run it
+is silent. ``progress=True`` asks for a bar in any case and raises
+:class:`~bondgraph.exceptions.MissingDependencyError` if tqdm is missing;
+``progress=False`` never shows one.
+
+:func:`simulate` wraps the numeric model so the bar follows the integrator's
+time; :mod:`bondgraph.simulate` itself is unchanged (a model object with
+``rhs`` and ``parameter_vector`` is passed through as it is).
+
+Examples
+--------
+>>> list(track(range(3), progress=False))
+[0, 1, 2]
+"""
+
+import sys
+
+from .exceptions import MissingDependencyError
+
+__all__ = ["simulate", "track", "bar", "DELAY"]
+
+#: Seconds of work before a bar appears.
+DELAY = 1.5
+
+
+def _tqdm(progress):
+    if progress is False:
+        return None
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:
+        if progress:
+            raise MissingDependencyError(
+                "a progress bar needs tqdm, which is not installed; install it with "
+                "'pip install tqdm' (or the 'progress' extra of this package)") from None
+        return None
+    if progress is None and not _is_terminal():
+        return None
+    return tqdm
+
+
+def _is_terminal():
+    try:
+        return sys.stderr.isatty()
+    except (AttributeError, ValueError):
+        return False
+
+
+class _Silent:
+    """Stands for a bar that is not shown."""
+    n = 0
+
+    def update(self, n=1):
+        pass
+
+    def close(self):
+        pass
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+
+def bar(total=None, desc=None, progress=None, unit="it"):
+    """A progress bar (a tqdm object, or a silent stand-in; see the module docstring).
+    Use as a context manager; call ``update(n)``."""
+    tqdm = _tqdm(progress)
+    if tqdm is None:
+        return _Silent()
+    return tqdm(total=total, desc=desc, unit=unit, delay=0 if progress else DELAY,
+                leave=False, dynamic_ncols=True)
+
+
+def track(iterable, desc=None, total=None, progress=None):
+    """Iterate over ``iterable`` (a batch of runs) with a progress bar."""
+    if total is None and hasattr(iterable, "__len__"):
+        total = len(iterable)
+    with bar(total, desc, progress, unit="run") as b:
+        for item in iterable:
+            yield item
+            b.update(1)
+
+
+class _TrackedModel:
+    """A numeric model whose ``rhs`` moves a bar to the time it is called at."""
+
+    def __init__(self, model, t0, t1, b):
+        self._model = model
+        self._t0, self._span = t0, t1 - t0
+        self._bar = b
+        self._shown = 0
+        rhs = model.rhs
+
+        def tracked(t, x, u, p):
+            # Integer steps of 1/1000 of the span, so updates stay cheap.
+            step = int(1000 * (t - self._t0) / self._span)
+            if step > self._shown:
+                self._bar.update(min(step, 1000) - self._shown)
+                self._shown = min(step, 1000)
+            return rhs(t, x, u, p)
+        self.rhs = tracked
+
+    def __getattr__(self, name):
+        return getattr(self._model, name)
+
+
+def simulate(model, t_span, *args, progress=None, backend="numpy", **kwargs):
+    """:func:`bondgraph.simulate.simulate` with a progress bar over simulated time.
+
+    Arguments are those of :func:`bondgraph.simulate.simulate`, plus
+    ``progress`` (see the module docstring).
+    """
+    from .simulate import simulate as _simulate
+    if _tqdm(progress) is None:
+        return _simulate(model, t_span, *args, backend=backend, **kwargs)
+    try:
+        t0, t1 = (float(v) for v in t_span)
+    except (TypeError, ValueError):
+        return _simulate(model, t_span, *args, backend=backend, **kwargs)  # its error
+    num = _numeric(model, backend)
+    name = getattr(getattr(num, "equations", None), "name", "simulation")
+    with bar(1000, f"simulating {name}", progress, unit="‰") as b:
+        wrapped = _TrackedModel(num, t0, t1, b) if t1 > t0 else num
+        return _simulate(wrapped, t_span, *args, backend=backend, **kwargs)
+
+
+def _numeric(model, backend):
+    from .equations import StateEquations, derive_equations
+    from .numeric.model import numeric_model
+    if isinstance(model, StateEquations):
+        return numeric_model(model, backend)
+    if hasattr(model, "flatten"):
+        return numeric_model(derive_equations(model), backend)
+    return model

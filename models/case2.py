@@ -1,0 +1,132 @@
+"""Case 2 of the paper: four spin-ups from rest to 4, 8, 16 and 20 rad/s, 20 s
+each (PHYSICS item 13).
+
+Writes ω at z = 0 and z = L and the drive torque (Fig. 7 analogue) and the
+lateral displacement of the bit for 4 and 20 rad/s (Fig. 8 analogue). The
+model is derived once; the set-point is a parameter, so the four runs reuse
+the same numeric model.
+
+Run ``python -m models.case2 [--out DIR] [--t-end T] [--cross-section ring|paper]``.
+"""
+
+import argparse
+import os
+import sys
+import time
+
+import numpy as np
+
+from bondgraph import derive_equations
+from bondgraph.numeric import numeric_model
+from bondgraph.simulate import simulate
+
+from .case1 import METHODS
+from .drillstring import build
+from .report import lateral_tip, save_figure, spin_speeds, write_csv
+
+__all__ = ["build", "run", "main", "SETPOINTS"]
+
+SETPOINTS = (4.0, 8.0, 16.0, 20.0)
+
+
+def drive_torque(result, model, top_speed):
+    """The motor torque ``T_m``: the PI torque (the set-point source's effort) plus
+    the derivative part ``−K_d ω̇`` on the measured drive speed (differentiated
+    numerically from the trajectory; it is an inertia in the model)."""
+    gains = model.drive.gains
+    pi = result["e_drive.setpoint"]
+    omega = top_speed * gains["k_g"]
+    return pi - gains["K_d"] * np.gradient(omega, result.t)
+
+
+def run(out_dir="out/case2", t_end=20.0, cross_section="ring", method=None, backend="numpy",
+        setpoints=SETPOINTS, **options):
+    """Simulate the four spin-ups, write figures and tables; return a summary."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    method = method or METHODS.get(cross_section, "BDF")
+    t0 = time.perf_counter()
+    model = build(cross_section=cross_section, **options)
+    eqs = derive_equations(model)
+    num = numeric_model(eqs, backend=backend)
+    build_time = time.perf_counter() - t0
+    L = model.string.section.L
+    t_eval = np.linspace(0.0, t_end, int(round(t_end * 50)) + 1)
+    os.makedirs(out_dir, exist_ok=True)
+    runs = {}
+    for w in setpoints:
+        t1 = time.perf_counter()
+        res = simulate(num, (0.0, t_end), params={"f_drive.setpoint": w}, method=method,
+                       rtol=1e-6, atol=1e-8, t_eval=t_eval)
+        wall = time.perf_counter() - t1
+        top, bit = spin_speeds(res, eqs, L)
+        torque = drive_torque(res, model, top)
+        X, Y = lateral_tip(res, model)
+        runs[w] = dict(result=res, top=top, bit=bit, torque=torque, X=X, Y=Y, wall=wall)
+        write_csv(os.path.join(out_dir, f"spinup_{w:g}.csv"),
+                  ["t", "omega_top", "omega_bit", "drive_torque", "x_bit", "y_bit"],
+                  zip(res.t, top, bit, torque, X, Y))
+
+    fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    for w, r in runs.items():
+        line, = axes[0].plot(t_eval, r["top"], label=f"ω_sp = {w:g}: z = 0")
+        axes[0].plot(t_eval, r["bit"], "--", color=line.get_color(), label=f"z = L")
+        axes[1].plot(t_eval, r["torque"] / 1e3, color=line.get_color())
+    axes[0].set_ylabel("angular velocity [rad/s]")
+    axes[1].set_ylabel("drive torque [kN·m]")
+    axes[1].set_xlabel("time t [s]")
+    axes[0].legend(fontsize=7, ncol=2)
+    axes[0].set_title(f"Case 2: spin-up ({cross_section} section)")
+    save_figure(fig, os.path.join(out_dir, "speeds_torque.png"))
+
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    for w in (setpoints[0], setpoints[-1]):
+        ax.plot(t_eval, runs[w]["X"] * 1e3, label=f"x(L), ω_sp = {w:g} rad/s")
+        ax.plot(t_eval, runs[w]["Y"] * 1e3, "--", label=f"y(L), ω_sp = {w:g} rad/s")
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel("lateral position at z = L [mm]")
+    ax.legend(fontsize=7)
+    save_figure(fig, os.path.join(out_dir, "lateral_bit.png"))
+
+    tail = t_eval >= t_eval[-1] - min(2.0, 0.2 * t_end)
+    twist = {w: float(np.mean(np.interp(t_eval, r["result"].t, r["bit"])[tail]))
+             for w, r in runs.items()}
+    return dict(
+        case="case2", cross_section=cross_section, t_end=t_end, method=method,
+        backend=backend, build_time_s=build_time,
+        omega_top_end={w: float(r["top"][-1]) for w, r in runs.items()},
+        omega_bit_end=twist,
+        steady_torque={w: float(np.mean(r["torque"][tail])) for w, r in runs.items()},
+        max_lateral_bit={w: float(np.max(np.hypot(r["X"], r["Y"]))) for w, r in runs.items()},
+        t_rt={w: r["wall"] / t_end for w, r in runs.items()}, out_dir=out_dir)
+
+
+def format_summary(s):
+    lines = [f"Case 2 ({s['cross_section']} section, {s['t_end']:g} s per run, "
+             f"{s['method']}/{s['backend']}, model built in {s['build_time_s']:.2f} s):",
+             "    ω_sp   ω(0) end   ω(L) end   torque [N·m]   max |lateral(L)| [m]   t_rt"]
+    for w in s["omega_top_end"]:
+        lines.append(f"  {w:6g}   {s['omega_top_end'][w]:8.4f}   {s['omega_bit_end'][w]:8.4f}"
+                     f"   {s['steady_torque'][w]:12.1f}   {s['max_lateral_bit'][w]:20.3e}"
+                     f"   {s['t_rt'][w]:.4g}")
+    lines.append(f"  figures and tables in {s['out_dir']}/")
+    return "\n".join(lines)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="python -m models.case2", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", default="out/case2")
+    parser.add_argument("--t-end", type=float, default=20.0)
+    parser.add_argument("--cross-section", default="ring", choices=["ring", "paper"])
+    parser.add_argument("--backend", default="numpy")
+    args = parser.parse_args(argv)
+    s = run(args.out, t_end=args.t_end, cross_section=args.cross_section, backend=args.backend)
+    sys.stdout.write(format_summary(s) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,98 @@
+"""Case 3 of the paper: the 18-, 14- and 12-DOF models over 5 s with the
+changed settings (proportional gain ×10, drive inertia 80 kg·m², bottom
+damping 80 N·m·s/rad; set-point 5 rad/s, PHYSICS item 13), with the real-time
+ratio ``t_rt = wall time / simulated time`` of each (PHYSICS item 14).
+
+Run ``python -m models.case3 [--out DIR] [--t-end T] [--cross-section ring|paper]``.
+"""
+
+import argparse
+import os
+import sys
+
+import numpy as np
+
+from .case1 import METHODS
+from .drillstring import build, simulate_case
+from .report import lateral_tip, save_figure, spin_speeds, write_csv
+
+__all__ = ["build", "run", "main", "MODELS", "CASE3_OPTIONS"]
+
+#: Mode counts (n_x = n_y = n_z, n_r) of the three models.
+MODELS = {18: (4, 2), 14: (3, 1), 12: (2, 2)}
+#: The changed settings of Case 3.
+CASE3_OPTIONS = dict(K_factor=10.0, I_td=80.0, bottom_damping=80.0, setpoint=5.0)
+
+
+def run(out_dir="out/case3", t_end=5.0, cross_section="ring", method=None, backend="numpy",
+        models=tuple(MODELS), **options):
+    """Simulate the three models, write the Fig. 9 analogue; return a summary."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    method = method or METHODS.get(cross_section, "BDF")
+    os.makedirs(out_dir, exist_ok=True)
+    runs = {}
+    for dof in models:
+        n, n_r = MODELS[dof]
+        res, info = simulate_case(t_end=t_end, cross_section=cross_section, method=method,
+                                  backend=backend, n_x=n, n_y=n, n_z=n, n_r=n_r,
+                                  **{**CASE3_OPTIONS, **options})
+        eqs, model = info["equations"], info["model"]
+        top, bit = spin_speeds(res, eqs, model.string.section.L)
+        X, _ = lateral_tip(res, model)
+        runs[dof] = dict(t=res.t, top=top, bit=bit, X=X, t_rt=info["t_rt"],
+                         build=info["build_time"], nfev=res.nfev)
+        write_csv(os.path.join(out_dir, f"model_{dof}dof.csv"),
+                  ["t", "omega_top", "omega_bit", "u1e_bit"], zip(res.t, top, bit, X))
+
+    fig, axes = plt.subplots(3, 1, figsize=(7, 7.5), sharex=True)
+    for dof, r in runs.items():
+        axes[0].plot(r["t"], r["top"], label=f"n_q = {dof}")
+        axes[1].plot(r["t"], r["bit"])
+        axes[2].plot(r["t"], r["X"] * 1e3)
+    axes[0].set_ylabel("ω₀ [rad/s]")
+    axes[1].set_ylabel("ω_L [rad/s]")
+    axes[2].set_ylabel("u₁ₑ(L) [mm]")
+    axes[2].set_xlabel("time t [s]")
+    axes[0].legend(fontsize=8)
+    axes[0].set_title(f"Case 3: 18, 14 and 12 DOF ({cross_section} section)")
+    save_figure(fig, os.path.join(out_dir, "models.png"))
+    write_csv(os.path.join(out_dir, "realtime.csv"), ["dof", "t_rt", "build_s", "rhs_calls"],
+              [[d, r["t_rt"], r["build"], r["nfev"]] for d, r in runs.items()])
+    return dict(case="case3", cross_section=cross_section, t_end=t_end, method=method,
+                backend=backend, t_rt={d: r["t_rt"] for d, r in runs.items()},
+                build_time_s={d: r["build"] for d, r in runs.items()},
+                omega_bit_end={d: float(r["bit"][-1]) for d, r in runs.items()},
+                max_u1e={d: float(np.max(np.abs(r["X"]))) for d, r in runs.items()},
+                out_dir=out_dir)
+
+
+def format_summary(s):
+    lines = [f"Case 3 ({s['cross_section']} section, {s['t_end']:g} s, "
+             f"{s['method']}/{s['backend']}):",
+             "    n_q   t_rt (wall/sim)   build [s]   ω(L) end   max |u1e(L)| [m]"]
+    for d in s["t_rt"]:
+        lines.append(f"  {d:5d}   {s['t_rt'][d]:15.4g}   {s['build_time_s'][d]:9.2f}"
+                     f"   {s['omega_bit_end'][d]:8.4f}   {s['max_u1e'][d]:.3e}")
+    lines.append("  (the paper reports t_rt = 10.56, 1.47, 7.82)")
+    lines.append(f"  figures and tables in {s['out_dir']}/")
+    return "\n".join(lines)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="python -m models.case3", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", default="out/case3")
+    parser.add_argument("--t-end", type=float, default=5.0)
+    parser.add_argument("--cross-section", default="ring", choices=["ring", "paper"])
+    parser.add_argument("--backend", default="numpy")
+    args = parser.parse_args(argv)
+    s = run(args.out, t_end=args.t_end, cross_section=args.cross_section, backend=args.backend)
+    sys.stdout.write(format_summary(s) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

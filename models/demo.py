@@ -1,0 +1,67 @@
+"""Small demonstration models for the command line, its tests and the docs.
+
+``python -m bondgraph check models.demo:msd`` and friends use them as
+``module:function`` factories::
+
+    Se:F ⇀ 1:v ⇀ I:mass          mass-spring-damper, one common velocity v
+              ⇀ C:spring
+              ⇀ R:damper
+
+:func:`conflict` puts two effort sources on one 0-junction (a causal
+conflict); :func:`linked` is a hierarchical model (two instances of one
+spring-mass sub-model).
+"""
+
+from bondgraph import C, BondGraph, I, One, R, Se, Zero
+
+__all__ = ["msd", "conflict", "spring_mass", "linked"]
+
+
+def msd(m=1.0, k=4.0, b=0.5, F=1.0):
+    """Mass-spring-damper driven by a constant force ``F``.
+
+    States ``p_mass`` (momentum) and ``q_spring`` (extension);
+    ``dp/dt = F - k q - b p/m``, ``dq/dt = p/m``.
+    """
+    bg = BondGraph("msd")
+    bg.add(Se("F", F), One("v"), I("mass", m), C("spring", 1.0 / k), R("damper", b))
+    bg.connect("F", "v")
+    for name in ("mass", "spring", "damper"):
+        bg.connect("v", name)
+    bg.output("x", bg["spring"].state)
+    return bg
+
+
+def conflict():
+    """Two effort sources on one 0-junction: causality cannot be assigned."""
+    bg = BondGraph("conflict")
+    bg.add(Se("E1", 1.0), Se("E2", 2.0), Zero("node"), R("load", 1.0))
+    bg.connect("E1", "node")
+    bg.connect("E2", "node")
+    bg.connect("node", "load")
+    return bg
+
+
+def spring_mass(m=1.0, k=1.0):
+    """A sub-model: a mass on a 1-junction, a spring behind it; exposes ``drive``
+    (the mass's velocity junction) and ``tip`` (the spring's far end)."""
+    sub = BondGraph("spring_mass")
+    sub.add(One("v"), I("mass", m), Zero("f"), C("spring", 1.0 / k))
+    sub.connect("v", "mass")
+    sub.connect("v", "f")
+    sub.connect("f", "spring")
+    sub.expose("drive", "v")
+    sub.expose("tip", "f")
+    return sub
+
+
+def linked():
+    """Two spring-mass sub-models in series, driven by a force, damped at the tip."""
+    bg = BondGraph("linked")
+    bg.add(Se("F", 1.0), R("damper", 0.2))
+    bg.add(spring_mass(1.0, 4.0), name="first")
+    bg.add(spring_mass(0.5, 2.0), name="second")
+    bg.connect("F", "first.drive")
+    bg.connect("first.tip", "second.drive")
+    bg.connect("second.tip", "damper")
+    return bg
