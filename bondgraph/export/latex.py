@@ -55,6 +55,7 @@ def to_latex(eqs, environment="align*"):
             rows.append(f"M(q)\\,v &= b(q) \\quad ({n}\\times{n},\\ v = "
                         f"[{tex(v[0])}, \\dots, {tex(v[n - 1])}])")
     for s, f in zip(eqs.states, eqs.rhs):
-        rows.append(f"\\dot{{{symbols[s]}}} &= {tex(f)}")
+        head, sep, sub = symbols[s].partition("_")
+        rows.append(f"\\dot{{{head}}}{sep}{sub} &= {tex(f)}")
     body = " \\\\\n".join(rows)
     return f"\\begin{{{environment}}}\n{body}\n\\end{{{environment}}}"

@@ -86,13 +86,20 @@ def equations_key(eqs):
     written in code names (``x_0``, ``z_1``) so that dummies do not matter."""
     from .codegen import symbol_table
     table = symbol_table(eqs)
+    # The order of the algebraic unknowns may change from one derivation to the
+    # next (it follows set iteration); it is internal to the generated code, so
+    # the key names them by their (stable) bond-variable names and ignores the
+    # order of their residuals.
+    table.update({z: sympy.Symbol(f"z[{z.name}]") for z in eqs.algebraic})
 
     def canon(m):
         return None if m is None else sympy.ImmutableMatrix(m).xreplace(table)
+    residuals = () if eqs.residuals is None else tuple(sorted(
+        sympy.srepr(r.xreplace(table)) for r in eqs.residuals))
     return digest(eqs.name, eqs.state_names, eqs.input_names, eqs.parameter_names,
-                  tuple(s.name for s in eqs.velocities), len(eqs.algebraic),
-                  canon(eqs.rhs), canon(eqs.mass_matrix), canon(eqs.momenta),
-                  canon(eqs.residuals))
+                  tuple(s.name for s in eqs.velocities),
+                  tuple(sorted(z.name for z in eqs.algebraic)),
+                  canon(eqs.rhs), canon(eqs.mass_matrix), canon(eqs.momenta), residuals)
 
 
 def graph_key(graph):
