@@ -17,6 +17,7 @@ from .exceptions import (BondGraphError, CacheError, CausalityConflictError, Inv
                          MissingSymbolError, ParameterError, SimulationError,
                          UnresolvableError, ValidationError)
 from .graph import Bond, BondGraph
+from .simulate import SimulationResult, simulate
 from .symbols import Input, inputs, t
 
 __version__ = "0.1.0"
@@ -25,7 +26,7 @@ __all__ = [
     "BondGraph", "Bond", "Port", "Element", "Se", "Sf", "MSe", "MSf", "R", "C", "I",
     "CField", "IField", "ICField", "TF", "GY", "MTF", "MGY", "MultiportTF", "Zero", "One",
     "assign_causality", "CausalityResult", "derive_equations", "StateEquations",
-    "Input", "inputs", "t",
+    "Input", "inputs", "t", "simulate", "SimulationResult",
     "BondGraphError", "ValidationError", "InvalidPortError", "ParameterError",
     "CausalityConflictError", "UnresolvableError", "MissingSymbolError", "SimulationError",
     "CacheError",

@@ -24,7 +24,7 @@ import os
 import sys
 import traceback
 
-from .exceptions import BondGraphError, ModelFileError, ParameterError
+from .exceptions import BondGraphError, ModelFileError
 
 __all__ = ["main", "resolve_model", "parse_settings"]
 

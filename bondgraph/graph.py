@@ -129,7 +129,9 @@ class BondGraph:
             self._bonds = [b for b in self._bonds
                            if not (_owner(b.tail) is el or _owner(b.head) is el)]
         elif name in self._submodels:
-            del self._submodels[name]
+            # Keep `version` increasing: it sums the sub-models' versions (see
+            # `version`), so the removed one's share stays in our own count.
+            self._version += self._submodels.pop(name).version
             self._bonds = [b for b in self._bonds
                            if not any(isinstance(p, _SubPort) and p.instance == name
                                       for p in (b.tail, b.head))]
@@ -211,8 +213,16 @@ class BondGraph:
     # -- reading ----------------------------------------------------------------
     @property
     def version(self):
-        """Increases with every edit."""
-        return self._version
+        """Increases with every edit, including edits of a sub-model (which does
+        not know its parents, so the parent sums the sub-models' versions)."""
+        return self._tree_version(())
+
+    def _tree_version(self, stack):
+        if self in stack:  # a sub-model containing itself; reported by validate()
+            return 0
+        stack = stack + (self,)
+        return self._version + sum(sub._tree_version(stack)
+                                   for sub in self._submodels.values())
 
     @property
     def elements(self):
@@ -279,7 +289,7 @@ class BondGraph:
 
     def flatten(self):
         """A validated :class:`FlatGraph` snapshot of the whole hierarchy."""
-        if self._flat is None or self._flat.version != self._version:
+        if self._flat is None or self._flat.version != self.version:
             self.validate()
             self._flat = self._flatten(check=False)
         return self._flat
@@ -294,7 +304,7 @@ class BondGraph:
         """The flat snapshot of the bonds that resolve, and the problems found."""
         elements, bonds, origin, problems = {}, [], {}, []
         _flatten_into(self, "", {}, elements, bonds, origin, problems)
-        return FlatGraph(self.name, elements, tuple(bonds), self._version, origin,
+        return FlatGraph(self.name, elements, tuple(bonds), self.version, origin,
                          dict(self._outputs)), problems
 
 

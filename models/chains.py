@@ -12,12 +12,14 @@ inertia ``J<i>`` on it; the first shaft ``s1`` sits on ``w1`` (its other end
 is the ground, at rest); shaft ``s<i>`` (i > 1) sits on a 0-junction ``t<i>``
 between ``w<i-1>`` and ``w<i>`` (it twists by their relative velocity)::
 
-    C:s1 ↼ 1:w1 ⇀ 0:t2 ⇀ 1:w2 ⇀ 0:t3 ⇀ ... ⇀ 1:wN
+    C:s1 ↼ 1:w1 ↼ 0:t2 ↼ 1:w2 ↼ 0:t3 ↼ ... ↼ 1:wN
              ↓       ↓       ↓
             I:J1    C:s2    I:J2   ...
 
-The ``2N`` states are ``q_s<i>`` (shaft twist) and ``p_J<i>`` (momentum). The
-undamped natural frequencies are (fixed-free spring-mass chain)::
+The ``2N`` states are ``p_J<i>`` (momentum) and ``q_s<i>`` (shaft twist,
+``θ_i − θ_{i−1}`` with ``θ_0 = 0`` the ground), so that ``q̇_s<i> = ω_i − ω_{i−1}``
+and the shaft's torque ``q_s<i>/c`` acts as ``−`` on ``J<i>``, ``+`` on ``J<i−1>``.
+The undamped natural frequencies are (fixed-free spring-mass chain)::
 
     ω_j = 2 √(k/J) · sin((2j − 1) π / (2 (2N + 1))),   j = 1 … N
 
@@ -58,7 +60,9 @@ def torsional_chain(N, k=1.0, J=1.0):
             bg.connect("w1", "s1")
         else:
             bg.add(Zero(f"t{i}"))
-            bg.connect(f"w{i - 1}", f"t{i}")
-            bg.connect(f"t{i}", f"w{i}")
+            # Bonds point from w<i> towards w<i-1>, so the twist is θ_i − θ_{i-1}
+            # for every shaft, as for s1 (bonded from w1).
+            bg.connect(f"w{i}", f"t{i}")
+            bg.connect(f"t{i}", f"w{i - 1}")
             bg.connect(f"t{i}", f"s{i}")
     return bg

@@ -66,9 +66,6 @@ _MAX_NODES = 5000
 #: Largest exact power of numbers computed, in bits of the result.
 _MAX_POWER_BITS = 4096
 
-_BINARY = {ast.Add: sympy.Add, ast.Sub: None, ast.Mult: sympy.Mul, ast.Div: None,
-           ast.Pow: None}
-
 # SymPy classes to_text may write: anything else cannot be read back.
 _WRITABLE_ATOMS = (sympy.Integer, sympy.Rational, sympy.Float)
 _CLASS_NAMES = {getattr(f, "__name__", n): n for n, f in FUNCTIONS.items()

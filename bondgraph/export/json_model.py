@@ -54,7 +54,7 @@ import sympy
 
 from ..elements import (GY, MGY, MTF, TF, C, CField, I, ICField, IField, MSe, MSf,
                         MultiportTF, One, R, Se, Sf, Zero)
-from ..elements.base import Element, Port
+from ..elements.base import Port
 from ..exceptions import BondGraphError, ModelFileError
 from ..graph import BondGraph
 from ..symbols import Input

@@ -29,6 +29,7 @@ import hashlib
 import json
 import os
 import pickle
+import re
 import tempfile
 import warnings
 from pathlib import Path
@@ -81,25 +82,23 @@ def _canonical(obj):
 
 
 def equations_key(eqs):
-    """Structural hash of what is compiled from ``eqs``: names, and every
-    expression of the right-hand side, mass matrix, momenta and residuals
-    written in code names (``x_0``, ``z_1``) so that dummies do not matter."""
-    from .codegen import symbol_table
-    table = symbol_table(eqs)
+    """Structural hash of what is compiled from ``eqs``: the names, and the
+    srepr of the right-hand side, mass matrix, momenta and residuals."""
+    def canon(m):
+        # Dummies print their process-specific index; their names (bond
+        # variables, unique in a model) are what identifies them.
+        return None if m is None else _DUMMY_INDEX.sub("", sympy.srepr(m))
     # The order of the algebraic unknowns may change from one derivation to the
     # next (it follows set iteration); it is internal to the generated code, so
-    # the key names them by their (stable) bond-variable names and ignores the
-    # order of their residuals.
-    table.update({z: sympy.Symbol(f"z[{z.name}]") for z in eqs.algebraic})
-
-    def canon(m):
-        return None if m is None else sympy.ImmutableMatrix(m).xreplace(table)
-    residuals = () if eqs.residuals is None else tuple(sorted(
-        sympy.srepr(r.xreplace(table)) for r in eqs.residuals))
+    # the key ignores the order of the residuals.
+    residuals = () if eqs.residuals is None else tuple(sorted(canon(r) for r in eqs.residuals))
     return digest(eqs.name, eqs.state_names, eqs.input_names, eqs.parameter_names,
                   tuple(s.name for s in eqs.velocities),
                   tuple(sorted(z.name for z in eqs.algebraic)),
                   canon(eqs.rhs), canon(eqs.mass_matrix), canon(eqs.momenta), residuals)
+
+
+_DUMMY_INDEX = re.compile(r", dummy_index=\d+")
 
 
 def graph_key(graph):

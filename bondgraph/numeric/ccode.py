@@ -47,8 +47,18 @@ __all__ = ["c_source", "c_header", "c_symbol_table"]
 class _CPrinter(C99CodePrinter):
     """C99 with exact doubles and cheap integer powers."""
 
-    def __init__(self):
+    def __init__(self, names=None):
         super().__init__({"strict": True})
+        # Symbols are renamed while printing, not by xreplace beforehand:
+        # rebuilding big trees re-runs SymPy's constructors (Max/Min simplify
+        # their arguments), which took minutes for the drill string's Jacobian.
+        self._names = names or {}
+
+    def _print_Symbol(self, expr):
+        name = self._names.get(expr)
+        return name if name is not None else super()._print_Symbol(expr)
+
+    _print_Dummy = _print_Symbol
 
     def _print_Float(self, expr):
         # repr round-trips the double exactly, which the 1e-12 agreement needs.
@@ -85,18 +95,22 @@ class _CPrinter(C99CodePrinter):
 
 def c_symbol_table(eqs):
     """C names for every symbol: ``x[i]``, ``u[i]``, ``p[i]``, ``v[i]``, ``z[i]``, ``t``."""
-    return {s: sympy.Symbol(f"{c.name[0]}[{c.name[2:]}]") if c.name != "t" else c
+    return {s: f"{c.name[0]}[{c.name[2:]}]" if c.name != "t" else "t"
             for s, c in symbol_table(eqs).items()}
 
 
 def _block(exprs, table, printer, targets, indent="    ", tag="c"):
-    """CSE'd C assignments of ``exprs`` to ``targets`` (strings)."""
-    exprs = [sympy.sympify(e).xreplace(table) for e in exprs]
+    """CSE'd C assignments of ``exprs`` to ``targets`` (strings); ``table``
+    maps the model's symbols to C names."""
+    exprs = [sympy.sympify(e) for e in exprs]
     if not exprs:
         return []
-    temps, reduced = sympy.cse(exprs, symbols=sympy.numbered_symbols(f"{tag}_"),
+    temps, reduced = sympy.cse(exprs, symbols=sympy.numbered_symbols(f"_{tag}_cse"),
                                optimizations=None, order="none")
-    lines = [f"{indent}const double {s} = {printer.doprint(e)};" for s, e in temps]
+    printer._names = dict(table)
+    printer._names.update({s: f"{tag}_{i}" for i, (s, _) in enumerate(temps)})
+    lines = [f"{indent}const double {printer._names[s]} = {printer.doprint(e)};"
+             for s, e in temps]
     lines += [f"{indent}{tgt} = {printer.doprint(e)};" for tgt, e in zip(targets, reduced)]
     return lines
 
@@ -247,6 +261,33 @@ def _sparse_jacobian(exprs, wrt):
     return out
 
 
+def _jacobian_kind(eqs, jacobian):
+    if jacobian in (False, None):
+        return None
+    if jacobian is True:
+        jacobian = "auto"
+    if jacobian not in ("auto", "analytic", "fd"):
+        raise ValueError(f"jacobian = {jacobian!r}; expected 'auto', 'analytic', 'fd' or "
+                         f"False")
+    if eqs.algebraic:
+        return "fd"
+    if jacobian != "auto":
+        return jacobian
+    exprs = list(eqs.rhs)
+    if eqs.velocities:
+        exprs += list(eqs.mass_matrix) + list(eqs.momenta)
+    # SymPy differentiates Max/Min/Piecewise slowly (the drill string's wall
+    # contact: 30 s) and big trees superlinearly; such models get the
+    # finite-difference Jacobian, which costs 2n compiled right-hand sides.
+    size = 0
+    for e in exprs:
+        e = sympy.sympify(e)
+        if e.has(sympy.Max, sympy.Min, sympy.Piecewise):
+            return "fd"
+        size += sum(1 for _ in sympy.preorder_traversal(e))
+    return "analytic" if size <= 20000 else "fd"
+
+
 def c_source(eqs, prefix="bg", jacobian=True):
     """C99 source of the right-hand side (and its Jacobian) of ``eqs``.
 
@@ -255,8 +296,12 @@ def c_source(eqs, prefix="bg", jacobian=True):
     eqs : StateEquations
     prefix : str
         Prefix of every exported name (``PREFIX_rhs``, ``PREFIX_NX``...).
-    jacobian : bool
-        Also generate ``PREFIX_jacobian``.
+    jacobian : {"auto", "analytic", "fd"} or bool
+        Generate ``PREFIX_jacobian``: ``"analytic"`` (symbolic, see the module
+        docstring), ``"fd"`` (central differences of the compiled right-hand
+        side, ~1e-10 relative), ``"auto"`` or True (analytic unless the model
+        has algebraic unknowns, Max/Min/Piecewise, or more than 20 000
+        expression nodes), False (none).
 
     Returns
     -------
@@ -265,6 +310,7 @@ def c_source(eqs, prefix="bg", jacobian=True):
         see the module docstring for the functions it defines.
     """
     prefix = safe_identifier(prefix)
+    jac_kind = _jacobian_kind(eqs, jacobian)
     table = c_symbol_table(eqs)
     printer = _CPrinter()
     nx, nu, npar = len(eqs.states), len(eqs.inputs), len(eqs.parameters)
@@ -340,15 +386,16 @@ def c_source(eqs, prefix="bg", jacobian=True):
     out += body
     rhs_table = dict(table)
     if nz:
-        rhs_table.update({s: sympy.Symbol(f"zl[{i}]") for i, s in enumerate(eqs.algebraic)})
+        rhs_table.update({s: f"zl[{i}]" for i, s in enumerate(eqs.algebraic)})
     out += _block(list(eqs.rhs), rhs_table, printer, [f"dx[{i}]" for i in range(nx)], tag="c")
     out += ["    return BG_OK;", "}"]
 
-    if jacobian:
-        out.append(f"\nint {prefix}_jacobian(double t, const double *x, const double *u, "
+    if jac_kind:
+        out.append(f"\n/* Jacobian: {jac_kind} */")
+        out.append(f"int {prefix}_jacobian(double t, const double *x, const double *u, "
                    f"const double *p, double *z, double *J)\n{{")
         out.append("    " + unused)
-        if nz:
+        if jac_kind == "fd":
             out += _fd_jacobian(prefix, P, nx)
         else:
             out += _analytic_jacobian(eqs, prefix, table, printer, nx, nv)

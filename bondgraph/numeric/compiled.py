@@ -104,7 +104,7 @@ def compile_shared(source, out_path, cc=None, cflags=DEFAULT_CFLAGS):
 
 
 def build_library(eqs, cflags=DEFAULT_CFLAGS, use_cache=True, cache_root=None,
-                  jacobian=True):
+                  jacobian="auto"):
     """Generate, compile (or fetch from the cache) the library of ``eqs``.
 
     Returns
@@ -119,7 +119,7 @@ def build_library(eqs, cflags=DEFAULT_CFLAGS, use_cache=True, cache_root=None,
         raise BondGraphError("no C compiler found")
     key = _cache.digest("compiled", _cache.equations_key(eqs), __version__,
                         _generator_version(), _compiler_id(cc), tuple(cflags),
-                        {"jacobian": bool(jacobian)})
+                        {"jacobian": jacobian})
     if use_cache:
         hit = _cache.load_library_entry(key, cache_root)
         if hit is not None:
@@ -127,7 +127,7 @@ def build_library(eqs, cflags=DEFAULT_CFLAGS, use_cache=True, cache_root=None,
             return SimpleNamespace(path=path, source=source, from_cache=True, key=key,
                                    build_time=0.0)
     start = time.perf_counter()
-    source = c_source(eqs, prefix="bg", jacobian=True) + INTEGRATOR_C
+    source = c_source(eqs, prefix="bg", jacobian=jacobian) + INTEGRATOR_C
     with tempfile.TemporaryDirectory(prefix="bondgraph-build-") as tmp:
         built = compile_shared(source, Path(tmp) / "model.so", cc, cflags)
         elapsed = time.perf_counter() - start
@@ -427,7 +427,8 @@ class CompiledModel(NumericModel):
         return self.numpy_model.mass_matrix(t, x, u, p)
 
 
-def compiled_model(eqs, use_cache=True, cflags=DEFAULT_CFLAGS, cache_root=None):
+def compiled_model(eqs, use_cache=True, cflags=DEFAULT_CFLAGS, cache_root=None,
+                   jacobian="auto"):
     """The compiled model of ``eqs``; the numpy model, with one
     :class:`CompilerWarning`, when no C compiler is available.
 
@@ -440,10 +441,15 @@ def compiled_model(eqs, use_cache=True, cflags=DEFAULT_CFLAGS, cache_root=None):
         Compiler flags (part of the cache key).
     cache_root : path, optional
         Overrides :func:`bondgraph.numeric.cache.cache_dir`.
+    jacobian : {"auto", "analytic", "fd"}
+        How ``jacobian()`` is generated (see :func:`~bondgraph.numeric.ccode.c_source`).
     """
     if find_compiler() is None:
         warnings.warn("no C compiler found (looked for $BONDGRAPH_CC, $CC, cc, gcc, "
                       "clang); using the numpy backend instead. Install a C compiler "
                       "for the compiled backend.", CompilerWarning, stacklevel=3)
         return NumericModel(eqs)
-    return CompiledModel(eqs, build_library(eqs, tuple(cflags), use_cache, cache_root))
+    if jacobian not in ("auto", "analytic", "fd"):
+        raise ParameterError(f"jacobian = {jacobian!r}; expected 'auto', 'analytic' or 'fd'")
+    return CompiledModel(eqs, build_library(eqs, tuple(cflags), use_cache, cache_root,
+                                            jacobian))

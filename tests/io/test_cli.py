@@ -2,9 +2,12 @@
 
 import json
 import os
+import subprocess
+import sys
 
 import pytest
 
+from bondgraph.cli import main
 from bondgraph.export.json_model import save
 from models.demo import msd
 
@@ -19,21 +22,41 @@ def model_file(tmp_path_factory):
     return str(path)
 
 
-@pytest.mark.parametrize("command", [[], ["run"], ["check"], ["equations"], ["draw"]])
-def test_every_command_has_help(command, cli):
-    res = cli(*command, "--help")
+def call(argv, capsys):
+    """Run the command line in this process (fast); returns (status, stdout, stderr)."""
+    try:
+        status = main(argv)
+    except SystemExit as exc:
+        status = exc.code
+    out = capsys.readouterr()
+    return status, out.out, out.err
+
+
+def test_help_through_the_module(cli):
+    res = cli("--help")
     assert res.returncode == 0
-    assert "usage:" in res.stdout
+    assert "usage: bondgraph" in res.stdout
+
+
+@pytest.mark.parametrize("command", [["run"], ["check"], ["equations"], ["draw"]])
+def test_every_command_has_help(command, capsys):
+    status, out, _ = call([*command, "--help"], capsys)
+    assert status == 0
+    assert f"usage: bondgraph {command[0]}" in out
 
 
 @pytest.mark.parametrize("model", ["models.demo:msd", "FILE"])
-def test_check_prints_the_report(model, model_file, cli):
-    res = cli("check", model_file if model == "FILE" else model)
-    assert res.returncode == 0, res.stderr
-    assert "states (2): p_mass, q_spring" in res.stdout
-    assert "derivative causality: none" in res.stdout
-    assert "algebraic loops: none" in res.stdout
-    assert "conflicts: none" in res.stdout
+def test_check_prints_the_report(model, model_file, cli, capsys):
+    if model == "FILE":
+        status, out, err = call(["check", model_file], capsys)
+    else:
+        res = cli("check", model)
+        status, out, err = res.returncode, res.stdout, res.stderr
+    assert status == 0, err
+    assert "states (2): p_mass, q_spring" in out
+    assert "derivative causality: none" in out
+    assert "algebraic loops: none" in out
+    assert "conflicts: none" in out
 
 
 def test_check_exits_nonzero_on_a_conflict(cli):
@@ -45,15 +68,22 @@ def test_check_exits_nonzero_on_a_conflict(cli):
 
 @pytest.mark.parametrize("fmt, marker", [("latex", "\\begin{align*}"), ("python", "def rhs"),
                                          ("json", '"rhs"')])
-def test_equations_formats(fmt, marker, model_file, cli):
-    res = cli("equations", model_file, "--format", fmt)
+def test_equations_formats(fmt, marker, model_file, capsys):
+    status, out, err = call(["equations", model_file, "--format", fmt], capsys)
+    assert status == 0, err
+    assert marker in out
+
+
+def test_equations_through_the_module(model_file, cli):
+    res = cli("equations", model_file)
     assert res.returncode == 0, res.stderr
-    assert marker in res.stdout
+    assert "\\dot" in res.stdout and "q_{spring}" in res.stdout
 
 
-def test_equations_json_content(cli):
-    res = cli("equations", "models.demo:msd", "-f", "json")
-    doc = json.loads(res.stdout)
+def test_equations_json_content(capsys):
+    status, out, _ = call(["equations", "models.demo:msd", "-f", "json"], capsys)
+    assert status == 0
+    doc = json.loads(out)
     assert doc["states"] == ["p_mass", "q_spring"]
     assert doc["inputs"] == []
     assert doc["parameters"] == {"C_spring": 0.25, "I_mass": 1.0, "R_damper": 0.5,
@@ -74,34 +104,39 @@ def test_equations_c_uses_the_c_exporter_or_says_it_is_missing(cli):
         assert res.stdout.strip()
 
 
-def test_equations_c_to_a_file_writes_source_and_header(tmp_path, cli):
+def test_equations_c_to_a_file_writes_source_and_header(tmp_path, capsys):
     pytest.importorskip("bondgraph.export.c")
-    res = cli("equations", "models.demo:msd", "-f", "c", "-o", str(tmp_path / "msd.c"))
-    assert res.returncode == 0, res.stderr
+    status, _, err = call(["equations", "models.demo:msd", "-f", "c", "-o",
+                           str(tmp_path / "msd.c")], capsys)
+    assert status == 0, err
     assert (tmp_path / "msd.c").read_text().strip()
     assert (tmp_path / "msd.h").read_text().strip()
 
 
-def test_equations_to_a_file(tmp_path, cli):
+def test_equations_to_a_file(tmp_path, capsys):
     out = tmp_path / "eqs.tex"
-    res = cli("equations", "models.demo:msd", "-o", str(out))
-    assert res.returncode == 0, res.stderr
-    assert "\\dot{p_{mass}}" in out.read_text()
+    status, _, err = call(["equations", "models.demo:msd", "-o", str(out)], capsys)
+    assert status == 0, err
+    text = out.read_text()
+    assert "\\dot" in text and "p_{mass}" in text
 
 
 @pytest.mark.parametrize("ext", ["svg", "png"])
 def test_draw(ext, tmp_path, model_file, cli):
     out = tmp_path / f"g.{ext}"
-    res = cli("draw", model_file, "-o", str(out))
-    assert res.returncode == 0, res.stderr
+    if ext == "svg":
+        res = cli("draw", model_file, "-o", str(out))
+        assert res.returncode == 0, res.stderr
+    else:
+        assert main(["draw", model_file, "-o", str(out)]) == 0
     data = out.read_bytes()
     assert data.startswith(b"<svg" if ext == "svg" else b"\x89PNG")
 
 
-def test_draw_expanded_hierarchy(tmp_path, cli):
+def test_draw_expanded_hierarchy(tmp_path, capsys):
     out = tmp_path / "linked.svg"
-    res = cli("draw", "models.demo:linked", "--expand", "-o", str(out))
-    assert res.returncode == 0, res.stderr
+    status, _, err = call(["draw", "models.demo:linked", "--expand", "-o", str(out)], capsys)
+    assert status == 0, err
     assert "first.mass" in out.read_text()
 
 
@@ -128,11 +163,17 @@ def test_run_a_factory_writes_csv_and_plot(tmp_path, cli):
     ["run", "models.demo:msd", "--set", "unknown_name=3"],
     ["check", "models.demo:msd", "--set", "unknown_option=3"],
 ])
-def test_bad_arguments_exit_2_with_one_line(args, cli):
-    res = cli(*args)
-    assert res.returncode == 2, (res.stdout, res.stderr)
-    lines = res.stderr.strip().splitlines()
+def test_bad_arguments_exit_2_with_one_line(args, capsys):
+    status, out, err = call(args, capsys)
+    assert status == 2, (out, err)
+    lines = err.strip().splitlines()
     assert len(lines) == 1 and "error:" in lines[0]
+
+
+def test_bad_arguments_through_the_module(cli):
+    res = cli("equations", "models.demo:msd", "--format", "fortran")
+    assert res.returncode == 2
+    assert res.stderr.count("\n") == 1 and "invalid choice: 'fortran'" in res.stderr
 
 
 @pytest.mark.parametrize("model, message", [
@@ -141,12 +182,12 @@ def test_bad_arguments_exit_2_with_one_line(args, cli):
     ("models.demo:no_such_factory", "has no 'no_such_factory'"),
     ("no_such_module:f", "cannot import module"),
 ])
-def test_a_missing_model_is_one_line_and_nonzero(model, message, cli):
-    res = cli("check", model)
-    assert res.returncode == 1
-    lines = res.stderr.strip().splitlines()
+def test_a_missing_model_is_one_line_and_nonzero(model, message, capsys):
+    status, _, err = call(["check", model], capsys)
+    assert status == 1
+    lines = err.strip().splitlines()
     assert len(lines) == 1 and message in lines[0]
-    assert "Traceback" not in res.stderr
+    assert "Traceback" not in err
 
 
 def test_debug_shows_the_traceback(cli):
@@ -167,10 +208,16 @@ def test_a_bad_model_file_names_the_entry(tmp_path, cli):
 
 
 @pytest.mark.skipif(not HAS_CASE1, reason="models/case1.py not written yet")
-def test_case1_short_run_and_check(tmp_path, cli):
-    res = cli("run", "case1", "--set", "t_end=0.5", "--out", str(tmp_path), timeout=300)
-    assert res.returncode == 0, res.stderr
-    assert os.listdir(tmp_path)
-    res = cli("check", "case1", timeout=300)
-    assert res.returncode == 0, res.stderr
-    assert "states (" in res.stdout
+def test_case1_short_run_and_check(tmp_path):
+    # The two commands run concurrently: each builds the 18-DOF model (seconds).
+    env = dict(os.environ, PYTHONPATH=ROOT, MPLBACKEND="Agg")
+    commands = {"run": ["run", "case1", "--set", "t_end=0.5", "--out", str(tmp_path / "run")],
+                "check": ["check", "case1"]}
+    procs = {k: subprocess.Popen([sys.executable, "-m", "bondgraph", *argv], cwd=ROOT, env=env,
+                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+             for k, argv in commands.items()}
+    results = {k: (p.communicate(timeout=300), p.returncode) for k, p in procs.items()}
+    for k, ((out, err), status) in results.items():
+        assert status == 0, (k, err)
+    assert os.listdir(tmp_path / "run")
+    assert "states (" in results["check"][0][0]

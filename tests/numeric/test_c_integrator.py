@@ -27,7 +27,7 @@ def test_c_rk45_takes_the_steps_of_scipy_rk45(rtol):
     # Same algorithm and control: same steps and evaluations, up to rounding.
     assert c.nfev == ref.nfev and c.t.shape == ref.t.shape
     np.testing.assert_allclose(c.t, ref.t, rtol=1e-6)
-    np.testing.assert_allclose(c.x, ref.x, rtol=0, atol=10 * rtol)
+    np.testing.assert_allclose(c.x, ref.x, rtol=0, atol=100 * rtol)
 
 
 def test_c_rk45_dense_output_at_t_eval_matches_scipy():

@@ -57,11 +57,11 @@ def test_jacobian_matches_finite_differences(name):
 
 
 def test_mass_matrix_not_spd_raises():
-    from bondgraph.exceptions import SimulationError
     import sympy as sp
+
     from bondgraph import BondGraph, ICField, One, Se, derive_equations
-    a = sp.Symbol("a")
-    q = sp.symbols("q")
+    from bondgraph.exceptions import SimulationError
+    q = sp.Symbol("q")
     g = BondGraph("bad")
     g.add(ICField("f", [q], mass_matrix=sp.Matrix([[sp.cos(q)]]), potential=0),
           Se("S", 0.0), One("j"))
@@ -71,7 +71,6 @@ def test_mass_matrix_not_spd_raises():
     x = np.array([3.0, 1.0])               # cos(3) < 0: not positive definite
     with pytest.raises(SimulationError, match="not positive definite"):
         fast.rhs(0.0, x, np.zeros(0), np.zeros(len(fast.parameter_names)))
-    del a
 
 
 def test_no_compiler_falls_back_to_numpy_with_one_warning(monkeypatch):
@@ -101,3 +100,15 @@ def test_outputs_of_a_compiled_simulation():
                  backend="compiled", rtol=1e-10, atol=1e-12)
     H = r["H"]
     assert abs(H.max() - H.min()) < 1e-7 * abs(H[0])
+
+
+def test_finite_difference_jacobian_option():
+    eqs = cart_pendulum()
+    exact = numeric_model(eqs, "compiled", jacobian="analytic")
+    fd = numeric_model(eqs, "compiled", jacobian="fd")
+    assert "Jacobian: fd" in fd.sources["c"] and "Jacobian: analytic" in exact.sources["c"]
+    x, u, p = np.array([0.2, 0.9, -0.4, 0.3]), np.array([0.1]), np.array([0.0])
+    np.testing.assert_allclose(fd.jacobian(0, x, u, p), exact.jacobian(0, x, u, p),
+                               atol=1e-8)
+    with pytest.raises(ValueError, match="expected 'auto', 'analytic' or 'fd'"):
+        numeric_model(eqs, "compiled", jacobian="symbolic")
