@@ -21,8 +21,10 @@ __all__ = ["add_top_support", "DEFAULT_STIFFNESS", "DEFAULT_DAMPING"]
 
 #: Stiff but not numerically stiff: the 21.5 t string on 1e7 N/m rings at ~3.4 Hz.
 DEFAULT_STIFFNESS = 1.0e7
-#: Near critical damping for the rigid translations of the Table 1 string.
-DEFAULT_DAMPING = 8.0e5
+#: Damping ratio about 0.5 on the top's z-translation of the Table 1 string
+#: (eigenvalues about -50 ± 83i s⁻¹); heavier damping only adds fast, stiff
+#: real modes (8e5 N·s/m gave -532 s⁻¹ and halved explicit step sizes).
+DEFAULT_DAMPING = 1.0e5
 
 
 def add_top_support(string, stiffness=DEFAULT_STIFFNESS, damping=DEFAULT_DAMPING,

@@ -53,14 +53,21 @@ class DrillStringField(ICField):
     -----
     ``M(q)`` is never inverted symbolically: the core leaves the velocities
     as the solution of ``M(q) v = p`` (mass-matrix form), which generated code
-    solves by Cholesky. ``∂T/∂q`` at fixed velocities is derived by the core
-    from ``½ vᵀ M(q) v``.
+    solves by Cholesky. ``∂T/∂q`` at fixed velocities is given to the core
+    from :meth:`StringEnergy.kinetic_gradient` (exact, and far cheaper than
+    differentiating ``½ vᵀ M(q) v``).
     """
 
     def __init__(self, name, energy, gravity=True):
         potential = energy.strain_energy + (energy.gravity_potential if gravity else 0)
+
+        def kinetic_gradient(q, v):
+            # In the symbols the core passes (the field's states and velocities).
+            rename = dict(zip(energy.q, q))
+            return [g.xreplace(rename) for g in energy.kinetic_gradient(list(v))]
+
         super().__init__(name, list(energy.q), mass_matrix=energy.mass_matrix,
-                         potential=potential)
+                         potential=potential, kinetic_gradient=kinetic_gradient)
         self.gravity = bool(gravity)
         self.string = energy
 

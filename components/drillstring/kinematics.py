@@ -191,6 +191,7 @@ class StringEnergy:
     gravity_potential: sp.Expr
     _centreline: sp.ImmutableMatrix = field(repr=False)
     _shape_symbols: tuple = field(repr=False)
+    _gradient: object = field(default=None, repr=False, compare=False)
 
     # -- bookkeeping -------------------------------------------------------
     @property
@@ -222,6 +223,33 @@ class StringEnergy:
         """``T = 1/2 qdot^T M(q) qdot`` [J] (eq. 13)."""
         dq = sp.Matrix(self.dq)
         return sp.Rational(1, 2) * (dq.T * self.mass_matrix * dq)[0, 0]
+
+    def kinetic_gradient(self, v=None) -> tuple:
+        """``dT/dq`` at fixed velocities ``v``: n_q expressions in ``q`` and ``v``.
+
+        Exact (the same quadrature as :attr:`mass_matrix`) and equal to
+        ``diff(1/2 v^T M(q) v, q_i)``, but built without differentiating
+        ``M``: the modal-integral part of ``M`` is differentiated entry by
+        entry, each only with respect to the coordinates it contains, and the
+        node-sum part is the sum over the quadrature nodes ``s_k`` of the
+        derivatives of the energy density, through the point quantities
+        ``u(s_k)``, ``psi(s_k)`` and ``theta``::
+
+            dT/dq_i = ... + L sum_k w_k N_i(s_k) [dt/du_x]_k      (q_i in q_x)
+                          + L sum_k w_k Y_j(s_k) [dt/dpsi]_k      (q_i = q_psi_j)
+
+        so that each node's bracket is one subexpression shared by every
+        coordinate of its group.
+
+        Parameters
+        ----------
+        v : sequence of sympy.Symbol, optional
+            Velocity symbols; :attr:`dq` by default.
+        """
+        v = tuple(self.dq) if v is None else tuple(v)
+        if len(v) != self.n_q:
+            raise ParameterError(f"v has {len(v)} symbols; expected {self.n_q}")
+        return self._gradient(v)
 
     @property
     def potential_energy(self) -> sp.Expr:
@@ -387,6 +415,10 @@ class _Integrator:
 
     def __call__(self, expr) -> sp.Expr:
         """``L int_0^1 expr ds`` for an expanded polynomial in the placeholders."""
+        return sp.Add(*self.split(expr))
+
+    def split(self, expr) -> tuple:
+        """``L int_0^1 expr ds`` as ``(part by modal integrals, part by node sums)``."""
         groups: dict = {}
         for term in sp.Add.make_args(sp.expand(expr)):
             shape_key, psi_key, rest = [], [], []
@@ -400,18 +432,132 @@ class _Integrator:
             key = (tuple(sorted(shape_key, key=lambda t: t[0].dummy_index)),
                    tuple(sorted(psi_key, key=lambda t: t[0].dummy_index)))
             groups.setdefault(key, []).append(sp.Mul(*rest))
-        out = []
+        const, nodal = [], []
         for (shape_key, psi_key), rests in groups.items():
             coeff = sp.Add(*rests)
             if coeff == 0:
                 continue
             if psi_key:
-                out.append(self.L * coeff * self._node_sum(shape_key, psi_key))
+                nodal.append(self.L * coeff * self._node_sum(shape_key, psi_key))
             else:
                 val = self._const(shape_key)
                 if val != 0.0:
-                    out.append(sp.Float(self.L * val) * coeff)
-        return sp.Add(*out)
+                    const.append(sp.Float(self.L * val) * coeff)
+        return sp.Add(*const), sp.Add(*nodal)
+
+
+class _GradientBuilder:
+    """``dT/dq`` at fixed velocities (see :meth:`StringEnergy.kinetic_gradient`)."""
+
+    def __init__(self, q, n, const_entries, rotation, section, mu, m1, sigma, psi_gens, psi,
+                 psi_at_nodes, s_nodes, w_nodes):
+        self.q, self.n, self.const_entries = q, n, const_entries
+        self.rotation, self.L = rotation, float(section.L)
+        self.mu, self.m1, self.sigma = mu, m1, sigma
+        self.psi_gens, self.psi = psi_gens, psi
+        self.psi_at_nodes, self.s_nodes, self.w_nodes = psi_at_nodes, s_nodes, w_nodes
+        self._density = None
+
+    def _nodal_density(self):
+        # The twist-dependent part of the kinetic-energy density, a polynomial in
+        # point placeholders: theta (ct, st), velocities, u, u_dot, psi, psi_dot.
+        if self._density is not None:
+            return self._density
+        P = dict(ct=sp.Dummy("ct"), st=sp.Dummy("st"), vth=sp.Dummy("vth"),
+                 psid=sp.Dummy("psid"))
+        vr = [sp.Dummy(f"v{a}") for a in "xyz"]
+        u = [sp.Dummy(f"u{a}") for a in "xyz"]
+        ud = [sp.Dummy(f"ud{a}") for a in "xyz"]
+        ct, st = P["ct"], P["st"]
+        R = sp.Matrix([[ct, -st, 0], [st, ct, 0], [0, 0, 1]])
+        dR = sp.Matrix([[-st, -ct, 0], [ct, -st, 0], [0, 0, 0]])
+        if self.rotation == "exact":
+            cp, spp = self.psi_gens
+            Rp = sp.Matrix([[cp, -spp, 0], [spp, cp, 0], [0, 0, 1]])
+            dRp = sp.Matrix([[-spp, -cp, 0], [cp, -spp, 0], [0, 0, 0]])
+        else:
+            Rp = _rz(self.psi, _taylor_cos, _taylor_sin)
+            dRp = sp.diff(Rp, self.psi)
+        adot = sp.Matrix(vr) + dR * sp.Matrix(u) * P["vth"] + R * sp.Matrix(ud)
+        Bdot = dR * Rp * P["vth"] + R * dRp * P["psid"]
+        dens = (self.mu / 2 * (adot.T * adot)[0, 0] + (adot.T * Bdot * self.m1)[0, 0]
+                + (Bdot.T * Bdot * self.sigma).trace() / 2)
+        dens = _reduce_pythagorean(dens, ct, st)
+        if self.rotation == "exact":
+            dens = _reduce_pythagorean(dens, cp, spp)
+        nodal = sp.Add(*[t for t in sp.Add.make_args(dens) if t.has(*self.psi_gens)])
+        if self.rotation == "exact":
+            d_psi = -spp * sp.diff(nodal, cp) + cp * sp.diff(nodal, spp)
+        else:
+            d_psi = sp.diff(nodal, self.psi)
+        parts = {"theta": sp.expand(-st * sp.diff(nodal, ct) + ct * sp.diff(nodal, st)),
+                 "qx": sp.diff(nodal, u[0]), "qy": sp.diff(nodal, u[1]),
+                 "qz": sp.diff(nodal, u[2]), "qpsi": sp.expand(d_psi)}
+        # Factored (e.g. (theta_dot + psi_dot) (...)), so that a node weight
+        # times a bracket stays one product: a number times a bare sum would be
+        # distributed by SymPy, losing the bracket shared by the coordinates.
+        parts = {k: sp.factor(e) if e != 0 else e for k, e in parts.items()}
+        self._density = (P, vr, u, ud, parts)
+        return self._density
+
+    def __call__(self, v):
+        q = self.q
+        n_q = len(q)
+        grad = [[] for _ in range(n_q)]
+        # Modal-integral part: 1/2 v^T M_c v, entry by entry.
+        qset = set(q)
+        for (k, l), entry in self.const_entries.items():
+            if entry == 0:
+                continue
+            weight = v[k] * v[l] if k != l else v[k] ** 2 / 2
+            for sym in entry.free_symbols & qset:
+                d = sp.diff(entry, sym)
+                if d != 0:
+                    grad[q.index(sym)].append(weight * d)
+        if self.psi_at_nodes:
+            self._add_nodal(v, grad)
+        return tuple(sp.Add(*g) for g in grad)
+
+    def _add_nodal(self, v, grad):
+        P, vr, u, ud, parts = self._nodal_density()
+        n_x, n_y, n_z, n_r = self.n
+        q = self.q
+        idx = {}
+        i = 4
+        for key, m in (("qx", n_x), ("qy", n_y), ("qz", n_z), ("qpsi", n_r)):
+            idx[key] = list(range(i, i + m))
+            i += m
+        s, w = self.s_nodes, self.w_nodes
+        n_lat, n_sin = max(n_x, n_y), max(n_z, n_r)
+        shape = {"qx": lateral_shapes(n_lat, s), "qy": lateral_shapes(n_lat, s),
+                 "qz": sine_shapes(n_sin, s), "qpsi": sine_shapes(n_sin, s)}
+
+        def comb(values, syms):
+            return sp.Add(*[sp.Float(c) * x for c, x in zip(values, syms) if c != 0.0])
+
+        theta = q[3]
+        base = {P["ct"]: sp.cos(theta), P["st"]: sp.sin(theta), P["vth"]: v[3],
+                vr[0]: v[0], vr[1]: v[1], vr[2]: v[2]}
+        live = {key: e for key, e in parts.items() if e != 0 and (key == "theta" or idx[key])}
+        for kk in range(len(s)):
+            sub = dict(base)
+            for a, key in enumerate(("qx", "qy", "qz")):
+                vals = shape[key][:len(idx[key]), kk]
+                sub[u[a]] = comb(vals, [q[j] for j in idx[key]])
+                sub[ud[a]] = comb(vals, [v[j] for j in idx[key]])
+            sub[P["psid"]] = comb(shape["qpsi"][:n_r, kk], [v[j] for j in idx["qpsi"]])
+            sub.update(self.psi_at_nodes[kk])
+            for key, expr in live.items():
+                g = expr.xreplace(sub)
+                if g == 0:
+                    continue
+                if key == "theta":
+                    grad[3].append(sp.Float(self.L * w[kk]) * g)
+                    continue
+                vals = shape[key][:len(idx[key]), kk]
+                for j, c in zip(idx[key], vals):
+                    if c != 0.0:
+                        grad[j].append(sp.Float(self.L * w[kk] * c) * g)
 
 
 def string_energy(section: PipeSection | None = None, n_x: int = 4, n_y: int = 4,
@@ -545,7 +691,7 @@ def string_energy(section: PipeSection | None = None, n_x: int = 4, n_y: int = 4
                             s_nodes, w_nodes, section.L)
 
     cols = [Ja[:, k] for k in range(n_q)]
-    entries = {}
+    entries, const_entries = {}, {}
     for k in range(n_q):
         for l in range(k, n_q):
             dens = mu * (cols[k].T * cols[l])[0, 0]
@@ -556,8 +702,18 @@ def string_energy(section: PipeSection | None = None, n_x: int = 4, n_y: int = 4
             if k in G and l in G:
                 dens += (dB[k].T * dB[l] * sigma).trace()
             dens = reduce(dens)
-            entries[k, l] = integrate(dens).xreplace(from_placeholders) if dens != 0 else sp.S.Zero
+            if dens == 0:
+                entries[k, l] = const_entries[k, l] = sp.S.Zero
+                continue
+            const, nodal = integrate.split(dens)
+            const = const.xreplace(from_placeholders)
+            entries[k, l] = const + nodal.xreplace(from_placeholders)
+            const_entries[k, l] = const
     M = sp.Matrix(n_q, n_q, lambda a, b: entries[min(a, b), max(a, b)])
+    gradient = _GradientBuilder(
+        q=q, n=(n_x, n_y, n_z, n_r), const_entries=const_entries, rotation=rotation,
+        section=section, mu=mu, m1=m1, sigma=sigma, psi_gens=psi_gens, psi=psi,
+        psi_at_nodes=psi_at_nodes, s_nodes=s_nodes, w_nodes=w_nodes)
 
     # Strain energy, eqs. 15-20.
     ints = modal_integrals(n_lat, n_sin)
@@ -583,4 +739,5 @@ def string_energy(section: PipeSection | None = None, n_x: int = 4, n_y: int = 4
         quad_nodes=int(quad_nodes), q=q, dq=dq, mass_matrix=sp.ImmutableMatrix(M),
         stiffness=K, strain_energy=v_strain, gravity_potential=v_grav,
         _centreline=sp.ImmutableMatrix(centreline), _shape_symbols=(n_sym, z_sym, y_sym),
+        _gradient=gradient,
     )
