@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 import networkx as nx
 
 from .elements.base import ExactlyOne, Fixed, Free, Gyrate, Preferred, Transfer
+from .elements.twoports import MultiportTF
 from .exceptions import CausalityConflictError
 
 __all__ = ["assign_causality", "CausalityResult"]
@@ -274,7 +275,8 @@ class _Assigner:
                 ins.append((v(port, "f" if eo[p] else "e"), p))
             for o, _ in outs:
                 owner[o] = el
-            if isinstance(rule, (Preferred, Fixed)) and not el.kind.startswith("MTF"):
+            if isinstance(rule, Preferred) or (isinstance(rule, Fixed)
+                                               and not isinstance(el, MultiportTF)):
                 continue  # outputs depend on states or time only
             if isinstance(rule, ExactlyOne):
                 strong = next(p for p in ports if eo[p] == rule.value)

@@ -19,11 +19,14 @@ from .report import modal_rms, save_figure, spin_speeds, twist_field, write_csv
 
 __all__ = ["build", "run", "main"]
 
-#: The solver suited to each cross-section: the "paper" line mass is stiff.
-METHODS = {"ring": "RK45", "paper": "BDF"}
+#: The solver suited to each cross-section: the "paper" line mass is stiff (one
+#: real eigenvalue near -4.4e4 1/s at rest, so RK45 is held to steps of ~1e-4 s
+#: by stability). LSODA switches to BDF on it and runs 2x faster than BDF
+#: itself (benchmarks/drillstring_speed.py).
+METHODS = {"ring": "RK45", "paper": "LSODA"}
 
 
-def run(out_dir="out/case1", t_end=20.0, cross_section="ring", method=None, backend="numpy",
+def run(out_dir="out/case1", t_end=20.0, cross_section="ring", method=None, backend="auto",
         **options):
     """Simulate Case 1, write its figures and tables to ``out_dir``; return a summary."""
     import matplotlib
@@ -75,7 +78,7 @@ def run(out_dir="out/case1", t_end=20.0, cross_section="ring", method=None, back
     tail = result.t >= result.t[-1] - min(2.0, 0.2 * t_end)
     summary = dict(
         case="case1", cross_section=cross_section, dof=len(eqs.velocities),
-        t_end=t_end, method=method, backend=backend,
+        t_end=t_end, method=method, backend=info["backend"],
         steady_twist_L=float(np.mean(psi[-1][tail])),
         omega_top_end=float(top[-1]), omega_bit_end=float(bit[-1]),
         max_lateral_modal=float(max(max(rms.get("qx", [0])), max(rms.get("qy", [0])))),
@@ -110,7 +113,8 @@ def main(argv=None):
     parser.add_argument("--out", default="out/case1", help="output folder (default out/case1)")
     parser.add_argument("--t-end", type=float, default=20.0, help="simulated time [s]")
     parser.add_argument("--cross-section", default="ring", choices=["ring", "paper"])
-    parser.add_argument("--backend", default="numpy")
+    parser.add_argument("--backend", default="auto", choices=["auto", "compiled", "numpy"],
+                        help="auto: compiled if a C compiler is found, else numpy")
     args = parser.parse_args(argv)
     summary = run(args.out, t_end=args.t_end, cross_section=args.cross_section,
                   backend=args.backend)

@@ -16,12 +16,10 @@ import time
 
 import numpy as np
 
-from bondgraph import derive_equations
-from bondgraph.numeric import numeric_model
 from bondgraph.simulate import simulate
 
 from .case1 import METHODS
-from .drillstring import build
+from .drillstring import build, load
 from .report import lateral_tip, save_figure, spin_speeds, write_csv
 
 __all__ = ["build", "run", "main", "SETPOINTS"]
@@ -39,7 +37,7 @@ def drive_torque(result, model, top_speed):
     return pi - gains["K_d"] * np.gradient(omega, result.t)
 
 
-def run(out_dir="out/case2", t_end=20.0, cross_section="ring", method=None, backend="numpy",
+def run(out_dir="out/case2", t_end=20.0, cross_section="ring", method=None, backend="auto",
         setpoints=SETPOINTS, **options):
     """Simulate the four spin-ups, write figures and tables; return a summary."""
     import matplotlib
@@ -48,9 +46,8 @@ def run(out_dir="out/case2", t_end=20.0, cross_section="ring", method=None, back
 
     method = method or METHODS.get(cross_section, "BDF")
     t0 = time.perf_counter()
-    model = build(cross_section=cross_section, **options)
-    eqs = derive_equations(model)
-    num = numeric_model(eqs, backend=backend)
+    model, eqs, num = load(backend=backend, cross_section=cross_section, **options)
+    backend = getattr(num, "backend", backend)
     build_time = time.perf_counter() - t0
     L = model.string.section.L
     t_eval = np.linspace(0.0, t_end, int(round(t_end * 50)) + 1)
@@ -121,7 +118,8 @@ def main(argv=None):
     parser.add_argument("--out", default="out/case2")
     parser.add_argument("--t-end", type=float, default=20.0)
     parser.add_argument("--cross-section", default="ring", choices=["ring", "paper"])
-    parser.add_argument("--backend", default="numpy")
+    parser.add_argument("--backend", default="auto", choices=["auto", "compiled", "numpy"],
+                        help="auto: compiled if a C compiler is found, else numpy")
     args = parser.parse_args(argv)
     s = run(args.out, t_end=args.t_end, cross_section=args.cross_section, backend=args.backend)
     sys.stdout.write(format_summary(s) + "\n")

@@ -24,7 +24,7 @@ MODELS = {18: (4, 2), 14: (3, 1), 12: (2, 2)}
 CASE3_OPTIONS = dict(K_factor=10.0, I_td=80.0, bottom_damping=80.0, setpoint=5.0)
 
 
-def run(out_dir="out/case3", t_end=5.0, cross_section="ring", method=None, backend="numpy",
+def run(out_dir="out/case3", t_end=5.0, cross_section="ring", method=None, backend="auto",
         models=tuple(MODELS), **options):
     """Simulate the three models, write the Fig. 9 analogue; return a summary."""
     import matplotlib
@@ -44,6 +44,7 @@ def run(out_dir="out/case3", t_end=5.0, cross_section="ring", method=None, backe
         X, _ = lateral_tip(res, model)
         runs[dof] = dict(t=res.t, top=top, bit=bit, X=X, t_rt=info["t_rt"],
                          build=info["build_time"], nfev=res.nfev)
+        backend = info["backend"]
         write_csv(os.path.join(out_dir, f"model_{dof}dof.csv"),
                   ["t", "omega_top", "omega_bit", "u1e_bit"], zip(res.t, top, bit, X))
 
@@ -87,7 +88,8 @@ def main(argv=None):
     parser.add_argument("--out", default="out/case3")
     parser.add_argument("--t-end", type=float, default=5.0)
     parser.add_argument("--cross-section", default="ring", choices=["ring", "paper"])
-    parser.add_argument("--backend", default="numpy")
+    parser.add_argument("--backend", default="auto", choices=["auto", "compiled", "numpy"],
+                        help="auto: compiled if a C compiler is found, else numpy")
     args = parser.parse_args(argv)
     s = run(args.out, t_end=args.t_end, cross_section=args.cross_section, backend=args.backend)
     sys.stdout.write(format_summary(s) + "\n")

@@ -9,9 +9,22 @@ and the benchmarks::
 
 and :func:`simulate_case`, which builds, derives, makes the numeric model and
 integrates from rest (PHYSICS item 13).
+
+:func:`load` is the cached path: the state equations are pickled in the model
+cache (:func:`bondgraph.numeric.cache.cached_model`) under a key of the build
+options, the library version and a SHA-256 of the source files they are
+derived by (the components, the core's derivation and this module), so that
+editing the library invalidates them; the compiled library is cached by the
+compiled backend under a key derived from the same key. A warm start runs
+neither :func:`string_energy`, :func:`derive_equations`, code generation nor
+the compiler. What post-processing needs from the graph (the section, the
+centre-line position of the bit, the drive's gains and inputs) is stored with
+the equations in a :class:`CaseModel`.
 """
 
+import hashlib
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -23,7 +36,8 @@ from components.top_drive import TopDrive, characteristic_impedance
 from components.top_support import add_top_support
 from components.wall_contact import add_wall_contact
 
-__all__ = ["build", "section_for", "derive", "simulate_case", "DEFAULTS"]
+__all__ = ["build", "section_for", "derive", "simulate_case", "load", "CaseModel",
+           "source_hash", "default_backend", "DEFAULTS"]
 
 #: Options of :func:`build` and their defaults (the paper's Case 1 set-up).
 DEFAULTS = dict(
@@ -94,27 +108,231 @@ def derive(model):
     return eqs, time.perf_counter() - t0
 
 
-def simulate_case(t_end=20.0, method="RK45", rtol=1e-6, atol=1e-8, t_eval=None,
-                  backend="numpy", params=None, **options):
-    """Build, derive and simulate from rest; returns ``(result, info)``.
+# -- the cached path -------------------------------------------------------------------
+_ROOT = Path(__file__).resolve().parent.parent
+#: Source files the equations are derived by (relative to the project root);
+#: their SHA-256 is part of the cache key, so editing any invalidates it.
+SOURCE_FILES = ("components/**/*.py", "bondgraph/equations.py", "bondgraph/causality.py",
+                "bondgraph/graph.py", "bondgraph/symbols.py", "bondgraph/elements/*.py",
+                "models/drillstring.py")
+_SOURCE_HASH = None
 
-    ``info`` holds the model, equations, build and run wall times and the
-    real-time ratio ``t_rt = wall time / simulated time`` (PHYSICS item 14).
+
+def source_hash():
+    """SHA-256 (hex, 16 digits) of :data:`SOURCE_FILES`, by path and content."""
+    global _SOURCE_HASH
+    if _SOURCE_HASH is None:
+        h = hashlib.sha256()
+        files = sorted({f for pattern in SOURCE_FILES for f in _ROOT.glob(pattern)
+                        if f.is_file()})
+        for f in files:
+            h.update(str(f.relative_to(_ROOT)).encode() + b"\0")
+            h.update(f.read_bytes() + b"\0")
+        _SOURCE_HASH = h.hexdigest()[:16]
+    return _SOURCE_HASH
+
+
+def default_backend():
+    """``"compiled"`` when a C compiler is found, else ``"numpy"``.
+
+    The compiled backend agrees with numpy to 1e-12 (tests), needs no package
+    beyond the standard library, and is 10-1000x faster per simulated second;
+    without a compiler nothing is lost but speed, and no warning is given.
     """
+    from bondgraph.numeric.compiled import find_compiler
+    return "compiled" if find_compiler() is not None else "numpy"
+
+
+def _resolve_backend(backend):
+    if backend is False:
+        return False
+    return default_backend() if backend in (None, "auto") else backend
+
+
+class _StringView:
+    """What post-processing uses of :class:`DrillString`: ``section`` and
+    ``position(z)`` (stored for the bit; other depths rebuild the string)."""
+
+    def __init__(self, section, positions, options):
+        self.section = section
+        self._positions = dict(positions)
+        self._options = {k: options[k] for k in ("n_x", "n_y", "n_z", "n_r", "rotation",
+                                                  "quad_nodes", "gravity")}
+
+    def position(self, z):
+        key = float(z)
+        if key not in self._positions:
+            from components.drillstring import DrillString
+            o = self._options
+            string = DrillString("string", self.section, n_x=o["n_x"], n_y=o["n_y"],
+                                 n_z=o["n_z"], n_r=o["n_r"], rotation=o["rotation"],
+                                 quad_nodes=o["quad_nodes"], gravity=o["gravity"])
+            self._positions[key] = string.position(z)
+        return self._positions[key]
+
+
+class _DriveView:
+    """What post-processing uses of :class:`TopDrive`: ``gains`` and ``inputs()``."""
+
+    def __init__(self, gains, setpoint_function=None):
+        self.gains = dict(gains)
+        self.setpoint_function = setpoint_function
+
+    def inputs(self):
+        return {"omega_sp": self.setpoint_function} if self.setpoint_function else {}
+
+    def __getstate__(self):
+        # A set-point function is the user's (not picklable in general); it is
+        # attached again from the options on load.
+        return dict(self.__dict__, setpoint_function=None)
+
+
+class CaseModel:
+    """A light stand-in for the drill-string graph, stored with its equations.
+
+    ``string.section``, ``string.position(z)``, ``drive.gains``,
+    ``drive.inputs()`` and ``options`` as on the graph of :func:`build`;
+    ``graph`` builds the graph itself on first use (seconds: it runs
+    ``string_energy``).
+    """
+
+    def __init__(self, options, string, drive, graph=None):
+        self.options = dict(options)
+        self.string = string
+        self.drive = drive
+        self._graph = graph
+
+    @classmethod
+    def from_graph(cls, graph, options):
+        string = graph.string
+        L = string.section.L
+        view = _StringView(string.section, {float(L): string.position(L)}, options)
+        drive = None
+        if graph.drive is not None:
+            drive = _DriveView(graph.drive.gains, graph.drive.setpoint_function)
+        return cls(options, view, drive, graph)
+
+    @property
+    def graph(self):
+        if self._graph is None:
+            self._graph = build(**self.options)
+        return self._graph
+
+    def __getstate__(self):
+        return dict(self.__dict__, _graph=None, options=_key_options(self.options))
+
+
+def _key_options(o):
+    out = {}
+    for k, v in o.items():
+        if callable(v) and not hasattr(v, "free_symbols"):
+            v = "<function of t>"      # an input: the equations do not depend on it
+        out[k] = v
+    return out
+
+
+def load(backend="auto", use_cache=True, cache_root=None, jacobian="fd1", **options):
+    """Build (or load from the cache) the drill-string model of ``options``.
+
+    Parameters
+    ----------
+    backend : {"auto", "compiled", "numpy"} or False
+        ``"auto"``: :func:`default_backend`; False: the equations only (the
+        numeric model returned is None).
+    use_cache : bool
+        Reuse and store the equations (and the compiled library).
+    cache_root : path, optional
+        Overrides ``$BONDGRAPH_CACHE_DIR``.
+    jacobian : str
+        Kind of compiled Jacobian (``"fd1"`` default, ``"fd"``, ``"auto"``,
+        ``"analytic"``; see :func:`bondgraph.numeric.ccode.c_source`). The
+        Jacobian serves only as the Newton matrix of the implicit methods (the
+        stiff "paper" section), for which forward differences (n + 1 compiled
+        right-hand sides, ~1e-8) are as good as central ones (2n) or the
+        analytic one (whose derivation through the contact laws' Max costs
+        tens of seconds of build time): LSODA on the paper section ran 2.0 s
+        with "fd1" against 2.8 s with "fd".
+    **options
+        As for :func:`build`.
+
+    Returns
+    -------
+    (CaseModel, StateEquations, numeric model)
+        ``CaseModel.graph`` is the built graph when it was built in this call,
+        else built on demand. ``load.last`` holds ``from_cache`` (equations),
+        ``library_from_cache`` and the seconds spent per stage.
+    """
+    from bondgraph import __version__
     from bondgraph.numeric import numeric_model
+    from bondgraph.numeric.cache import cached_model, digest
+    unknown = set(options) - set(DEFAULTS)
+    if unknown:
+        raise ParameterError(f"unknown model option(s) {sorted(unknown)}; expected some of "
+                             f"{sorted(DEFAULTS)}")
+    o = {**DEFAULTS, **options}
+    backend = _resolve_backend(backend)
+    times = {}
+    t0 = time.perf_counter()
+    key_parts = ("models.drillstring", 1, __version__, source_hash(), _key_options(o))
+
+    def build_payload():
+        t = time.perf_counter()
+        graph = build(**o)
+        times["graph"] = time.perf_counter() - t
+        t = time.perf_counter()
+        eqs = derive_equations(graph)
+        times["derive"] = time.perf_counter() - t
+        return dict(equations=eqs, case=CaseModel.from_graph(graph, o))
+
+    payload = cached_model(key_parts, build_payload, root=cache_root, use_cache=use_cache)
+    hit = cached_model.last_hit
+    eqs, case = payload["equations"], payload["case"]
+    if hit and case.drive is not None and callable(o["setpoint"]) \
+            and not hasattr(o["setpoint"], "free_symbols"):
+        case.drive.setpoint_function = o["setpoint"]
+    case.options = dict(o)
+    times["equations"] = time.perf_counter() - t0
+    t1 = time.perf_counter()
+    kw = {}
+    if backend == "compiled":
+        kw = dict(use_cache=use_cache, cache_root=cache_root, jacobian=jacobian)
+        if use_cache:
+            kw["structure_key"] = digest("models.drillstring", key_parts)
+    num = numeric_model(eqs, backend=backend, **kw) if backend is not False else None
+    times["numeric"] = time.perf_counter() - t1
+    build_info = getattr(num, "build", None)
+    load.last = dict(from_cache=hit, backend=getattr(num, "backend", backend),
+                     library_from_cache=getattr(build_info, "from_cache", None),
+                     seconds=times, total=time.perf_counter() - t0)
+    return case, eqs, num
+
+
+load.last = {}
+
+
+def simulate_case(t_end=20.0, method="RK45", rtol=1e-6, atol=1e-8, t_eval=None,
+                  backend="auto", params=None, use_cache=True, solver="auto", jacobian="fd1",
+                  **options):
+    """Load (cached) or build the model and simulate from rest; returns ``(result, info)``.
+
+    ``info`` holds the model (a :class:`CaseModel`), equations, numeric model,
+    build (or load) and run wall times and the real-time ratio
+    ``t_rt = wall time / simulated time`` (PHYSICS item 14). ``backend="auto"``
+    is the compiled backend when a C compiler is found, else numpy.
+    """
     from bondgraph.simulate import simulate
     t0 = time.perf_counter()
-    model = build(**options)
-    eqs = derive_equations(model)
-    num = numeric_model(eqs, backend=backend)
+    model, eqs, num = load(backend=backend, use_cache=use_cache, jacobian=jacobian,
+                           **options)
     t_build = time.perf_counter() - t0
     if t_eval is None:
         t_eval = np.linspace(0.0, t_end, int(round(t_end * 50)) + 1)
     t1 = time.perf_counter()
     inputs = model.drive.inputs() if model.drive is not None else {}
     result = simulate(num, (0.0, t_end), inputs=inputs, params=params,
-                      method=method, rtol=rtol, atol=atol, t_eval=t_eval)
+                      method=method, rtol=rtol, atol=atol, t_eval=t_eval, solver=solver)
     t_run = time.perf_counter() - t1
     info = dict(model=model, equations=eqs, numeric=num, build_time=t_build, run_time=t_run,
-                t_rt=t_run / t_end, t_end=t_end, options={**DEFAULTS, **options})
+                t_rt=t_run / t_end, t_end=t_end, options={**DEFAULTS, **options},
+                backend=getattr(num, "backend", backend), load=dict(load.last))
     return result, info

@@ -241,7 +241,7 @@ def cached_model(key_parts, build_fn, root=None, use_cache=True):
     value = build_fn()
     cached_model.last_hit = False
     try:
-        data = pickle.dumps(value, protocol=pickle.HIGHEST_PROTOCOL)
+        data = _dumps(value)
     except (pickle.PicklingError, TypeError, AttributeError) as exc:
         warnings.warn(f"the result of {build_fn!r} cannot be pickled ({exc}); it is not "
                       f"cached", CacheWarning, stacklevel=2)
@@ -258,6 +258,28 @@ def cached_model(key_parts, build_fn, root=None, use_cache=True):
 
 
 cached_model.last_hit = False
+
+
+def _unevaluated(cls, args):
+    return cls(*args, evaluate=False)
+
+
+class _Pickler(pickle.Pickler):
+    """Pickles ``Max``/``Min`` so that they are rebuilt unevaluated: their
+    constructors search the arguments for redundancies (factor_terms, zero
+    tests), which was 70 % of a warm start of the drill string (32 contact laws)."""
+
+    def reducer_override(self, obj):
+        if isinstance(obj, (sympy.Max, sympy.Min)):
+            return _unevaluated, (type(obj), obj.args)
+        return NotImplemented
+
+
+def _dumps(value):
+    import io
+    buf = io.BytesIO()
+    _Pickler(buf, protocol=pickle.HIGHEST_PROTOCOL).dump(value)
+    return buf.getvalue()
 
 
 def _check_entry(path):

@@ -266,11 +266,11 @@ def _jacobian_kind(eqs, jacobian):
         return None
     if jacobian is True:
         jacobian = "auto"
-    if jacobian not in ("auto", "analytic", "fd"):
-        raise ValueError(f"jacobian = {jacobian!r}; expected 'auto', 'analytic', 'fd' or "
-                         f"False")
+    if jacobian not in ("auto", "analytic", "fd", "fd1"):
+        raise ValueError(f"jacobian = {jacobian!r}; expected 'auto', 'analytic', 'fd', "
+                         f"'fd1' or False")
     if eqs.algebraic:
-        return "fd"
+        return "fd1" if jacobian == "fd1" else "fd"
     if jacobian != "auto":
         return jacobian
     exprs = list(eqs.rhs)
@@ -299,7 +299,9 @@ def c_source(eqs, prefix="bg", jacobian=True):
     jacobian : {"auto", "analytic", "fd"} or bool
         Generate ``PREFIX_jacobian``: ``"analytic"`` (symbolic, see the module
         docstring), ``"fd"`` (central differences of the compiled right-hand
-        side, ~1e-10 relative), ``"auto"`` or True (analytic unless the model
+        side, ~1e-10 relative, 2n right-hand sides), ``"fd1"`` (forward
+        differences, ~1e-8 relative, n + 1 right-hand sides: enough for the
+        Newton matrix of an implicit method), ``"auto"`` or True (analytic unless the model
         has algebraic unknowns, Max/Min/Piecewise, or more than 20 000
         expression nodes), False (none).
 
@@ -390,6 +392,16 @@ def c_source(eqs, prefix="bg", jacobian=True):
     out += _block(list(eqs.rhs), rhs_table, printer, [f"dx[{i}]" for i in range(nx)], tag="c")
     out += ["    return BG_OK;", "}"]
 
+    if nv:
+        # The velocities alone (outputs along trajectories need them, not dx/dt).
+        out.append(f"int {prefix}_velocities(double t, const double *x, const double *u, "
+                   f"const double *p, double *z, double *v_out)\n{{")
+        out.append("    " + unused)
+        body = []
+        solve_stages(body)
+        out += body
+        out += [f"    memcpy(v_out, v, sizeof(double) * {nv});", "    return BG_OK;", "}"]
+
     if jac_kind:
         out.append(f"\n/* Jacobian: {jac_kind} */")
         out.append(f"int {prefix}_jacobian(double t, const double *x, const double *u, "
@@ -397,6 +409,8 @@ def c_source(eqs, prefix="bg", jacobian=True):
         out.append("    " + unused)
         if jac_kind == "fd":
             out += _fd_jacobian(prefix, P, nx)
+        elif jac_kind == "fd1":
+            out += _fd1_jacobian(prefix, P, nx)
         else:
             out += _analytic_jacobian(eqs, prefix, table, printer, nx, nv)
         out.append("}")
@@ -468,6 +482,26 @@ def _fd_jacobian(prefix, P, nx):
             "        if (rc) return rc;",
             "        xp[j] = x[j];",
             f"        for (int i = 0; i < {nx}; ++i) J[i*{nx} + j] = (fp[i] - fm[i]) / (2.0 * h);",
+            "    }",
+            "    return BG_OK;"]
+
+
+def _fd1_jacobian(prefix, P, nx):
+    # Forward differences, step sqrt(eps) scaled by the state: n + 1 right-hand
+    # sides instead of 2n, relative accuracy about 1e-8 -- plenty for the
+    # Newton iteration matrix of an implicit method, at half the cost.
+    return [f"    double xp[{nx}], f0[{nx}], fp[{nx}];",
+            f"    int rc = {prefix}_rhs(t, x, u, p, z, f0);",
+            "    if (rc) return rc;",
+            f"    memcpy(xp, x, sizeof(xp));",
+            f"    for (int j = 0; j < {nx}; ++j) {{",
+            "        const double h = 1.4901161193847656e-08 * (fabs(x[j]) > 1.0 ? fabs(x[j]) : 1.0);",
+            "        xp[j] = x[j] + h;",
+            "        const double hh = xp[j] - x[j];",
+            f"        rc = {prefix}_rhs(t, xp, u, p, z, fp);",
+            "        if (rc) return rc;",
+            "        xp[j] = x[j];",
+            f"        for (int i = 0; i < {nx}; ++i) J[i*{nx} + j] = (fp[i] - f0[i]) / hh;",
             "    }",
             "    return BG_OK;"]
 

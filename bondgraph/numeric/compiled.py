@@ -104,8 +104,15 @@ def compile_shared(source, out_path, cc=None, cflags=DEFAULT_CFLAGS):
 
 
 def build_library(eqs, cflags=DEFAULT_CFLAGS, use_cache=True, cache_root=None,
-                  jacobian="auto"):
+                  jacobian="auto", structure_key=None):
     """Generate, compile (or fetch from the cache) the library of ``eqs``.
+
+    ``structure_key`` (optional) stands in for
+    :func:`~bondgraph.numeric.cache.equations_key` in the cache key: a string
+    that identifies the equations as well (e.g. the key under which they were
+    themselves cached, :func:`~bondgraph.numeric.cache.cached_model`). Hashing
+    the srepr of big equations costs seconds (2.4 s for the 18-DOF drill
+    string), which a warm start must not pay.
 
     Returns
     -------
@@ -117,7 +124,9 @@ def build_library(eqs, cflags=DEFAULT_CFLAGS, use_cache=True, cache_root=None,
     cc = find_compiler()
     if cc is None:
         raise BondGraphError("no C compiler found")
-    key = _cache.digest("compiled", _cache.equations_key(eqs), __version__,
+    structure = (_cache.equations_key(eqs) if structure_key is None
+                 else ("given", str(structure_key)))
+    key = _cache.digest("compiled", structure, __version__,
                         _generator_version(), _compiler_id(cc), tuple(cflags),
                         {"jacobian": jacobian})
     if use_cache:
@@ -188,6 +197,12 @@ class CompiledModel(NumericModel):
         lib.bg_free_solution.argtypes = [ctypes.POINTER(CSolution)]
         lib.bg_free_solution.restype = None
         self._c_rhs, self._c_jac = lib.bg_rhs, lib.bg_jacobian
+        try:
+            self._c_vel = lib.bg_velocities
+            self._c_vel.argtypes, self._c_vel.restype = sig, ctypes.c_int
+        except AttributeError:          # no velocities (or an older library)
+            self._c_vel = None
+        self._output_fns = {}
         self._n = len(eqs.states)
         # Newton warm start of the algebraic unknowns, shared by all calls.
         self._z = np.zeros(max(1, len(eqs.algebraic)))
@@ -416,19 +431,88 @@ class CompiledModel(NumericModel):
                                message=message, success=status >= 0, t_last=sol.t_last,
                                path=f"C {method}")
 
-    # -- along trajectories: the numpy model ---------------------------------------
+    # -- along trajectories -----------------------------------------------------------
     def evaluate(self, names, t, x, u_of_t, p):
-        return self.numpy_model.evaluate(names, t, x, u_of_t, p)
+        """Named quantities (``"H"`` or outputs) along a trajectory ``x`` (n, k).
+
+        The velocities come from the compiled ``bg_velocities`` (one C call per
+        time point); only the vectorised output expressions are generated in
+        Python, so that no numpy model (code generation of the whole right-hand
+        side) is built. Models with algebraic unknowns use the numpy model.
+        """
+        eqs = self.equations
+        if eqs.algebraic or (eqs.velocities and self._c_vel is None):
+            return self.numpy_model.evaluate(names, t, x, u_of_t, p)
+        from .codegen import python_source
+        from .model import _vector_namespace
+        from ..exceptions import MissingSymbolError
+        exprs = {}
+        for name in names:
+            if name == "H":
+                exprs[name] = eqs.energy
+            elif name in eqs.outputs:
+                exprs[name] = eqs.outputs[name]
+            else:
+                raise MissingSymbolError(f"'{eqs.name}' has no output '{name}'; outputs are "
+                                         f"'H' and {sorted(eqs.outputs)[:20]}...")
+        key = tuple(names)
+        if key not in self._output_fns:
+            ns = _vector_namespace()
+            src = python_source(eqs, "outputs", extra=exprs)
+            exec(compile(src, f"<bondgraph:{eqs.name}:outputs>", "exec"), ns)
+            self._output_fns[key] = ns["outputs"]
+        fn = self._output_fns[key]
+        t = np.asarray(t, dtype=float)
+        k = t.size
+        x = np.asarray(x, dtype=float)
+        U = np.array([u_of_t(ti) for ti in t]).T if eqs.inputs else np.empty((0, k))
+        V = np.empty((len(eqs.velocities), k))
+        if eqs.velocities:
+            p = np.ascontiguousarray(p, dtype=np.float64)
+            xs = np.ascontiguousarray(x.T)
+            us = np.ascontiguousarray(U.T) if eqs.inputs else np.zeros((k, 1))
+            vs = np.empty((k, len(eqs.velocities)))
+            for j in range(k):
+                rc = self._c_vel(float(t[j]), xs[j].ctypes.data, us[j].ctypes.data,
+                                 p.ctypes.data, self._zp, vs[j].ctypes.data)
+                if rc:
+                    self._check(rc, float(t[j]))
+            V = vs.T
+        Z = np.empty((0, k))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            try:
+                res = fn(t, x, U, p, V, Z)
+            except (TypeError, ValueError):
+                res = None
+        if res is None:
+            cols = [fn(t[j], x[:, j], U[:, j], p, V[:, j], Z[:, j]) for j in range(k)]
+            res = {n: np.array([c[n] for c in cols], dtype=float) for n in names}
+        return {n: np.broadcast_to(np.asarray(res[n], dtype=float), (k,)).copy()
+                for n in names}
 
     def velocities(self, t, x, u, p):
-        return self.numpy_model.velocities(t, x, u, p)
+        """Solve ``M v = b`` at one state (compiled when possible)."""
+        eqs = self.equations
+        if not eqs.velocities:
+            return np.empty(0)
+        if self._c_vel is None or eqs.algebraic:
+            return self.numpy_model.velocities(t, x, u, p)
+        x = np.ascontiguousarray(x, dtype=np.float64)
+        u = np.ascontiguousarray(u if np.size(u) else np.zeros(1), dtype=np.float64)
+        p = np.ascontiguousarray(p, dtype=np.float64)
+        v = np.empty(len(eqs.velocities))
+        rc = self._c_vel(float(t), _ptr(x), _ptr(u), _ptr(p), self._zp, _ptr(v))
+        if rc:
+            self._check(rc, t)
+        return v
 
     def mass_matrix(self, t, x, u, p):
         return self.numpy_model.mass_matrix(t, x, u, p)
 
 
 def compiled_model(eqs, use_cache=True, cflags=DEFAULT_CFLAGS, cache_root=None,
-                   jacobian="auto"):
+                   jacobian="auto", structure_key=None):
     """The compiled model of ``eqs``; the numpy model, with one
     :class:`CompilerWarning`, when no C compiler is available.
 
@@ -442,14 +526,18 @@ def compiled_model(eqs, use_cache=True, cflags=DEFAULT_CFLAGS, cache_root=None,
     cache_root : path, optional
         Overrides :func:`bondgraph.numeric.cache.cache_dir`.
     jacobian : {"auto", "analytic", "fd"}
-        How ``jacobian()`` is generated (see :func:`~bondgraph.numeric.ccode.c_source`).
+        How ``jacobian()`` is generated (see :func:`~bondgraph.numeric.ccode.c_source`);
+        also ``"fd1"`` (forward differences, half the cost of ``"fd"``).
+    structure_key : str, optional
+        A key identifying ``eqs`` (see :func:`build_library`), to skip hashing them.
     """
     if find_compiler() is None:
         warnings.warn("no C compiler found (looked for $BONDGRAPH_CC, $CC, cc, gcc, "
                       "clang); using the numpy backend instead. Install a C compiler "
                       "for the compiled backend.", CompilerWarning, stacklevel=3)
         return NumericModel(eqs)
-    if jacobian not in ("auto", "analytic", "fd"):
-        raise ParameterError(f"jacobian = {jacobian!r}; expected 'auto', 'analytic' or 'fd'")
+    if jacobian not in ("auto", "analytic", "fd", "fd1"):
+        raise ParameterError(f"jacobian = {jacobian!r}; expected 'auto', 'analytic' or 'fd' "
+                             f"(or 'fd1': forward differences)")
     return CompiledModel(eqs, build_library(eqs, tuple(cflags), use_cache, cache_root,
-                                            jacobian))
+                                            jacobian, structure_key))

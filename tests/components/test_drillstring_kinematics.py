@@ -347,3 +347,75 @@ def test_mass_matrix_56_dof_paper_matches_direct_quadrature():
     M = np.array(mass_function(e)(q), dtype=float)
     ref = reference_mass(e.section, q, counts=counts, n_s=200)
     np.testing.assert_allclose(M, ref, rtol=1e-10, atol=1e-10 * np.abs(ref).max())
+
+
+# -- kinetic gradient dT/dq at fixed velocities ----------------------------------
+
+def _gradient_functions(e, counts):
+    g = e.kinetic_gradient()
+    return sp.lambdify([e.q, e.dq], list(g), "numpy"), g
+
+
+@pytest.mark.parametrize("cross_section", ["ring", "paper", 0.004])
+@pytest.mark.parametrize("rotation", ["exact", "taylor"])
+def test_kinetic_gradient_equals_sympy_diff(cross_section, rotation):
+    # Against diff(1/2 v^T M v, q_i) of the very same M, at random (q, v);
+    # asymmetric mode counts catch index mix-ups between the groups.
+    counts = (2, 1, 1, 2)
+    e = energy(cross_section, rotation, counts=counts)
+    f, g = _gradient_functions(e, counts)
+    T = e.kinetic_energy
+    ref = sp.lambdify([e.q, e.dq], [sp.diff(T, qi) for qi in e.q], "numpy")
+    rng = np.random.default_rng(11)
+    for _ in range(3):
+        q = random_q(rng, counts=counts, twist=1.5)
+        v = rng.uniform(-2, 2, e.n_q)
+        a, b = np.array(f(q, v), dtype=float), np.array(ref(q, v), dtype=float)
+        scale = np.abs(b).max()
+        assert scale > 0
+        np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12 * scale)
+    assert len(g) == e.n_q and all(not gi.has(sp.Dummy) for gi in g)
+    assert g[0] == 0 and g[1] == 0 and g[2] == 0  # T does not depend on r
+
+
+@pytest.mark.parametrize("cross_section, rotation", [("paper", "exact"), ("ring", "taylor")])
+def test_kinetic_gradient_18_dof_complex_step(cross_section, rotation):
+    # Default 18 coordinates: complex-step derivative of 1/2 v^T M(q) v.
+    e = energy(cross_section, rotation)
+    f, _ = _gradient_functions(e, COUNTS)
+    Mf = mass_function(e)
+    rng = np.random.default_rng(5)
+    q = random_q(rng, twist=1.5)
+    v = rng.uniform(-2, 2, e.n_q)
+    h = 1e-30
+    ref = np.empty(e.n_q)
+    for i in range(e.n_q):
+        qc = q.astype(complex)
+        qc[i] += 1j * h
+        ref[i] = (0.5 * v @ np.array(Mf(qc), dtype=complex) @ v).imag / h
+    a = np.array(f(q, v), dtype=float)
+    np.testing.assert_allclose(a, ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max())
+
+
+def test_kinetic_gradient_zero_modes_and_custom_velocities():
+    e = string_energy(PipeSection(cross_section="paper"), n_x=0, n_y=2, n_z=0, n_r=0)
+    w = sp.symbols("w0:6")
+    g = e.kinetic_gradient(w)
+    T = sp.Rational(1, 2) * (sp.Matrix(w).T * e.mass_matrix * sp.Matrix(w))[0, 0]
+    for gi, qi in zip(g, e.q):
+        assert sp.expand(gi - sp.diff(T, qi)) == 0
+    with pytest.raises(ParameterError, match=r"v has 2 symbols; expected 6"):
+        e.kinetic_gradient(w[:2])
+
+
+def test_drill_string_field_uses_the_kinetic_gradient():
+    from components.drillstring import DrillString
+    ds = DrillString("s", PipeSection(cross_section="paper"), n_x=1, n_y=1, n_z=1, n_r=1)
+    grad = ds.field.kinetic_gradient
+    assert grad is not None and len(grad) == 8
+    states = set(ds.field.q) | set(ds.field.v)
+    assert set().union(*(gi.free_symbols for gi in grad)) <= states
+    # Renamed to the field's symbols: equal to the energy's gradient.
+    back = {**dict(zip(ds.field.q, ds.energy.q)), **dict(zip(ds.field.v, ds.energy.dq))}
+    for a, b in zip(grad, ds.energy.kinetic_gradient()):
+        assert sp.expand(a.xreplace(back) - b) == 0

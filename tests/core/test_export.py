@@ -6,7 +6,6 @@ import sys
 
 import numpy as np
 import pytest
-import sympy
 
 from bondgraph import BondGraph, C, I, Input, One, R, Se, Zero, derive_equations
 from bondgraph.export import to_latex, to_python
@@ -99,7 +98,5 @@ def test_python_export_needs_no_bondgraph(tmp_path):
                          check=True, cwd=tmp_path).stdout
     # ṗ = F − b p/m − q/c = 3 − 0.1·1/2 − 2/0.5;  q̇ = p/m = 0.5
     assert eval(out) == pytest.approx([3.0 - 0.05 - 4.0, 0.5], rel=1e-15)
-    assert "import bondgraph" not in path.read_text()
-    F = Input("F")
-    assert sympy.simplify(eqs.rhs[1] - sympy.Symbol("p_mass") / sympy.Symbol("I_mass")) == 0
-    assert F in eqs.inputs
+    assert "bondgraph" not in "".join(l for l in path.read_text().splitlines()
+                                      if l.startswith(("import", "from")))

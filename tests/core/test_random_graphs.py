@@ -148,7 +148,10 @@ def test_power_sums_to_zero_at_junctions_and_two_ports(spec):
     for name, ends in ends_by_element(bonds).items():
         if info[name][0] in ("0", "1", "TF", "GY"):
             inward = sympy.Add(*(s * power[k] for _, k, s in ends))
-            assert sympy.cancel(inward) == 0, name
+            # Exactly zero iff the numerator over a common denominator expands
+            # to 0 (cheaper than cancel's gcd on the larger rational functions).
+            numerator, _ = sympy.fraction(sympy.together(inward))
+            assert sympy.expand(numerator) == 0, name
 
 
 def acausal_state_derivatives(info, bonds, eqs, dependent, x):
