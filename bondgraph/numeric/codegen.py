@@ -37,6 +37,16 @@ class _Printer(PythonCodePrinter):
             return "(" + "*".join([b] * int(exp)) + ")"
         return super()._print_Pow(expr, rational=rational)
 
+    names = {}
+
+    def _print_Symbol(self, expr):
+        try:
+            return self.names[expr]
+        except KeyError:
+            return super()._print_Symbol(expr)
+
+    _print_Dummy = _print_Symbol
+
     def _print_Heaviside(self, expr):
         return f"heaviside({self._print(expr.args[0])})"
 
@@ -83,11 +93,18 @@ def _header(eqs, fname, args, doc):
 
 
 def _body(exprs, table, printer, targets):
-    """CSE'd assignments of ``exprs`` to the code names in ``targets``."""
-    exprs = [sympy.sympify(e).xreplace(table) for e in exprs]
-    temps, reduced = sympy.cse(exprs, symbols=sympy.numbered_symbols("c_"),
+    """CSE'd assignments of ``exprs`` to the code names in ``targets``.
+
+    Symbols are renamed while printing (``printer.names``), not by
+    substitution: rebuilding expressions re-evaluates every ``Max`` of a wall
+    contact, which cost seconds on a drill string.
+    """
+    exprs = [sympy.sympify(e) for e in exprs]
+    temps, reduced = sympy.cse(exprs, symbols=sympy.numbered_symbols("c_", cls=sympy.Dummy),
                                optimizations=None, order="none")
-    lines = [f"    {printer.doprint(s)} = {printer.doprint(e)}" for s, e in temps]
+    printer.names = {s: t.name for s, t in table.items()}
+    printer.names.update({s: f"c_{i}" for i, (s, _) in enumerate(temps)})
+    lines = [f"    {printer.names[s]} = {printer.doprint(e)}" for s, e in temps]
     lines += [f"    {tgt} = {printer.doprint(e)}" for tgt, e in zip(targets, reduced)]
     return lines
 
