@@ -12,8 +12,10 @@ The library holds the right-hand side, its analytic Jacobian (see
 (:mod:`bondgraph.numeric.cache`), keyed on the model's structure, the options,
 the library version, the generator's own source and the compiler and flags.
 
-Outputs, energy and velocities along a trajectory are evaluated by the numpy
-model (vectorised, once per simulation), built lazily on first use.
+Outputs and energy along a trajectory: the velocities come from the compiled
+``bg_velocities`` and only the vectorised output expressions are generated in
+Python (no numpy model of the right-hand side is built); models with algebraic
+unknowns, and the mass matrix, use the numpy model, built lazily on first use.
 """
 
 import ctypes
