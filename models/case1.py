@@ -8,14 +8,13 @@ and the spin rates at the top and the bit.
 Run ``python -m models.case1 [--out DIR] [--t-end T] [--cross-section ring|paper]``.
 """
 
-import argparse
 import os
 import sys
 
 import numpy as np
 
 from .drillstring import build, simulate_case
-from .report import modal_rms, save_figure, spin_speeds, twist_field, write_csv
+from .report import case_main, modal_rms, save_figure, spin_speeds, twist_field, write_csv
 
 __all__ = ["build", "run", "main"]
 
@@ -91,7 +90,7 @@ def run(out_dir="out/case1", t_end=20.0, cross_section="ring", method=None, back
 def format_summary(s):
     lines = [f"Case 1 ({s['cross_section']} section, {s['dof']} DOF, {s['t_end']:g} s, "
              f"{s['method']}/{s['backend']}):",
-             f"  steady twist at z = L : {s['steady_twist_L']:.5f} rad",
+             f"  mean twist at z = L   : {s['steady_twist_L']:.5f} rad (last 2 s)",
              f"  spin rate top / bit   : {s['omega_top_end']:.4f} / {s['omega_bit_end']:.4f} rad/s",
              "  modal RMS (Table 2 analogue):",
              "    mode      q_x         q_y         q_z         q_psi"]
@@ -108,18 +107,7 @@ def format_summary(s):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(prog="python -m models.case1", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--out", default="out/case1", help="output folder (default out/case1)")
-    parser.add_argument("--t-end", type=float, default=20.0, help="simulated time [s]")
-    parser.add_argument("--cross-section", default="ring", choices=["ring", "paper"])
-    parser.add_argument("--backend", default="auto", choices=["auto", "compiled", "numpy"],
-                        help="auto: compiled if a C compiler is found, else numpy")
-    args = parser.parse_args(argv)
-    summary = run(args.out, t_end=args.t_end, cross_section=args.cross_section,
-                  backend=args.backend)
-    sys.stdout.write(format_summary(summary) + "\n")
-    return 0
+    return case_main(sys.modules[__name__], argv)
 
 
 if __name__ == "__main__":

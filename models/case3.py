@@ -6,7 +6,6 @@ ratio ``t_rt = wall time / simulated time`` of each (PHYSICS item 14).
 Run ``python -m models.case3 [--out DIR] [--t-end T] [--cross-section ring|paper]``.
 """
 
-import argparse
 import os
 import sys
 
@@ -14,7 +13,7 @@ import numpy as np
 
 from .case1 import METHODS
 from .drillstring import build, simulate_case
-from .report import lateral_tip, save_figure, spin_speeds, write_csv
+from .report import case_main, lateral_tip, save_figure, spin_speeds, write_csv
 
 __all__ = ["build", "run", "main", "MODELS", "CASE3_OPTIONS"]
 
@@ -83,17 +82,7 @@ def format_summary(s):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(prog="python -m models.case3", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--out", default="out/case3")
-    parser.add_argument("--t-end", type=float, default=5.0)
-    parser.add_argument("--cross-section", default="ring", choices=["ring", "paper"])
-    parser.add_argument("--backend", default="auto", choices=["auto", "compiled", "numpy"],
-                        help="auto: compiled if a C compiler is found, else numpy")
-    args = parser.parse_args(argv)
-    s = run(args.out, t_end=args.t_end, cross_section=args.cross_section, backend=args.backend)
-    sys.stdout.write(format_summary(s) + "\n")
-    return 0
+    return case_main(sys.modules[__name__], argv)
 
 
 if __name__ == "__main__":

@@ -8,7 +8,7 @@ import numpy as np
 
 from components.drillstring.modes import sine_shapes
 
-__all__ = ["coordinate_names", "modal_rms", "twist_field", "spin_speeds", "write_csv",
+__all__ = ["case_main", "coordinate_names", "modal_rms", "twist_field", "spin_speeds", "write_csv",
            "save_figure", "lateral_tip"]
 
 
@@ -114,3 +114,33 @@ def save_figure(fig, path):
         _atomic(path, write)
     finally:
         plt.close(fig)
+
+
+def case_main(module, argv=None):
+    """The command line of a case module: ``python -m models.caseN [--out DIR]
+    [--t-end T] [--cross-section ring|paper] [--backend auto|compiled|numpy]``.
+
+    ``module`` provides ``run``, ``format_summary``, ``__doc__`` and its
+    defaults through ``run``'s signature.
+    """
+    import argparse
+    import inspect
+    import sys
+
+    defaults = inspect.signature(module.run).parameters
+    spec = getattr(module, "__spec__", None)   # "__main__" under python -m
+    name = (spec.name if spec else module.__name__).rsplit(".", 1)[-1]
+    parser = argparse.ArgumentParser(prog=f"python -m models.{name}", description=module.__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", default=defaults["out_dir"].default,
+                        help="output folder (default %(default)s)")
+    parser.add_argument("--t-end", type=float, default=defaults["t_end"].default,
+                        help="simulated time [s] (default %(default)s)")
+    parser.add_argument("--cross-section", default="ring", choices=["ring", "paper"])
+    parser.add_argument("--backend", default="auto", choices=["auto", "compiled", "numpy"],
+                        help="auto: compiled if a C compiler is found, else numpy")
+    args = parser.parse_args(argv)
+    summary = module.run(args.out, t_end=args.t_end, cross_section=args.cross_section,
+                         backend=args.backend)
+    sys.stdout.write(module.format_summary(summary) + "\n")
+    return 0

@@ -39,7 +39,7 @@ its code size for the few such models.
 import sympy
 from sympy.printing.c import C99CodePrinter
 
-from .codegen import check_symbols, safe_identifier, symbol_table
+from .codegen import check_symbols, safe_identifier, stage_entries, symbol_table
 
 __all__ = ["c_source", "c_header", "c_symbol_table"]
 
@@ -232,18 +232,9 @@ def _pre(prefix, text):
 
 
 def _upper_entries(eqs):
-    """Nonzero upper-triangle entries of M and the momenta, with C targets."""
+    """Nonzero upper-triangle entries of M (row-major C targets) and the momenta."""
     n = len(eqs.velocities)
-    M = eqs.mass_matrix
-    entries, targets = [], []
-    for i in range(n):
-        for j in range(i, n):
-            if M[i, j] != 0:
-                entries.append(M[i, j])
-                targets.append(f"M[{i*n + j}]")
-    entries += list(eqs.momenta)
-    targets += [f"b[{i}]" for i in range(n)]
-    return entries, targets
+    return stage_entries(eqs, lambda i, j: f"M[{i*n + j}]")
 
 
 def _sparse_jacobian(exprs, wrt):

@@ -109,6 +109,22 @@ def _body(exprs, table, printer, targets):
     return lines
 
 
+def stage_entries(eqs, target):
+    """The nonzero upper-triangle entries of M, then the momenta, with the code
+    targets they are assigned to (``target(i, j)`` names an entry of M)."""
+    n = len(eqs.velocities)
+    M = eqs.mass_matrix
+    entries, targets = [], []
+    for i in range(n):
+        for j in range(i, n):
+            if M[i, j] != 0:
+                entries.append(M[i, j])
+                targets.append(target(i, j))
+    entries += list(eqs.momenta)
+    targets += [f"b[{i}]" for i in range(n)]
+    return entries, targets
+
+
 def python_source(eqs, what="rhs", extra=None):
     """Python source of one generated function.
 
@@ -154,15 +170,7 @@ def python_source(eqs, what="rhs", extra=None):
         return "\n".join(lines) + "\n"
     if what == "stage":
         n = len(vs)
-        M = eqs.mass_matrix
-        entries, targets = [], []
-        for i in range(n):
-            for j in range(i, n):
-                if M[i, j] != 0:
-                    entries.append(M[i, j])
-                    targets.append(f"M[{i}, {j}]")
-        entries += list(eqs.momenta)
-        targets += [f"b[{i}]" for i in range(n)]
+        entries, targets = stage_entries(eqs, lambda i, j: f"M[{i}, {j}]")
         check_symbols(eqs, entries, "the mass matrix")
         lines = _header(eqs, "stage", ["t", "x", "u", "p", "z"],
                         f"Mass matrix (upper triangle) and momenta of '{eqs.name}'.")

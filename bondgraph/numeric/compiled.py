@@ -445,25 +445,8 @@ class CompiledModel(NumericModel):
         eqs = self.equations
         if eqs.algebraic or (eqs.velocities and self._c_vel is None):
             return self.numpy_model.evaluate(names, t, x, u_of_t, p)
-        from .codegen import python_source
-        from .model import _vector_namespace
-        from ..exceptions import MissingSymbolError
-        exprs = {}
-        for name in names:
-            if name == "H":
-                exprs[name] = eqs.energy
-            elif name in eqs.outputs:
-                exprs[name] = eqs.outputs[name]
-            else:
-                raise MissingSymbolError(f"'{eqs.name}' has no output '{name}'; outputs are "
-                                         f"'H' and {sorted(eqs.outputs)[:20]}...")
-        key = tuple(names)
-        if key not in self._output_fns:
-            ns = _vector_namespace()
-            src = python_source(eqs, "outputs", extra=exprs)
-            exec(compile(src, f"<bondgraph:{eqs.name}:outputs>", "exec"), ns)
-            self._output_fns[key] = ns["outputs"]
-        fn = self._output_fns[key]
+        from .model import output_function
+        fn = output_function(eqs, names, self._output_fns)
         t = np.asarray(t, dtype=float)
         k = t.size
         x = np.asarray(x, dtype=float)

@@ -48,6 +48,27 @@ def _vector_namespace():
     return ns
 
 
+def output_function(eqs, names, cache):
+    """The generated, vectorised function of ``"H"`` and named outputs, kept in
+    ``cache`` by the tuple of names."""
+    key = tuple(names)
+    if key not in cache:
+        exprs = {}
+        for name in names:
+            if name == "H":
+                exprs[name] = eqs.energy
+            elif name in eqs.outputs:
+                exprs[name] = eqs.outputs[name]
+            else:
+                raise MissingSymbolError(f"'{eqs.name}' has no output '{name}'; outputs are "
+                                         f"'H' and {sorted(eqs.outputs)[:20]}...")
+        ns = _vector_namespace()
+        src = python_source(eqs, "outputs", extra=exprs)
+        exec(compile(src, f"<bondgraph:{eqs.name}:outputs>", "exec"), ns)
+        cache[key] = ns["outputs"]
+    return cache[key]
+
+
 class NumericModel:
     """Numeric functions of a :class:`~bondgraph.equations.StateEquations`.
 
@@ -199,22 +220,7 @@ class NumericModel:
     def evaluate(self, names, t, x, u_of_t, p):
         """Named quantities (``"H"`` or outputs) along a trajectory ``x`` (n, k)."""
         eqs = self.equations
-        exprs = {}
-        for name in names:
-            if name == "H":
-                exprs[name] = eqs.energy
-            elif name in eqs.outputs:
-                exprs[name] = eqs.outputs[name]
-            else:
-                raise MissingSymbolError(f"'{eqs.name}' has no output '{name}'; outputs are "
-                                         f"'H' and {sorted(eqs.outputs)[:20]}...")
-        key = tuple(names)
-        if key not in self._vector_fns:
-            ns = _vector_namespace()
-            src = python_source(eqs, "outputs", extra=exprs)
-            exec(compile(src, f"<bondgraph:{eqs.name}:outputs>", "exec"), ns)
-            self._vector_fns[key] = ns["outputs"]
-        fn = self._vector_fns[key]
+        fn = output_function(eqs, names, self._vector_fns)
         t = np.asarray(t, dtype=float)
         k = t.size
         U = np.array([u_of_t(ti) for ti in t]).T if eqs.inputs else np.empty((0, k))

@@ -23,7 +23,7 @@ def _run(script, out, *args):
 
 def test_case1_example_writes_table_and_figures(tmp_path):
     out = _run("drillstring_case1.py", tmp_path, "--t-end", "1.0")
-    assert "steady twist at z = L" in out and "t_rt" in out
+    assert "mean twist at z = L" in out and "t_rt" in out
     for name in ("modal_rms.csv", "twist.csv", "twist.png", "spin.png"):
         assert os.path.getsize(tmp_path / name) > 0
     with open(tmp_path / "modal_rms.csv") as fh:
