@@ -13,7 +13,6 @@ import sys
 import time
 import timeit
 
-import numpy as np
 
 from bondgraph import derive_equations
 from bondgraph.numeric import numeric_model

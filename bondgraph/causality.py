@@ -258,7 +258,6 @@ class _Assigner:
     def loops(self, elements, effort_out, derivative):
         """Zero-order cycles of the causal signal graph between bond variables."""
         g = nx.DiGraph()
-        var = {}
 
         def v(port, kind):
             return (self.bond_of[port], kind)

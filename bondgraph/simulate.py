@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from .exceptions import MissingSymbolError, ParameterError, SimulationError
+from .exceptions import ParameterError, SimulationError
 
 __all__ = ["simulate", "SimulationResult"]
 

@@ -68,7 +68,7 @@ def run(out_dir="out/case2", t_end=20.0, cross_section="ring", method=None, back
     fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
     for w, r in runs.items():
         line, = axes[0].plot(t_eval, r["top"], label=f"ω_sp = {w:g}: z = 0")
-        axes[0].plot(t_eval, r["bit"], "--", color=line.get_color(), label=f"z = L")
+        axes[0].plot(t_eval, r["bit"], "--", color=line.get_color(), label="z = L")
         axes[1].plot(t_eval, r["torque"] / 1e3, color=line.get_color())
     axes[0].set_ylabel("angular velocity [rad/s]")
     axes[1].set_ylabel("drive torque [kN·m]")

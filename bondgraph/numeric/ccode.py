@@ -431,7 +431,7 @@ def _analytic_jacobian(eqs, prefix, table, printer, nx, nv):
               f"    {prefix}_chol_solve({nv}, M, v);",
               f"    static const int fv_n = {len(fv_ent)};",
               f"    double W[{nv * nx}], Fv[{max(1, len(fv_ent))}], col[{nv}];",
-              f"    memset(W, 0, sizeof(W));"]
+              "    memset(W, 0, sizeof(W));"]
     lines += _block([d for _, _, d in w_ent] + [d for _, _, d in fx_ent] +
                     [d for _, _, d in fv_ent], table, printer,
                     [f"W[{i*nx + j}]" for i, j, _ in w_ent] +
@@ -462,7 +462,7 @@ def _fd_jacobian(prefix, P, nx):
     # Central differences, step eps^(1/3) scaled by the state: truncation and
     # rounding errors balance at a relative accuracy of about 1e-10.
     return [f"    double xp[{nx}], fp[{nx}], fm[{nx}];",
-            f"    memcpy(xp, x, sizeof(xp));",
+            "    memcpy(xp, x, sizeof(xp));",
             f"    for (int j = 0; j < {nx}; ++j) {{",
             "        const double h = 6.0554544523933395e-06 * (fabs(x[j]) > 1.0 ? fabs(x[j]) : 1.0);",
             "        xp[j] = x[j] + h;",
@@ -484,7 +484,7 @@ def _fd1_jacobian(prefix, P, nx):
     return [f"    double xp[{nx}], f0[{nx}], fp[{nx}];",
             f"    int rc = {prefix}_rhs(t, x, u, p, z, f0);",
             "    if (rc) return rc;",
-            f"    memcpy(xp, x, sizeof(xp));",
+            "    memcpy(xp, x, sizeof(xp));",
             f"    for (int j = 0; j < {nx}; ++j) {{",
             "        const double h = 1.4901161193847656e-08 * (fabs(x[j]) > 1.0 ? fabs(x[j]) : 1.0);",
             "        xp[j] = x[j] + h;",

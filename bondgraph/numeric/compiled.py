@@ -445,7 +445,7 @@ class CompiledModel(NumericModel):
         eqs = self.equations
         if eqs.algebraic or (eqs.velocities and self._c_vel is None):
             return self.numpy_model.evaluate(names, t, x, u_of_t, p)
-        from .model import output_function
+        from .model import apply_outputs, output_function
         fn = output_function(eqs, names, self._output_fns)
         t = np.asarray(t, dtype=float)
         k = t.size
@@ -464,17 +464,7 @@ class CompiledModel(NumericModel):
                     self._check(rc, float(t[j]))
             V = vs.T
         Z = np.empty((0, k))
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)
-            try:
-                res = fn(t, x, U, p, V, Z)
-            except (TypeError, ValueError):
-                res = None
-        if res is None:
-            cols = [fn(t[j], x[:, j], U[:, j], p, V[:, j], Z[:, j]) for j in range(k)]
-            res = {n: np.array([c[n] for c in cols], dtype=float) for n in names}
-        return {n: np.broadcast_to(np.asarray(res[n], dtype=float), (k,)).copy()
-                for n in names}
+        return apply_outputs(fn, names, t, x, U, p, V, Z)
 
     def velocities(self, t, x, u, p):
         """Solve ``M v = b`` at one state (compiled when possible)."""

@@ -69,6 +69,22 @@ def output_function(eqs, names, cache):
     return cache[key]
 
 
+def apply_outputs(fn, names, t, x, U, p, V, Z):
+    """Evaluate a generated output function along a trajectory: vectorised when
+    its expressions allow (no Piecewise), else point by point."""
+    k = t.size
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        try:
+            res = fn(t, x, U, p, V, Z)
+        except (TypeError, ValueError):
+            res = None
+    if res is None:
+        cols = [fn(t[j], x[:, j], U[:, j], p, V[:, j], Z[:, j]) for j in range(k)]
+        res = {n: np.array([c[n] for c in cols], dtype=float) for n in names}
+    return {n: np.broadcast_to(np.asarray(res[n], dtype=float), (k,)).copy() for n in names}
+
+
 class NumericModel:
     """Numeric functions of a :class:`~bondgraph.equations.StateEquations`.
 
@@ -234,17 +250,7 @@ class NumericModel:
                     M, b = self._ns["stage"](t[j], x[:, j], U[:, j], p,
                                              Z[:, j] if eqs.algebraic else None)
                     V[:, j] = _solve_spd(M, b)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)
-            try:
-                res = fn(t, x, U, p, V, Z)
-            except (TypeError, ValueError):
-                res = None
-        if res is None:
-            cols = [fn(t[j], x[:, j], U[:, j], p, V[:, j], Z[:, j]) for j in range(k)]
-            res = {n: np.array([c[n] for c in cols], dtype=float) for n in names}
-        return {n: np.broadcast_to(np.asarray(res[n], dtype=float), (k,)).copy()
-                for n in names}
+        return apply_outputs(fn, names, t, x, U, p, V, Z)
 
 
 def _compiled_backend(eqs, **options):
