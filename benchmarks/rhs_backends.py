@@ -13,7 +13,6 @@ import sys
 import time
 import timeit
 
-
 from bondgraph import derive_equations
 from bondgraph.numeric import numeric_model
 from bondgraph.simulate import simulate
