@@ -7,8 +7,9 @@
                     f = e / r      (conductance causality: e in, f out)
 
 A nonlinear law is given as a function of the inward flow, ``law=lambda f:
-...``, returning the effort; its inverse ``inverse=lambda e: ...`` may be
-given for conductance causality. Without one, the equation step solves the law
+...``, returning the effort, or as an expression in the symbol ``f_<name>``;
+its inverse (``inverse=lambda e: ...``, or an expression in ``e_<name>``) may
+be given for conductance causality. Without one, the equation step solves the law
 symbolically when the solution is unique and otherwise keeps it as an implicit
 equation that the numeric layer solves.
 """
@@ -41,8 +42,11 @@ class R(Element):
         else:
             self.r = None
             self._flow, self._effort = flow, effort
-            self.effort_law = sympy.sympify(_call(law, flow, name, "law"))
-            self.flow_law = (sympy.sympify(_call(inverse, effort, name, "inverse"))
+            # An expression is written in the flow f_<name> (the inverse in e_<name>).
+            self.effort_law = sympy.sympify(_call(law, flow, name, "law",
+                                                  sympy.Symbol(f"f_{name}")))
+            self.flow_law = (sympy.sympify(_call(inverse, effort, name, "inverse",
+                                                 sympy.Symbol(f"e_{name}")))
                              if inverse is not None else None)
 
     def causal_rule(self):
@@ -67,11 +71,13 @@ class R(Element):
         return pv["p"].e * pv["p"].f
 
 
-def _call(fn, arg, name, what):
+def _call(fn, arg, name, what, named):
+    if isinstance(fn, sympy.Basic):
+        return fn.xreplace({named: arg})
     if not callable(fn):
         raise ParameterError(
-            f"element '{name}' (R): {what} must be a function of one SymPy symbol "
-            f"returning an expression; got {fn!r}")
+            f"element '{name}' (R): {what} must be an expression in {named} or a function "
+            f"of one SymPy symbol; got {fn!r}")
     try:
         return fn(arg)
     except Exception as exc:  # the user's function; re-raised with its name

@@ -9,8 +9,10 @@
     ─────⇀ I      ṗ = e,   f = ∂H/∂p  (linear: H = p²/(2m), f = p/m)
 
 A linear element takes its parameter (compliance ``c``, inertance ``m``); a
-nonlinear one takes ``energy=`` (H as a function of the state) or ``law=`` (the
-effort of a C, the flow of an I, as a function of the state). Integral
+nonlinear one takes ``energy=`` (H) or ``law=`` (the effort of a C, the flow of
+an I), each a function of the state symbol or an expression in it:
+``C("spring", law=lambda q: k*q**3)`` or, the same,
+``C("spring", law=k*Symbol("q_spring")**3)``. Integral
 causality is preferred; in derivative causality the equation step eliminates
 the element (see :mod:`bondgraph.equations`).
 """
@@ -122,10 +124,14 @@ class I(_Storage):
 
 
 def _call(fn, arg, element):
+    """The law as an expression of the state: ``fn`` is a function of the state
+    symbol, or an expression already written in it (``q_<name>``/``p_<name>``)."""
+    if isinstance(fn, sympy.Basic):
+        return fn
     if not callable(fn):
         raise ParameterError(
-            f"element '{element.name}' ({element.kind}): energy=/law= must be a function "
-            f"of the state symbol returning an expression; got {fn!r}")
+            f"element '{element.name}' ({element.kind}): energy=/law= must be an expression "
+            f"in {arg} or a function of the state symbol; got {fn!r}")
     try:
         return fn(arg)
     except Exception as exc:  # the user's function

@@ -149,3 +149,25 @@ def test_nonlinear_algebraic_loop_simulates_implicitly():
     np.testing.assert_allclose(res["q_cap"], ref.y[0], rtol=1e-8, atol=1e-12)
     # The charge tends to c·e (the loop passes no flow at q = c e).
     assert 0 < res["q_cap"][-1] < c * e_src
+
+
+def test_nonlinear_laws_given_as_expressions_equal_the_function_form():
+    import sympy
+    from bondgraph import C, R, BondGraph, One, Se, derive_equations
+
+    def graph(spring, damper):
+        bg = BondGraph("nl")
+        bg.add(Se("F", 1.0), One("v"), I("m", 2.0), spring, damper)
+        for name in ("m", "k", "b"):
+            bg.connect("v", name)
+        bg.connect("F", "v")
+        return derive_equations(bg).rhs
+
+    q, f = sympy.Symbol("q_k"), sympy.Symbol("f_b")
+    by_function = graph(C("k", law=lambda x: 3 * x ** 3), R("b", law=lambda y: y + y ** 3))
+    by_expression = graph(C("k", law=3 * q ** 3), R("b", law=f + f ** 3))
+    assert by_function == by_expression
+    v = sympy.Symbol("p_m") / sympy.Symbol("I_m")
+    assert sympy.simplify(by_expression[0] - (sympy.Symbol("e_F") - 3 * q ** 3 - v - v ** 3)) == 0
+    with pytest.raises(ParameterError, match="'k' .*expression in q_k or a function"):
+        C("k", law=3)
