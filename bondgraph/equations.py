@@ -310,9 +310,9 @@ class _Deriver:
         if clash:
             raise BondGraphError(f"'{self.flat.name}': parameter names {sorted(clash)} are "
                                  f"also state names; rename the parameters")
-        defaults = {}
+        defaults, wanted = {}, set(params)
         for el in self.elements.values():
-            defaults.update({k: v for k, v in el.defaults.items() if k in set(params)})
+            defaults.update({k: v for k, v in el.defaults.items() if k in wanted})
         return StateEquations(
             name=self.flat.name, time=TIME, states=states, inputs=inputs, parameters=params,
             defaults=defaults, rhs=rhs, velocities=tuple(velocities), mass_matrix=mass,
