@@ -8,7 +8,6 @@ False); results are indexed by state, output or ``"H"``.
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from .exceptions import ParameterError, SimulationError
 
@@ -144,6 +143,9 @@ def simulate(model, t_span, x0=None, inputs=None, params=None, method="RK45",
             options["jac"] = num.ode_function(u, p, jac=True)
         else:
             options["jac"] = lambda t, x: num.jacobian(t, x, u(t), p)
+    # Imported here: scipy.integrate costs 0.3 s, which a warm start on the C
+    # integrator path need not pay.
+    from scipy.integrate import solve_ivp
     try:
         sol = solve_ivp(fun, (t0, t1), y0, method=method, t_eval=t_eval, rtol=rtol,
                         atol=atol, **options)
