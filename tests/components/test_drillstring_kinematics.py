@@ -1,7 +1,5 @@
 """Symbolic energy of the floating-frame drill string against independent numerics."""
 
-import time
-
 import numpy as np
 import pytest
 import scipy.linalg
@@ -301,11 +299,13 @@ def test_zero_modes_allowed():
         -e.section.g * e.section.mu * e.section.L * sp.Symbol("z"))
 
 
-def test_build_time_18_dof():
+def test_paper_default_18_dof_builds_for_both_sections():
+    # Build time is measured in benchmarks/drillstring_build.py, not here.
     for cs in ("ring", "paper"):
-        t0 = time.perf_counter()
-        string_energy(PipeSection(cross_section=cs))
-        assert time.perf_counter() - t0 < 5.0
+        e = string_energy(PipeSection(cross_section=cs))
+        assert e.n_q == 18 and e.mass_matrix.shape == (18, 18)
+        assert e.mass_matrix.is_symmetric()
+        assert e.quad_nodes == 24
 
 
 @pytest.mark.parametrize("kwargs, match", [
@@ -333,9 +333,7 @@ def test_point_and_damping_validation():
 def test_build_52_and_56_dof():
     for counts in ((16, 16, 16, 0), (16, 16, 16, 4)):
         for cs in ("ring", "paper"):
-            t0 = time.perf_counter()
             e = string_energy(PipeSection(cross_section=cs), *counts)
-            assert time.perf_counter() - t0 < 60.0
             assert e.mass_matrix.is_symmetric()
 
 

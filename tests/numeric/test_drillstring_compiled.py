@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import models.drillstring as ds
-from bondgraph.numeric.compiled import compiled_model, find_compiler
+from bondgraph.numeric.compiled import find_compiler
 from bondgraph.numeric.model import NumericModel
 from bondgraph.simulate import simulate
 
