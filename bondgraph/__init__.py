@@ -9,6 +9,16 @@ The pipeline, one module per stage::
                                               (numpy / compiled code)   (SimulationResult)
 """
 
+import os as _os
+
+# SymPy memoises expression construction in an LRU cache of 1000 entries by
+# default. Graphs with hundreds of states overflow it, and the derivation then
+# grows faster than linearly (400-state chain, graph to numeric RHS: 0.42 s with
+# the default, 0.25 s with 1e5 entries). SymPy reads the size when it is first
+# imported, so this default only applies when bondgraph is imported before
+# sympy; a SYMPY_CACHE_SIZE set by the user always wins.
+_os.environ.setdefault("SYMPY_CACHE_SIZE", "100000")
+
 from .causality import CausalityResult, assign_causality
 from .elements import (GY, MGY, MTF, TF, C, CField, Element, I, ICField, IField, MSe, MSf,
                        MultiportTF, One, Port, R, Se, Sf, Zero)

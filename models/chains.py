@@ -31,6 +31,7 @@ Examples
 """
 
 from bondgraph import C, I, BondGraph, One, Zero
+from bondgraph.exceptions import ParameterError
 
 __all__ = ["torsional_chain"]
 
@@ -51,7 +52,7 @@ def torsional_chain(N, k=1.0, J=1.0):
     BondGraph
     """
     if not isinstance(N, int) or N < 1:
-        raise ValueError(f"N = {N!r}; expected a positive integer")
+        raise ParameterError(f"torsional_chain: N = {N!r}; expected a positive integer")
     bg = BondGraph(f"torsional_chain_{N}")
     for i in range(1, N + 1):
         bg.add(One(f"w{i}"), I(f"J{i}", J), C(f"s{i}", 1 / k))

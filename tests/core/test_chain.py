@@ -8,6 +8,7 @@ import pytest
 import sympy
 
 from bondgraph import assign_causality, derive_equations
+from bondgraph.exceptions import ParameterError
 from bondgraph.numeric import numeric_model
 from models.chains import torsional_chain
 
@@ -65,5 +66,5 @@ def test_chain_states_and_parameters_are_per_segment():
 
 
 def test_chain_rejects_a_bad_size():
-    with pytest.raises(ValueError, match=r"N = 0; expected a positive integer"):
+    with pytest.raises(ParameterError, match=r"N = 0; expected a positive integer"):
         torsional_chain(0)
