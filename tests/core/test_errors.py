@@ -10,24 +10,18 @@ import sympy
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-from bondgraph import (TF, BondGraph, C, CausalityConflictError, I, MissingSymbolError, One,
+from bondgraph import (TF, C, CausalityConflictError, I, MissingSymbolError, One,
                        ParameterError, R, Se, Sf, SimulationError, UnresolvableError,
                        ValidationError, Zero, assign_causality, derive_equations)
 from bondgraph.simulate import simulate
 
-
-def _graph(name, elements, bonds):
-    bg = BondGraph(name)
-    bg.add(*elements)
-    for tail, head in bonds:
-        bg.connect(tail, head)
-    return bg
+from graphs import graph_of
 
 
 # -- structure -------------------------------------------------------------------
 
 def test_two_effort_sources_on_one_zero_junction_conflict():
-    bg = _graph("two", [Se("S1", 1.0), Se("S2", 2.0), Zero("z"), C("c", 1.0)],
+    bg = graph_of("two", [Se("S1", 1.0), Se("S2", 2.0), Zero("z"), C("c", 1.0)],
                 [("S1", "z"), ("S2", "z"), ("z", "c")])
     with pytest.raises(CausalityConflictError, match=r"'S1' and 'S2' both impose the effort"
                                                      r".*0-junction 'z'") as info:
@@ -37,7 +31,7 @@ def test_two_effort_sources_on_one_zero_junction_conflict():
 
 
 def test_every_structural_problem_is_reported_at_once():
-    bg = _graph("bad", [Se("S"), One("j"), C("c", 1.0), I("m", 1.0), TF("tf", 2.0)],
+    bg = graph_of("bad", [Se("S"), One("j"), C("c", 1.0), I("m", 1.0), TF("tf", 2.0)],
                 [("S", "j"), ("j", "c"), ("j", "c"),       # c.p bonded twice
                  ("j", "m.q"),                            # unknown port; m.p dangling
                  ("ghost", "j"),                          # unknown element
@@ -57,7 +51,7 @@ def test_every_structural_problem_is_reported_at_once():
 
 
 def test_invalid_graph_is_refused_by_the_pipeline():
-    bg = _graph("dangling", [Se("S", 1.0), One("j"), C("c", 1.0)], [("S", "j")])
+    bg = graph_of("dangling", [Se("S", 1.0), One("j"), C("c", 1.0)], [("S", "j")])
     with pytest.raises(ValidationError, match=r"port 'c\.p' \(C\) is dangling"):
         assign_causality(bg)
     with pytest.raises(ValidationError, match=r"port 'c\.p' \(C\) is dangling"):
@@ -83,26 +77,26 @@ def test_invalid_parameters_name_the_element(make, pattern):
 
 def test_missing_parameter_value_at_simulate():
     k = sympy.Symbol("k")
-    bg = _graph("miss", [Sf("u", 1.0), C("cap", k)], [("u", "cap")])
+    bg = graph_of("miss", [Sf("u", 1.0), C("cap", k)], [("u", "cap")])
     with pytest.raises(MissingSymbolError, match=r"'miss': no value for parameter\(s\) \['k'\]"):
         simulate(bg, (0.0, 1.0))
 
 
 def test_missing_input_at_simulate():
-    bg = _graph("noinput", [Sf("u"), C("cap", 1.0)], [("u", "cap")])
+    bg = graph_of("noinput", [Sf("u"), C("cap", 1.0)], [("u", "cap")])
     with pytest.raises(MissingSymbolError, match=r"no value for input\(s\) \['u'\]"):
         simulate(bg, (0.0, 1.0))
 
 
 def test_failing_simulation_raises():
-    bg = _graph("blow", [Sf("u"), C("cap", 1.0)], [("u", "cap")])
+    bg = graph_of("blow", [Sf("u"), C("cap", 1.0)], [("u", "cap")])
     # q̇ = 1/(1 − t)², which blows up at t = 1.
     with pytest.raises(SimulationError, match=r"simulating 'blow' failed at t = 1 \(of 2\)"):
         simulate(bg, (0.0, 2.0), inputs={"u": lambda t: 1.0 / (1.0 - t) ** 2})
 
 
 def test_failing_simulation_may_return_the_partial_result():
-    bg = _graph("blow", [Sf("u"), C("cap", 1.0)], [("u", "cap")])
+    bg = graph_of("blow", [Sf("u"), C("cap", 1.0)], [("u", "cap")])
     res = simulate(bg, (0.0, 2.0), inputs={"u": lambda t: 1.0 / (1.0 - t) ** 2},
                    raise_on_failure=False)
     assert not res.success
@@ -115,7 +109,7 @@ def test_failing_simulation_may_return_the_partial_result():
 # -- equations -------------------------------------------------------------------
 
 def test_nonlinear_storage_in_derivative_causality_is_unresolvable():
-    bg = _graph("gear", [Se("tau"), One("w1"), I("J1", 1.0), TF("n", 2.0), One("w2"),
+    bg = graph_of("gear", [Se("tau"), One("w1"), I("J1", 1.0), TF("n", 2.0), One("w2"),
                          I("J2", law=lambda p: p + p**3)],
                 [("tau", "w1"), ("w1", "J1"), ("w1", "n.p1"), ("n.p2", "w2"), ("w2", "J2")])
     assert assign_causality(bg).derivative == ("J2",)
@@ -130,7 +124,7 @@ def test_nonlinear_algebraic_loop_simulates_implicitly():
     # so f solves 2 (f³ + f) = e − q/c and q̇ = f.
     e_src, c = 2.0, 0.5
     law = lambda f: f**3 + f  # noqa: E731
-    bg = _graph("nl", [Se("src", e_src), One("j"), R("R1", law=law), R("R2", law=law), Zero("z"),
+    bg = graph_of("nl", [Se("src", e_src), One("j"), R("R1", law=law), R("R2", law=law), Zero("z"),
                        C("cap", c)],
                 [("src", "j"), ("j", "R1"), ("j", "R2"), ("j", "z"), ("z", "cap")])
     cz = assign_causality(bg)

@@ -6,25 +6,19 @@ a compliance (1/stiffness).
 
 import sympy
 
-from bondgraph import (GY, TF, BondGraph, C, I, Input, One, R, Se, Zero,
+from bondgraph import (GY, TF, C, I, Input, One, R, Se, Zero,
                        assign_causality, derive_equations)
+
+from graphs import graph_of
 
 
 def _equal(a, b):
     return sympy.simplify(a - b) == 0
 
 
-def _graph(name, elements, bonds):
-    bg = BondGraph(name)
-    bg.add(*elements)
-    for tail, head in bonds:
-        bg.connect(tail, head)
-    return bg
-
-
 def test_mass_spring_damper():
     m, k, b = sympy.symbols("m k b", positive=True)
-    bg = _graph("msd", [Se("F"), One("v"), I("mass", m), C("spring", 1 / k), R("damper", b)],
+    bg = graph_of("msd", [Se("F"), One("v"), I("mass", m), C("spring", 1 / k), R("damper", b)],
                 [("F", "v"), ("v", "mass"), ("v", "spring"), ("v", "damper")])
     eqs = derive_equations(bg)
     p, q = sympy.symbols("p_mass q_spring")
@@ -39,7 +33,7 @@ def test_mass_spring_damper():
 
 
 def test_number_parameters_become_named_symbols_with_defaults():
-    bg = _graph("msd", [Se("F"), One("v"), I("mass", 2.0), C("spring", 0.5), R("damper", 0.1)],
+    bg = graph_of("msd", [Se("F"), One("v"), I("mass", 2.0), C("spring", 0.5), R("damper", 0.1)],
                 [("F", "v"), ("v", "mass"), ("v", "spring"), ("v", "damper")])
     eqs = derive_equations(bg)
     names = {s.name: v for s, v in eqs.defaults.items()}
@@ -49,7 +43,7 @@ def test_number_parameters_become_named_symbols_with_defaults():
 
 def test_dc_motor():
     L, Ra, K, J, b, TL = sympy.symbols("L R_a K J b T_L", positive=True)
-    bg = _graph("motor",
+    bg = graph_of("motor",
                 [Se("V"), One("i"), I("L", L), R("Ra", Ra), GY("K", K), One("w"), I("J", J),
                  R("b", b), Se("TL", -TL)],
                 [("V", "i"), ("i", "L"), ("i", "Ra"), ("i", "K.p1"), ("K.p2", "w"),
@@ -65,7 +59,7 @@ def test_dc_motor():
 
 def test_algebraic_loop_of_two_resistors():
     r1, r2, c, e1 = sympy.symbols("r1 r2 c e1", positive=True)
-    bg = _graph("loop",
+    bg = graph_of("loop",
                 [Se("src", e1), One("j"), R("R1", r1), R("R2", r2), Zero("z"), C("cap", c)],
                 [("src", "j"), ("j", "R1"), ("j", "R2"), ("j", "z"), ("z", "cap")])
     cz = assign_causality(bg)
@@ -81,7 +75,7 @@ def test_algebraic_loop_of_two_resistors():
 
 def test_rigid_gear_train_has_one_state():
     J1, J2, b1, b2, n = sympy.symbols("J1 J2 b1 b2 n", positive=True)
-    bg = _graph("gear",
+    bg = graph_of("gear",
                 [Se("tau"), One("w1"), I("J1", J1), R("b1", b1), TF("n", n), One("w2"),
                  I("J2", J2), R("b2", b2)],
                 [("tau", "w1"), ("w1", "J1"), ("w1", "b1"), ("w1", "n.p1"), ("n.p2", "w2"),
