@@ -1,12 +1,12 @@
-"""Damping: modal damping of the elastic coordinates (eq. 27, PHYSICS item 10)
-and viscous damping of the bottom's absolute spin (PHYSICS item 9).
+"""Damping: modal damping of the elastic coordinates (eq. 27, physics note 10)
+and viscous damping of the bottom's absolute spin (physics note 9).
 
 Modal damping: on every elastic coordinate ``i`` a resistor
 ``R_i = 2 ξ_i √(k_i m_i)``, with ``k_i`` and ``m_i`` the modal stiffness and
 mass (the diagonals of K and of M(q = 0)). It acts on the elastic coordinates,
 that is in the rotating frame {1}: rotating damping destabilises lateral modes
 above the first lateral critical speed, which for a 1200 m string without
-tension stiffening is very low (PHYSICS items 10, 16). Defaults (paper):
+tension stiffening is very low (physics notes 10, 16). Defaults (paper):
 ``ξ_x = ξ_y = 0.01``, ``ξ_z = 0.1``, ``ξ_ψ = (0.1, 0.2)``.
 
 Bottom damping: ``T_f = R_f (θ̇ + ψ̇(L))`` on the *absolute* speed at the bit

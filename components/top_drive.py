@@ -1,5 +1,5 @@
 """Top drive: drive inertia, gear, drive damping and a PID speed controller
-(paper eq. 38, PHYSICS item 11).
+(paper eq. 38, physics note 11).
 
 Eq. 38, ``I_td ω̇ = T_m − T_0/k_g − R_d ω``, with the pipe turning at
 ``θ̇ = ω/k_g`` (so that the pipe torque ``T_0`` reflects as ``T_0/k_g``), and the

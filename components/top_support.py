@@ -1,5 +1,5 @@
 """Top support: restoring spring-dampers on the top's x, y, z and the hook load
-(PHYSICS item 12).
+(physics note 12).
 
 The paper only calls the top forces "restoring". The string hangs from the
 hook: on each translation of the top point a spring ``k`` [N/m] and a damper

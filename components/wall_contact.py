@@ -1,4 +1,4 @@
-"""Hertzian wall contact (paper eq. 25, PHYSICS item 8).
+"""Hertzian wall contact (paper eq. 25, physics note 8).
 
 At each contact depth ``z_i`` the centre-line point ``(X, Y)`` of the string
 (inertial frame) meets the borehole wall at clearance ``l_c``; the force is

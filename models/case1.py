@@ -1,6 +1,6 @@
 """Case 1 of the paper: spin-up of the 18-DOF string to 5 rad/s over 20 s.
 
-Writes the modal RMS table (the analogue of Table 2; PHYSICS item 13: the
+Writes the modal RMS table (the analogue of Table 2; physics note 13: the
 paper's own table cannot be reproduced, so this is ours, computed honestly),
 the twist ψ(z, t) and twist rate ψ̇(z, t) along the string (Fig. 6 analogue)
 and the spin rates at the top and the bit.

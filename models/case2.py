@@ -1,5 +1,5 @@
 """Case 2 of the paper: four spin-ups from rest to 4, 8, 16 and 20 rad/s, 20 s
-each (PHYSICS item 13).
+each (physics note 13).
 
 Writes ω at z = 0 and z = L and the drive torque (Fig. 7 analogue) and the
 lateral displacement of the bit for 4 and 20 rad/s (Fig. 8 analogue). The

@@ -1,7 +1,7 @@
 """Case 3 of the paper: the 18-, 14- and 12-DOF models over 5 s with the
 changed settings (proportional gain ×10, drive inertia 80 kg·m², bottom
-damping 80 N·m·s/rad; set-point 5 rad/s, PHYSICS item 13), with the real-time
-ratio ``t_rt = wall time / simulated time`` of each (PHYSICS item 14).
+damping 80 N·m·s/rad; set-point 5 rad/s, physics note 13), with the real-time
+ratio ``t_rt = wall time / simulated time`` of each (physics note 14).
 
 Run ``python -m models.case3 [--out DIR] [--t-end T] [--cross-section ring|paper]``.
 """

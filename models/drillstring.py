@@ -8,7 +8,7 @@ and the benchmarks::
             + Hertzian wall contact at 8 points
 
 and :func:`simulate_case`, which builds, derives, makes the numeric model and
-integrates from rest (PHYSICS item 13).
+integrates from rest (physics note 13).
 
 :func:`load` is the cached path: the state equations are pickled in the model
 cache (:func:`bondgraph.numeric.cache.cached_model`) under a key of the build
@@ -50,7 +50,7 @@ DEFAULTS = dict(
 
 def section_for(cross_section="ring", parameters="geometry"):
     """The pipe section: wall from the diameters (``"geometry"``, default) or the
-    printed Table 1 wall (``"paper_table1"``, PHYSICS item 3)."""
+    printed Table 1 wall (``"paper_table1"``, physics note 3)."""
     if parameters == "geometry":
         return PipeSection(cross_section=cross_section)
     if parameters == "paper_table1":
@@ -317,7 +317,7 @@ def simulate_case(t_end=20.0, method="RK45", rtol=1e-6, atol=1e-8, t_eval=None,
 
     ``info`` holds the model (a :class:`CaseModel`), equations, numeric model,
     build (or load) and run wall times and the real-time ratio
-    ``t_rt = wall time / simulated time`` (PHYSICS item 14). ``backend="auto"``
+    ``t_rt = wall time / simulated time`` (physics note 14). ``backend="auto"``
     is the compiled backend when a C compiler is found, else numpy.
     """
     from bondgraph.simulate import simulate

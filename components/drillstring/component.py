@@ -47,7 +47,7 @@ class DrillStringField(ICField):
     energy : StringEnergy
         From :func:`components.drillstring.kinematics.string_energy`.
     gravity : bool
-        Include the gravity potential ``V_g`` (eq. 24, PHYSICS item 7).
+        Include the gravity potential ``V_g`` (eq. 24, physics note 7).
 
     Notes
     -----
@@ -94,7 +94,7 @@ class DrillString(BondGraph):
         Mode counts: lateral x, lateral y, axial, torsional (default 4, 4, 4, 2:
         18 coordinates with the rigid x, y, z, θ).
     rotation : {"exact", "taylor"}
-        Twist rotation (PHYSICS item 6): exact (default) or the paper's Taylor form.
+        Twist rotation (physics note 6): exact (default) or the paper's Taylor form.
     quad_nodes : int, optional
         Gauss nodes of the twist-dependent integrals.
     gravity : bool

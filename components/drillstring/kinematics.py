@@ -6,7 +6,7 @@ Frames (paper Fig. 2): inertial {0}; the floating frame {1} at ``r = [x, y, z]``
 rotated by ``theta`` about z; the twisted section frame {2} at the deformed
 centre line, rotated by a further ``psi(s)``. z points down, ``s = z/L``
 runs from the top (0, clamped) to the bit (1, free). A material point is
-(eq. 2 with the PHYSICS corrections)::
+(eq. 2 with the corrections of docs/physics.md)::
 
     p(s, rho) = r + R(theta) [ u(s) + R(psi(s)) rho ]          (1)
               = a(s) + B(s) rho,
@@ -46,7 +46,7 @@ Strain (eqs. 15-20)::
     V_strain = 1/2 q^T K q,   K = blkdiag(0_4, EI/L^3 int N''N'' (x and y),
                                           EA/L int Z'Z', GI_p/L int Y'Y').
 
-Gravity (PHYSICS item 7; the virtual work of ``g dm`` along +z through the
+Gravity (physics note 7; the virtual work of ``g dm`` along +z through the
 material point, eqs. 21-23 done consistently)::
 
     V_g = -g L int_0^1 [ mu a_z + (B m1)_z ] ds = -g mu L (z + int(Z) q_z),
@@ -70,7 +70,7 @@ from .section import ParameterError, PipeSection
 __all__ = ["StringEnergy", "string_energy", "ROTATIONS", "default_quad_nodes",
            "coordinate_names"]
 
-#: Twist rotation models (PHYSICS item 6).
+#: Twist rotation models (physics note 6).
 ROTATIONS = ("exact", "taylor")
 
 
@@ -120,7 +120,7 @@ def _rz(angle, cos, sin) -> sp.Matrix:
 
 
 def _taylor_cos(x):
-    # Paper: cosine to 4th order (PHYSICS item 6).
+    # Paper: cosine to 4th order (physics note 6).
     return sp.series(sp.cos(x), x, 0, 5).removeO()
 
 
@@ -274,7 +274,7 @@ class StringEnergy:
         return self._centreline.xreplace(self._at(s_p))
 
     def centreline_jacobian(self, s_p: float) -> sp.ImmutableMatrix:
-        """``Gamma(s_p, q) = d a(s_p) / dq``, 3 x n_q (eq. 29, PHYSICS item 8).
+        """``Gamma(s_p, q) = d a(s_p) / dq``, 3 x n_q (eq. 29, physics note 8).
 
         A force ``F`` given in {0} and acting at the centre line at ``s_p``
         has the generalised force ``Gamma^T F``. Unlike eq. 29 there is no
@@ -293,13 +293,13 @@ class StringEnergy:
 
         A torque ``T`` about z at ``s_p`` has the generalised force
         ``Lambda^T T``; ``Lambda qdot`` is the absolute spin rate there
-        (PHYSICS item 9 uses it at ``s_p = 1``).
+        (physics note 9 uses it at ``s_p = 1``).
         """
         self._at(s_p)  # validates s_p
         phi = self.q[3] + self.twist(s_p)
         return sp.ImmutableMatrix([[sp.diff(phi, v) for v in self.q]])
 
-    # -- modal damping (eq. 27, PHYSICS item 10) ---------------------------
+    # -- modal damping (eq. 27, physics note 10) ---------------------------
     @cached_property
     def _mass_at_rest(self) -> np.ndarray:
         zero = {v: 0 for v in self.q}
@@ -327,7 +327,7 @@ class StringEnergy:
             Coefficients of ``-R_i qdot_i``. They act on the elastic
             coordinates, i.e. in the rotating frame {1}: such rotating
             damping destabilises the lateral modes above the first lateral
-            critical speed (PHYSICS item 10).
+            critical speed (physics note 10).
         """
         k, m = self.modal_stiffness(), self.modal_mass()
         given = xi
@@ -575,7 +575,7 @@ def string_energy(section: PipeSection | None = None, n_x: int = 4, n_y: int = 4
         default 4, 4, 4, 2: 18 coordinates). Zero is allowed for each; the
         shapes are verified up to 16 per direction.
     rotation : {"exact", "taylor"}, optional
-        Twist rotation ``R(psi)`` (PHYSICS item 6): ``"exact"`` (default) or
+        Twist rotation ``R(psi)`` (physics note 6): ``"exact"`` (default) or
         the paper's Taylor form (cos to 4th, sin to 3rd order), which is
         not a rotation and loses 11 % of ``cos^2 + sin^2`` at 1.5 rad.
     quad_nodes : int, optional
@@ -728,7 +728,7 @@ def string_energy(section: PipeSection | None = None, n_x: int = 4, n_y: int = 4
     nz = np.nonzero(K)
     v_strain = sp.Rational(1, 2) * sp.Add(*[sp.Float(K[a, b]) * q[a] * q[b] for a, b in zip(*nz)])
 
-    # Gravity, PHYSICS item 7: V_g = -g int (mu a_z + (B m1)_z) ds L.
+    # Gravity, physics note 7: V_g = -g int (mu a_z + (B m1)_z) ds L.
     g = sp.Float(section.g)
     v_dens = -g * (mu * centreline[2] + (B * m1)[2])
     v_grav = integrate(reduce(v_dens.xreplace(to_placeholders).xreplace(psi_sub)))

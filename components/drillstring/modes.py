@@ -4,7 +4,7 @@ The string is described in the normalised coordinate ``s = z / L`` in
 ``[0, 1]``, ``s = 0`` at the top drive (clamped) and ``s = 1`` at the bit
 (free). Three families of assumed modes are used (paper eqs. 4-9):
 
-* lateral bending, fixed-free Euler-Bernoulli beam (eq. 4, PHYSICS item 2)::
+* lateral bending, fixed-free Euler-Bernoulli beam (eq. 4, physics note 2)::
 
       N_n(s) = cos(b s) - cosh(b s) - sigma_n (sin(b s) - sinh(b s)),
       sigma_n = (cos b + cosh b) / (sin b + sinh b),   b = beta_n,
@@ -13,7 +13,7 @@ The string is described in the normalised coordinate ``s = z / L`` in
   ``int_0^1 N_m N_n ds = delta_mn`` and ``N_n(1) = 2 (-1)^n``;
 
 * axial (bar) and torsional (shaft) fixed-free modes (eq. 5 with the index
-  corrected, PHYSICS item 1)::
+  corrected, physics note 1)::
 
       Z_n(s) = Y_n(s) = sin(gamma_n s),   gamma_n = (2n - 1) pi / 2,
 
@@ -163,7 +163,7 @@ def _lateral_coefficients(betas: np.ndarray):
 def lateral_shapes(n: int, s, derivative: int = 0) -> np.ndarray:
     """Fixed-free Euler-Bernoulli mode shapes ``N_k`` and their derivatives.
 
-    Paper eq. (4), PHYSICS item 2. The hyperbolic terms are rewritten as::
+    Paper eq. (4), physics note 2. The hyperbolic terms are rewritten as::
 
         N_k(s) = cos(b s) - sigma sin(b s)
                  - (1 + sigma)/2 * exp(-b s)
@@ -210,7 +210,7 @@ def lateral_shapes(n: int, s, derivative: int = 0) -> np.ndarray:
 
 
 def sine_wavenumbers(n: int) -> np.ndarray:
-    """``gamma_k = (2k - 1) pi / 2`` for ``k = 1..n`` (PHYSICS item 1)."""
+    """``gamma_k = (2k - 1) pi / 2`` for ``k = 1..n`` (physics note 1)."""
     n = int(n)
     if n < 0:
         raise ValueError(f"number of modes n={n!r}; expected an integer >= 0")
@@ -220,7 +220,7 @@ def sine_wavenumbers(n: int) -> np.ndarray:
 def sine_shapes(n: int, s, derivative: int = 0) -> np.ndarray:
     """Axial and torsional fixed-free shapes ``sin(gamma_k s)`` and derivatives.
 
-    Paper eq. (5) with the index corrected to ``(2k - 1)`` (PHYSICS item 1).
+    Paper eq. (5) with the index corrected to ``(2k - 1)`` (physics note 1).
     Amplitude 1 as in the paper: ``int_0^1 Z_k^2 ds = 1/2`` and
     ``Z_k(1) = (-1)^(k+1)``, so a modal coordinate is the tip amplitude.
 

@@ -21,7 +21,7 @@ from bondgraph.exceptions import ParameterError
 __all__ = ["ParameterError", "PipeSection", "CROSS_SECTIONS"]
 
 
-#: Named cross-section mass models (PHYSICS item 5).
+#: Named cross-section mass models (physics note 5).
 CROSS_SECTIONS = ("ring", "paper")
 
 # Table 1 of the paper.
@@ -50,7 +50,7 @@ class PipeSection:
     g : float
         Gravitational acceleration [m/s^2], acting along +z (z points down).
     cross_section : {"ring", "paper"} or float, optional
-        Mass distribution over the cross-section (PHYSICS item 5):
+        Mass distribution over the cross-section (physics note 5):
 
         * ``"ring"`` (default): the thin ring ``dm = rho t_w r dalpha dz``
           round the whole circumference. First moment zero, second moment
@@ -66,7 +66,7 @@ class PipeSection:
           ``"paper"``; with the Taylor rotation they differ slightly.
     t_w, r_bar : float or None, optional
         Overrides of the wall thickness and mean radius [m]; ``None``
-        (default) derives them from the diameters (PHYSICS item 3),
+        (default) derives them from the diameters (physics note 3),
         ``t_w = (OD - ID)/2`` and ``r_bar = (OD + ID)/4``, so that
         ``2 pi r_bar t_w`` is the tube's area exactly. :meth:`paper_table1`
         overrides ``t_w``. The values in use are :attr:`wall_thickness` and
@@ -78,7 +78,7 @@ class PipeSection:
         ``t_w`` and ``r_bar`` in use [m].
     area, I, I_p : float
         ``A = pi (OD^2 - ID^2)/4`` [m^2], ``I = pi (OD^4 - ID^4)/64``,
-        ``I_p = pi (OD^4 - ID^4)/32`` [m^4] (PHYSICS item 4). These always
+        ``I_p = pi (OD^4 - ID^4)/32`` [m^4] (physics note 4). These always
         come from the diameters, even when ``t_w`` is overridden.
     EI, EA, GI_p : float
         Bending [N m^2], axial [N] and torsional [N m^2] rigidity.
@@ -155,7 +155,7 @@ class PipeSection:
     def paper_table1(cls, **overrides) -> "PipeSection":
         """Table 1 of the paper, with the printed ``t_w = 0.018`` m kept.
 
-        ``0.018`` is ``OD - ID``, twice the wall (PHYSICS item 3): the mass
+        ``0.018`` is ``OD - ID``, twice the wall (physics note 3): the mass
         and rotary inertia are doubled against the tube's rigidities, and
         every frequency drops by ``sqrt(2)``. Use the default constructor
         for the consistent geometry. Keyword arguments override fields.
@@ -176,7 +176,7 @@ class PipeSection:
     def mean_radius(self) -> float:
         return (self.OD + self.ID) / 4.0 if self.r_bar is None else float(self.r_bar)
 
-    # Geometry and rigidities (PHYSICS item 4).
+    # Geometry and rigidities (physics note 4).
     @property
     def area(self) -> float:
         return math.pi * (self.OD**2 - self.ID**2) / 4.0

@@ -150,13 +150,13 @@ def test_linearised_frequencies_are_the_continuous_ones():
         torsion = g[:counts[3]] / L * np.sqrt(section.GI_p / section.J_mu)
         expected = np.sort(np.concatenate([lateral, lateral, axial, torsion]))
         np.testing.assert_allclose(np.sqrt(np.sort(w2)), expected, rtol=1e-9)
-    # PHYSICS item 3: the printed wall lowers every frequency by sqrt(2).
+    # physics note 3: the printed wall lowers every frequency by sqrt(2).
     lat = lambda sec: (lateral_betas(1)[0] / sec.L) ** 2 * np.sqrt(sec.EI / sec.mu)
     assert lat(PipeSection.paper_table1()) / lat(PipeSection()) == pytest.approx(2**-0.5)
 
 
 def test_ring_exact_mass_matrix_independent_of_twist():
-    # PHYSICS item 5: every term linear in the ring point integrates to zero.
+    # physics note 5: every term linear in the ring point integrates to zero.
     qpsi = {sp.Symbol("qpsi1"), sp.Symbol("qpsi2")}
     assert not (energy("ring", "exact").mass_matrix.free_symbols & qpsi)
     assert energy("paper", "exact").mass_matrix.free_symbols >= qpsi

@@ -107,7 +107,7 @@ def test_lateral_derivatives_are_consistent():
 
 
 def test_naive_formula_fails_where_overflow_free_one_holds(mp_betas):
-    # The reason for the rewrite (PHYSICS item 2): in double precision the
+    # The reason for the rewrite (physics note 2): in double precision the
     # printed form is off by ~0.2 near the tip at n = 12.
     mpmath.mp.dps = 40
     b = lateral_betas(12)[-1]
@@ -178,7 +178,7 @@ def test_section_geometry_default_and_table1():
     assert sec.J_mu == pytest.approx(sec.mu * 0.058**2)
     paper = PipeSection.paper_table1()
     assert paper.wall_thickness == 0.018
-    assert paper.mu == pytest.approx(2 * sec.mu, rel=1e-12)   # PHYSICS item 3
+    assert paper.mu == pytest.approx(2 * sec.mu, rel=1e-12)   # physics note 3
     assert paper.EI == sec.EI
     # replace() re-derives the wall from new diameters.
     wider = dataclasses.replace(sec, OD=0.2)
