@@ -69,7 +69,7 @@ def add_bottom_damping(string, R_f=65.0, z=None):
     if not isinstance(R_f, (int, float)) or not np.isfinite(R_f) or R_f < 0:
         raise ParameterError(f"bottom damping: R_f={R_f!r}; expected a number >= 0 "
                              f"[N·m·s/rad]")
-    z = string.section.L if z is None else z
+    z = string.layout.L if z is None else z
     port = string.add_spin("bit", z)
     string.add(R("bottom_damping", float(R_f)))
     string.connect(port, "bottom_damping")

@@ -41,7 +41,9 @@ __all__ = ["TopDrive", "characteristic_impedance"]
 
 
 def characteristic_impedance(section):
-    """``ζ_d = I_p √(G ρ)`` [N·m·s/rad] of a pipe section (paper, after eq. 38)."""
+    """``ζ_d = I_p √(G ρ)`` [N·m·s/rad] of a pipe section (paper, after eq. 38); of
+    the top section for a layout of several (the pipe the top drive sees)."""
+    section = getattr(section, "sections", (section,))[0]
     return section.I_p * math.sqrt(section.G * section.rho)
 
 

@@ -48,8 +48,7 @@ def add_top_support(string, stiffness=DEFAULT_STIFFNESS, damping=DEFAULT_DAMPING
             string.add(R(f"support_c{axis}", damping))
             string.connect(f"j_{axis}", f"support_c{axis}")
     if hook_load:
-        sec = string.section
-        weight = sec.mu * sec.L * sec.g
-        string.add(Se("hook", -weight))
+        # Off bottom the hook carries the whole string (in the fluid, if any).
+        string.add(Se("hook", -string.layout.buoyed_weight))
         string.connect("hook", "j_z")
     return string

@@ -48,7 +48,7 @@ def add_wall_contact(string, depths=None, clearance=0.1, stiffness=2.5e6, shape=
     Each point gets a 2-axis transformer ``contact<i>`` and two
     :class:`WallContact` sources ``wall<i>_x``, ``wall<i>_y``.
     """
-    L = string.section.L
+    L = string.layout.L
     depths = default_contact_depths(L) if depths is None else tuple(depths)
     for pname, value in (("clearance", clearance), ("stiffness", stiffness)):
         if not isinstance(value, (int, float)) or not np.isfinite(value) or value < 0:

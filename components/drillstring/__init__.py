@@ -2,6 +2,8 @@
 
 from .component import DrillString, DrillStringField
 from .kinematics import string_energy
+from .layout import Mud, StringLayout
 from .section import PipeSection
 
-__all__ = ["DrillString", "DrillStringField", "PipeSection", "string_energy"]
+__all__ = ["DrillString", "DrillStringField", "PipeSection", "StringLayout", "Mud",
+           "string_energy"]

@@ -87,9 +87,12 @@ class DrillString(BondGraph):
     ----------
     name : str
         The sub-model's name (its default instance name).
-    section : PipeSection, optional
-        Geometry, material and cross-section (``"ring"`` default, ``"paper"``,
-        or an eccentricity); Table 1 with the consistent wall by default.
+    section : PipeSection or StringLayout, optional
+        One uniform section — geometry, material and cross-section (``"ring"``
+        default, ``"tube"``, ``"paper"``, or an eccentricity); Table 1 with
+        the consistent wall by default — or a layout of several sections with
+        a BHA body and drilling fluid
+        (:class:`~components.drillstring.layout.StringLayout`).
     n_x, n_y, n_z, n_r : int
         Mode counts: lateral x, lateral y, axial, torsional (default 4, 4, 4, 2:
         18 coordinates with the rigid x, y, z, θ).
@@ -99,15 +102,22 @@ class DrillString(BondGraph):
         Gauss nodes of the twist-dependent integrals.
     gravity : bool
         Gravity potential on (default).
+    mode_index : {"corrected", "paper"}
+        Axial and torsional wavenumbers (physics note 1).
+    foreshortening : bool
+        Tension stiffening of the lateral modes (note D4); off by default.
     """
 
     def __init__(self, name="string", section=None, n_x=4, n_y=4, n_z=4, n_r=2,
-                 rotation="exact", quad_nodes=None, gravity=True):
+                 rotation="exact", quad_nodes=None, gravity=True, mode_index="corrected",
+                 foreshortening=False):
         super().__init__(name)
         section = PipeSection() if section is None else section
         self.section = section
         self.energy = string_energy(section, n_x=n_x, n_y=n_y, n_z=n_z, n_r=n_r,
-                                    rotation=rotation, quad_nodes=quad_nodes)
+                                    rotation=rotation, quad_nodes=quad_nodes,
+                                    mode_index=mode_index, foreshortening=foreshortening)
+        self.layout = self.energy.layout
         self.field = DrillStringField("ds", self.energy, gravity=gravity)
         self.add(self.field)
         self.coords = self.field.coord_names
@@ -137,7 +147,7 @@ class DrillString(BondGraph):
         return self.energy.rotation_jacobian(self._s(z))
 
     def _s(self, z):
-        L = self.section.L
+        L = self.layout.L
         try:
             z = float(z)
         except (TypeError, ValueError):

@@ -37,6 +37,7 @@ __all__ = [
     "lateral_shapes",
     "sine_wavenumbers",
     "sine_shapes",
+    "MODE_INDICES",
     "ModalIntegrals",
     "modal_integrals",
     "quadrature_integral",
@@ -209,20 +210,35 @@ def lateral_shapes(n: int, s, derivative: int = 0) -> np.ndarray:
     return out * b**derivative
 
 
-def sine_wavenumbers(n: int) -> np.ndarray:
-    """``gamma_k = (2k - 1) pi / 2`` for ``k = 1..n`` (physics note 1)."""
+#: Index conventions of the sine family (physics note 1): ``"corrected"``
+#: ``(2k - 1) pi / 2`` (default; the fixed-free bar and shaft), ``"paper"`` the
+#: printed ``(2k + 1) pi / 2``, which skips the fundamental.
+MODE_INDICES = ("corrected", "paper")
+
+
+def sine_wavenumbers(n: int, index: str = "corrected") -> np.ndarray:
+    """``gamma_k = (2k - 1) pi / 2`` for ``k = 1..n`` (physics note 1).
+
+    ``index="paper"`` gives the printed eq. (5), ``(2k + 1) pi / 2``: the same
+    family shifted by one, without the fundamental. Both are orthogonal on
+    ``[0, 1]`` and satisfy the fixed-free boundary conditions.
+    """
     n = int(n)
     if n < 0:
         raise ValueError(f"number of modes n={n!r}; expected an integer >= 0")
-    return (2.0 * np.arange(1, n + 1) - 1.0) * np.pi / 2.0
+    if index not in MODE_INDICES:
+        raise ValueError(f"mode index {index!r}; expected one of {MODE_INDICES}")
+    shift = -1.0 if index == "corrected" else 1.0
+    return (2.0 * np.arange(1, n + 1) + shift) * np.pi / 2.0
 
 
-def sine_shapes(n: int, s, derivative: int = 0) -> np.ndarray:
+def sine_shapes(n: int, s, derivative: int = 0, index: str = "corrected") -> np.ndarray:
     """Axial and torsional fixed-free shapes ``sin(gamma_k s)`` and derivatives.
 
-    Paper eq. (5) with the index corrected to ``(2k - 1)`` (physics note 1).
+    Paper eq. (5) with the index corrected to ``(2k - 1)`` (physics note 1;
+    ``index="paper"`` for the printed ``(2k + 1)``).
     Amplitude 1 as in the paper: ``int_0^1 Z_k^2 ds = 1/2`` and
-    ``Z_k(1) = (-1)^(k+1)``, so a modal coordinate is the tip amplitude.
+    ``|Z_k(1)| = 1``, so a modal coordinate is the (signed) tip amplitude.
 
     Parameters
     ----------
@@ -232,6 +248,8 @@ def sine_shapes(n: int, s, derivative: int = 0) -> np.ndarray:
         Normalised positions.
     derivative : int, optional
         Order ``>= 0`` of the ``s``-derivative.
+    index : {"corrected", "paper"}, optional
+        Wavenumber convention, see :func:`sine_wavenumbers`.
 
     Returns
     -------
@@ -241,7 +259,7 @@ def sine_shapes(n: int, s, derivative: int = 0) -> np.ndarray:
     if derivative < 0:
         raise ValueError(f"derivative={derivative!r}; expected an integer >= 0")
     s = np.asarray(s, dtype=float)
-    g = sine_wavenumbers(n).reshape((-1,) + (1,) * s.ndim)
+    g = sine_wavenumbers(n, index).reshape((-1,) + (1,) * s.ndim)
     return g**derivative * np.sin(g * s + derivative * np.pi / 2.0)
 
 
@@ -296,7 +314,7 @@ class ModalIntegrals:
 
 
 def modal_integrals(n_lateral: int, n_sine: int, method: str = "closed",
-                    nodes: int = DENSE_NODES) -> ModalIntegrals:
+                    nodes: int = DENSE_NODES, index: str = "corrected") -> ModalIntegrals:
     """Modal integrals of the lateral and sine families.
 
     Parameters
@@ -314,6 +332,9 @@ def modal_integrals(n_lateral: int, n_sine: int, method: str = "closed",
         check that both agree to ~1e-13.
     nodes : int, optional
         Node count for ``"quadrature"``.
+    index : {"corrected", "paper"}, optional
+        Wavenumbers of the sine family (:func:`sine_wavenumbers`); the closed
+        forms hold for both, since ``cos(gamma_k) = 0`` either way.
 
     Returns
     -------
@@ -321,7 +342,7 @@ def modal_integrals(n_lateral: int, n_sine: int, method: str = "closed",
     """
     if method == "closed":
         b = lateral_betas(n_lateral)
-        g = sine_wavenumbers(n_sine)
+        g = sine_wavenumbers(n_sine, index)
         return ModalIntegrals(
             lateral_mean=-2.0 * lateral_sigmas(b) / b,
             lateral_gram=np.eye(n_lateral),
@@ -335,8 +356,8 @@ def modal_integrals(n_lateral: int, n_sine: int, method: str = "closed",
         s, w = gauss_legendre(nodes)
         n0 = lateral_shapes(n_lateral, s)
         n2 = lateral_shapes(n_lateral, s, 2)
-        z0 = sine_shapes(n_sine, s)
-        z1 = sine_shapes(n_sine, s, 1)
+        z0 = sine_shapes(n_sine, s, index=index)
+        z1 = sine_shapes(n_sine, s, 1, index=index)
         return ModalIntegrals(
             lateral_mean=n0 @ w,
             lateral_gram=(n0 * w) @ n0.T,

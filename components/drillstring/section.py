@@ -21,8 +21,8 @@ from bondgraph.exceptions import ParameterError
 __all__ = ["ParameterError", "PipeSection", "CROSS_SECTIONS"]
 
 
-#: Named cross-section mass models (physics note 5).
-CROSS_SECTIONS = ("ring", "paper")
+#: Named cross-section mass models (physics note 5; "tube", note D3).
+CROSS_SECTIONS = ("ring", "tube", "paper")
 
 # Table 1 of the paper.
 _TABLE1 = dict(L=1200.0, rho=7850.0, OD=0.125, ID=0.107, E=200e9, G=79.3e9, g=9.81)
@@ -55,6 +55,12 @@ class PipeSection:
         * ``"ring"`` (default): the thin ring ``dm = rho t_w r dalpha dz``
           round the whole circumference. First moment zero, second moment
           ``mu r^2 / 2 diag(1, 1, 0)``. Physical: no twist-lateral coupling.
+        * ``"tube"``: the thick-walled tube between ``ID`` and ``OD``, exactly:
+          first moment zero, second moment ``rho I diag(1, 1, 0)``, so the
+          polar mass moment per length is ``rho I_p``. The thin ring
+          underestimates it by ``(OD - ID)^2 / (2 (OD^2 + ID^2))`` relatively
+          (0.6 % for the paper's pipe, 15 % for a 6.5 in x 2.8125 in collar);
+          the drilling presets use this.
         * ``"paper"``: the paper's reading of eqs. 24, 26, 29, an eccentric
           *line mass* ``mu`` at ``rho = [r, 0, 0]`` in frame {2}: first
           moment ``mu r [1, 0, 0]``, second moment ``mu r^2 e_x e_x^T``.
@@ -64,6 +70,8 @@ class PipeSection:
           only the polar part ``Sigma_xx + Sigma_yy`` of the second moment
           enters the kinetic energy, so ``e = r`` then coincides with
           ``"paper"``; with the Taylor rotation they differ slightly.
+    name : str, optional
+        A label for reports and errors (``"drill pipe"``, ``"collars"``).
     t_w, r_bar : float or None, optional
         Overrides of the wall thickness and mean radius [m]; ``None``
         (default) derives them from the diameters (physics note 3),
@@ -113,6 +121,7 @@ class PipeSection:
     cross_section: str | float = "ring"
     t_w: float | None = None
     r_bar: float | None = None
+    name: str = field(default="pipe", compare=False)
     _ecc: float = field(init=False, repr=False, compare=False, default=0.0)
 
     def __post_init__(self):
@@ -138,7 +147,7 @@ class PipeSection:
                 raise ParameterError(
                     f"cross_section={cs!r}; expected one of {CROSS_SECTIONS} "
                     "or an eccentricity >= 0 in metres")
-            ecc = 0.0 if cs == "ring" else self.mean_radius
+            ecc = self.mean_radius if cs == "paper" else 0.0
         elif isinstance(cs, Real) and not isinstance(cs, bool):
             if not math.isfinite(cs) or cs < 0:
                 raise ParameterError(
@@ -222,7 +231,22 @@ class PipeSection:
     def second_moment(self) -> np.ndarray:
         if self.cross_section == "paper":
             return np.diag([self.J_mu, 0.0, 0.0])
+        if self.cross_section == "tube":
+            return np.diag([self.rho * self.I, self.rho * self.I, 0.0])
         return np.diag([0.5 * self.J_mu, 0.5 * self.J_mu, 0.0])
+
+    @property
+    def polar_inertia(self) -> float:
+        """Polar mass moment per length ``Sigma_xx + Sigma_yy`` [kg m]: ``J_mu`` for
+        the ring and the paper's line mass, ``rho I_p`` for the tube."""
+        sm = self.second_moment
+        return float(sm[0, 0] + sm[1, 1])
+
+    @property
+    def axisymmetric(self) -> bool:
+        """True when the mass distribution is symmetric about the axis (ring or
+        tube): then, with the exact twist rotation, ``M(q)`` has a closed form."""
+        return self.cross_section in ("ring", "tube")
 
     @property
     def weight(self) -> float:

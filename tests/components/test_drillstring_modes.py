@@ -212,7 +212,7 @@ def test_cross_section_mass_moments():
     (dict(G=-3.0), r"G=-3\.0; expected"),
     (dict(OD=0.0, ID=0.0), r"OD=0\.0; expected a finite number > 0"),
     (dict(cross_section=-0.01), r"cross_section \(eccentricity\)=-0\.01; expected .* >= 0"),
-    (dict(cross_section="square"), r"cross_section='square'; expected one of \('ring', 'paper'\)"),
+    (dict(cross_section="square"), r"cross_section='square'; expected one of \('ring', 'tube', 'paper'\)"),
     (dict(cross_section=None), r"cross_section=None; expected one of"),
     (dict(t_w=0.0), r"t_w=0\.0; expected a finite number > 0"),
 ])

@@ -1,0 +1,139 @@
+"""The modal basis on a string layout: mode-shape values on the layout's
+composite quadrature and the weighted modal integrals built from them.
+
+Every integral the kinematics need is of the form ``L^a int_0^1 p(s) f_i(s)
+g_j(s) ds`` with ``p`` a piecewise-constant property of the layout (mass,
+rigidity, weight per length) and ``f``, ``g`` mode shapes or their
+derivatives; plus point values at the bit (``s = 1``), where the lumped
+bottom-hole assembly sits. For one uniform section these reduce to the closed
+forms of :func:`components.drillstring.modes.modal_integrals` (the tests check
+the agreement to 1e-13).
+"""
+
+from __future__ import annotations
+
+from functools import cached_property
+
+import numpy as np
+
+from .layout import StringLayout
+from .modes import (gauss_legendre, lateral_betas, lateral_shapes, modal_integrals, sine_shapes,
+                    sine_wavenumbers)
+
+__all__ = ["ModalBasis"]
+
+
+class ModalBasis:
+    """Shape values of the lateral (``N``), axial (``Z``) and torsional (``Y``)
+    families on the quadrature nodes of ``layout``.
+
+    Parameters
+    ----------
+    layout : StringLayout
+    n_lat, n_z, n_r : int
+        Mode counts (``n_lat = max(n_x, n_y)``: x and y share the shapes).
+    index : {"corrected", "paper"}
+        Wavenumbers of the sine families (physics note 1).
+    """
+
+    def __init__(self, layout: StringLayout, n_lat: int, n_z: int, n_r: int,
+                 index: str = "corrected"):
+        self.layout = layout
+        self.n_lat, self.n_z, self.n_r, self.index = n_lat, n_z, n_r, index
+        n_sin = max(n_z, n_r)
+        top = max([0.0] + list(lateral_betas(n_lat)) + list(sine_wavenumbers(n_sin, index)))
+        # Products of two shapes oscillate at up to twice the highest wavenumber.
+        self.s, self.w, self.k = layout.quadrature(2.0 * top + 8.0)
+        s = self.s
+        self.N = [lateral_shapes(n_lat, s, d) for d in range(3)]
+        self.S = [sine_shapes(n_sin, s, d, index=index) for d in range(2)]
+        self.Z = [a[:n_z] for a in self.S]
+        self.Y = [a[:n_r] for a in self.S]
+        self.N_tip = lateral_shapes(n_lat, 1.0)
+        tip = sine_shapes(n_sin, 1.0, index=index)
+        self.Z_tip, self.Y_tip = tip[:n_z], tip[:n_r]
+
+    # -- the integrals the kinematics use; exact closed forms on one section -----------
+    @property
+    def _single(self) -> bool:
+        return len(self.layout.sections) == 1
+
+    def lateral_gram(self, prop) -> np.ndarray:
+        """``int p N_i N_j ds``."""
+        if self._single:
+            return prop[0] * self._closed.lateral_gram
+        return self.gram(prop, self.N[0])
+
+    def lateral_mean(self, prop) -> np.ndarray:
+        """``int p N_i ds``."""
+        if self._single:
+            return prop[0] * self._closed.lateral_mean
+        return self.mean(prop, self.N[0])
+
+    def curvature_gram(self, prop) -> np.ndarray:
+        """``int p N_i'' N_j'' ds``."""
+        if self._single:
+            return prop[0] * self._closed.lateral_curvature
+        return self.gram(prop, self.N[2])
+
+    def sine_gram(self, prop, n) -> np.ndarray:
+        """``int p S_i S_j ds`` of the first ``n`` sine shapes."""
+        if self._single:
+            return prop[0] * self._closed.sine_gram[:n, :n]
+        return self.gram(prop, self._sine(n, 0))
+
+    def sine_mean(self, prop, n) -> np.ndarray:
+        if self._single:
+            return prop[0] * self._closed.sine_mean[:n]
+        return self.mean(prop, self._sine(n, 0))
+
+    def slope_gram(self, prop, n) -> np.ndarray:
+        """``int p S_i' S_j' ds``."""
+        if self._single:
+            return prop[0] * self._closed.sine_slope[:n, :n]
+        return self.gram(prop, self._sine(n, 1))
+
+    def _sine(self, n, d):
+        return self.S[d][:n]
+
+    @cached_property
+    def _closed(self):
+        return modal_integrals(self.n_lat, max(self.n_z, self.n_r), index=self.index)
+
+    def _prop(self, per_section) -> np.ndarray:
+        return np.asarray(per_section, dtype=float)[self.k]
+
+    def gram(self, per_section, f, g=None) -> np.ndarray:
+        """``int_0^1 p f_i g_j ds`` for shape arrays ``f`` (n, K) and ``g`` (m, K)."""
+        g = f if g is None else g
+        return (f * (self._prop(per_section) * self.w)) @ g.T
+
+    def mean(self, per_section, f) -> np.ndarray:
+        """``int_0^1 p f_i ds``."""
+        return f @ (self._prop(per_section) * self.w)
+
+    def total(self, per_section) -> float:
+        """``int_0^1 p ds`` (exact: a sum over the sections)."""
+        return float(np.asarray(per_section, dtype=float) @ np.diff(self.layout.edges))
+
+    def weighted(self, values, f, g) -> np.ndarray:
+        """``int_0^1 h f_i g_j ds`` for a function ``h`` given by its node values."""
+        return (f * (np.asarray(values, dtype=float) * self.w)) @ g.T
+
+    @cached_property
+    def geometric_gram(self) -> np.ndarray:
+        """``int_0^1 N_i' N_j' ds`` (the slope Gram matrix of the lateral shapes)."""
+        return (self.N[1] * self.w) @ self.N[1].T
+
+    def slope_gram_to(self, s_p: float, nodes: int | None = None) -> np.ndarray:
+        """``F(s_p) = int_0^{s_p} N_i' N_j' ds`` (the foreshortening of the centre
+        line above ``s_p``, note D4). A Gauss rule on ``[0, s_p]``: the integrand
+        is smooth there, whatever the sections."""
+        s_p = float(s_p)
+        if s_p <= 0.0:
+            return np.zeros((self.n_lat, self.n_lat))
+        top = lateral_betas(self.n_lat)[-1] if self.n_lat else 0.0
+        m = nodes or int(np.ceil(0.6 * 2 * top * s_p)) + 40
+        x, w = gauss_legendre(m)
+        d = lateral_shapes(self.n_lat, s_p * x, 1)
+        return (d * (s_p * w)) @ d.T
