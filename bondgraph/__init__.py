@@ -21,7 +21,7 @@ _os.environ.setdefault("SYMPY_CACHE_SIZE", "100000")
 
 from .causality import CausalityResult, assign_causality
 from .elements import (GY, MGY, MTF, TF, C, CField, Element, I, ICField, IField, MSe, MSf,
-                       MultiportTF, One, Port, R, Se, Sf, Zero)
+                       MultiportTF, One, Port, R, RField, Se, Sf, Zero)
 from .equations import StateEquations, derive_equations
 from .exceptions import (BondGraphError, CacheError, CausalityConflictError, InvalidPortError,
                          MissingSymbolError, ParameterError, SimulationError,
@@ -33,7 +33,7 @@ from .symbols import Input, inputs, t
 __version__ = "0.1.0"
 
 __all__ = [
-    "BondGraph", "Bond", "Port", "Element", "Se", "Sf", "MSe", "MSf", "R", "C", "I",
+    "BondGraph", "Bond", "Port", "Element", "Se", "Sf", "MSe", "MSf", "R", "RField", "C", "I",
     "CField", "IField", "ICField", "TF", "GY", "MTF", "MGY", "MultiportTF", "Zero", "One",
     "assign_causality", "CausalityResult", "derive_equations", "StateEquations",
     "Input", "inputs", "t", "simulate", "SimulationResult",

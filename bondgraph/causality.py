@@ -298,8 +298,11 @@ class _Assigner:
                     other = b if p == a else a
                     g.add_edge(v(ports[other], "f" if o[1] == "e" else "e"), o)
             elif isinstance(rule, Free):
-                for (o, _), (i, _) in zip(outs, ins):
-                    g.add_edge(i, o)
+                # A resistor's effort depends on its flow; an R-field's on every
+                # port's flow.
+                for o, _ in outs:
+                    for i, _ in ins:
+                        g.add_edge(i, o)
             elif isinstance(rule, Fixed):  # multiport transformer
                 for o, p in outs:
                     for i, q in ins:

@@ -34,6 +34,17 @@ eliminated:
 A storage element that is nonlinear in derivative causality, or whose imposed
 variable needs the time derivative of an input, raises
 :class:`~bondgraph.exceptions.UnresolvableError` naming it.
+
+Two kinds of value are left to the numeric layer, each as a symbol in the
+equations and a record of how to compute it:
+
+* *switching efforts* (:class:`SwitchingEffort`): the effort of a
+  :class:`~bondgraph.elements.friction.StickSlip` element, which enters the
+  rates linearly and is solved at every evaluation so that a sticking port's
+  flow does not change (Karnopp);
+* *history values* (:class:`DelayedValue`): each
+  :class:`~bondgraph.delay.Delayed` in a law, looked up in the history the
+  integrator records.
 """
 
 from dataclasses import dataclass, field
@@ -42,12 +53,44 @@ import networkx as nx
 import sympy
 
 from .causality import assign_causality
+from .delay import Delayed
 from .elements.fields import ICField
+from .elements.friction import StickSlip
 from .elements.storage import _Storage
 from .exceptions import BondGraphError, UnresolvableError
 from .symbols import Input, t as TIME
 
-__all__ = ["StateEquations", "derive_equations"]
+__all__ = ["StateEquations", "derive_equations", "SwitchingEffort", "DelayedValue"]
+
+
+@dataclass(frozen=True)
+class SwitchingEffort:
+    """The effort of a stick-slip element, solved by the numeric layer.
+
+    ``symbol`` enters the rates linearly. ``flow`` is the element's inward
+    flow (an expression of time, states, velocities and inputs); ``slip``
+    the effort while sliding, ``static`` the largest magnitude while
+    sticking and ``band`` the speed band (see
+    :mod:`bondgraph.elements.friction`).
+    """
+    element: str
+    symbol: sympy.Symbol
+    flow: sympy.Expr
+    slip: sympy.Expr
+    static: sympy.Expr
+    band: sympy.Expr
+
+
+@dataclass(frozen=True)
+class DelayedValue:
+    """A history value: ``expr`` when ``along`` was ``along(t) - lag`` (see
+    :mod:`bondgraph.delay`). ``expr`` and ``along`` are expressions of time,
+    states and parameters; ``lag`` and ``initial`` of parameters."""
+    symbol: sympy.Symbol
+    expr: sympy.Expr
+    lag: sympy.Expr
+    along: sympy.Expr
+    initial: sympy.Expr
 
 
 @dataclass(frozen=True)
@@ -79,6 +122,10 @@ class StateEquations:
         ``f_<element>``, ``e_<element>.<port>``; flows inward) and the graph's
         declared outputs.
     causality : CausalityResult
+    switching : tuple of SwitchingEffort
+        Stick-slip efforts solved at every evaluation (empty for most models).
+    delays : tuple of DelayedValue
+        History values looked up at every evaluation (empty for most models).
     """
     name: str
     time: sympy.Symbol
@@ -96,6 +143,8 @@ class StateEquations:
     outputs: dict
     causality: object
     bond_values: tuple = field(repr=False, default=())
+    switching: tuple = ()
+    delays: tuple = ()
 
     @property
     def state_names(self):
@@ -209,6 +258,7 @@ class _Deriver:
         # by one re-sorts a growing Add each time (quadratic in the storage count).
         energy_terms = []
         dependents = []                # (element, placeholder D, input variable)
+        switching = []                 # (element, effort symbol, inward-flow variable)
         fields = []                    # (field element, port vars)
         derivative = set(self.cz.derivative)
 
@@ -223,6 +273,13 @@ class _Deriver:
             eo = self.cz.effort_out[el.name]
             if el.name in derivative:
                 self._dependent(el, pv, eo, put, dependents)
+                continue
+            if isinstance(el, StickSlip):
+                # The effort is solved numerically (Karnopp): a symbol here.
+                k, sign = self.bond_of[el._ports["p"]]
+                tau = sympy.Dummy(f"tau_{el.name}")
+                put(self.e[k], tau, el)
+                switching.append((el, tau, sign * self.f[k]))
                 continue
             if isinstance(el, ICField):
                 fields.append((el, pv))
@@ -279,6 +336,7 @@ class _Deriver:
         energy = sympy.Add(*energy_terms)
 
         states = tuple(s for s, _ in rates)
+        rates, delays = self._delays(rates)
         rhs = sympy.ImmutableMatrix([expr for _, expr in rates]) if rates \
             else sympy.ImmutableMatrix(0, 1, [])
         mass = sympy.ImmutableMatrix(sympy.diag(*blocks)) if blocks else None
@@ -287,6 +345,9 @@ class _Deriver:
 
         all_D = set(Ds_absorbed) | set(D_values)
         outputs = self._outputs(values, D_values, set(Ds_absorbed))
+        outputs = {k: self._delay_sub(v) for k, v in outputs.items()}
+        switching = self._switching(switching, values, D_values, Ds_absorbed, rhs, mass, mom,
+                                    res)
         # Efforts of inertias absorbed into a field are not functions of the
         # state (they need dv/dt); their placeholders stay in bond_values.
         bond_values = tuple(
@@ -294,12 +355,18 @@ class _Deriver:
              _sub(values[self.f[k]], D_values))
             for k, b in enumerate(self.flat.bonds))
 
-        known = set(states) | set(velocities) | set(z) | {TIME}
+        known = set(states) | set(velocities) | set(z) | {TIME} \
+            | {sw.symbol for sw in switching} | {d.symbol for d in delays}
         exprs = list(rhs) + (list(mass) if mass is not None else []) + \
             (list(mom) if mom is not None else []) + list(residuals) + [energy]
+        for sw in switching:
+            exprs += [sw.flow, sw.slip, sw.static, sw.band]
+        for d in delays:
+            exprs += [d.expr, d.lag, d.along, d.initial]
         free = set().union(*(sympy.sympify(x).free_symbols for x in exprs)) if exprs else set()
         free |= set().union(*(sympy.sympify(x).free_symbols for x in self.flat_outputs()))
-        leftover = [s for s in free if isinstance(s, sympy.Dummy) and s not in z]
+        leftover = [s for s in free if isinstance(s, sympy.Dummy) and s not in z
+                    and s not in known]
         if leftover or (free & all_D):
             raise BondGraphError(f"internal error: unresolved variables {leftover} in the "
                                  f"equations of '{self.flat.name}'")
@@ -317,10 +384,74 @@ class _Deriver:
             name=self.flat.name, time=TIME, states=states, inputs=inputs, parameters=params,
             defaults=defaults, rhs=rhs, velocities=tuple(velocities), mass_matrix=mass,
             momenta=mom, algebraic=tuple(z), residuals=res, energy=energy,
-            outputs=outputs, causality=self.cz, bond_values=bond_values)
+            outputs=outputs, causality=self.cz, bond_values=bond_values,
+            switching=tuple(switching), delays=tuple(delays))
 
     def flat_outputs(self):
-        return list(self.flat.outputs.values())
+        return [self._delay_sub(v) for v in self.flat.outputs.values()]
+
+    # -- values left to the numeric layer -------------------------------------------
+    def _delays(self, rates):
+        """Replace every Delayed in the rates by a history-value symbol."""
+        self._delay_symbols = {}
+        found = set()
+        for _, expr in rates:
+            found |= expr.atoms(Delayed)
+        for expr in self.flat.outputs.values():
+            found |= sympy.sympify(expr).atoms(Delayed)
+        specs = []
+        for k, d in enumerate(sorted(found, key=sympy.default_sort_key)):
+            if d.value.atoms(Delayed) or d.along.atoms(Delayed):
+                raise UnresolvableError(f"a Delayed value inside another ({d}) is not "
+                                        f"supported; delay the outer expression once")
+            sym = sympy.Dummy(f"h{k}")
+            self._delay_symbols[d] = sym
+            specs.append(DelayedValue(sym, d.value, d.lag, d.along, d.initial))
+        if not specs:
+            return rates, ()
+        for spec in specs:
+            bad = {s for s in spec.expr.free_symbols | spec.along.free_symbols
+                   if isinstance(s, Input) or s in self.all_velocities}
+            if bad:
+                raise UnresolvableError(
+                    f"Delayed({spec.expr}, {spec.lag}, along={spec.along}) uses "
+                    f"{sorted(map(str, bad))}; a delayed value and its variable must be "
+                    f"expressions of states, time and parameters")
+        return [(s, expr.xreplace(self._delay_symbols)) for s, expr in rates], tuple(specs)
+
+    def _delay_sub(self, expr):
+        table = getattr(self, "_delay_symbols", None)
+        expr = sympy.sympify(expr)
+        return expr.xreplace(table) if table else expr
+
+    def _switching(self, found, values, D_values, Ds_absorbed, rhs, mass, mom, res):
+        """The stick-slip efforts' records; check that each enters linearly."""
+        out = []
+        for el, tau, flow_var in found:
+            flow = _sub(_sub(_sub(flow_var, values), D_values), Ds_absorbed)
+            flow = self._delay_sub(flow)
+            slip, static, band = (self._delay_sub(e) for e in el.switching_law(flow))
+            for label, m in (("mass matrix", mass), ("momenta", mom),
+                             ("algebraic residuals", res)):
+                if m is not None and any(e.has(tau) for e in m):
+                    raise UnresolvableError(
+                        f"StickSlip '{el.name}': its effort enters the {label}; a stick-slip "
+                        f"element must act on a port whose effort only drives rates (not "
+                        f"through an algebraic loop or a dependent inertia)", [el.name])
+            for e in rhs:
+                if e.has(tau) and sympy.diff(e, tau, 2) != 0:
+                    raise UnresolvableError(
+                        f"StickSlip '{el.name}': the state equations are not linear in its "
+                        f"effort; it must act through junctions and transformers only",
+                        [el.name])
+            if flow.has(tau) or any(isinstance(s, Input) for s in flow.free_symbols):
+                raise UnresolvableError(
+                    f"StickSlip '{el.name}': its flow {flow} depends on "
+                    f"{'its own effort' if flow.has(tau) else 'an input'}; holding that flow "
+                    f"still needs its time derivative. Drive the relative speed with a "
+                    f"function of t or a state instead", [el.name])
+            out.append(SwitchingEffort(el.name, tau, flow, slip, static, band))
+        return out
 
     # -- pieces ---------------------------------------------------------------------
     def _field_outputs(self, el, pv, put):

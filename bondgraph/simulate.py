@@ -31,6 +31,8 @@ class SimulationResult:
     parameters: np.ndarray = field(repr=False)
     inputs: object = field(repr=False)
     solver: object = field(repr=False, default=None)
+    #: (S, H): switching efforts and history values at ``t`` (models with them).
+    internals: object = field(repr=False, default=None)
     _cache: dict = field(repr=False, default_factory=dict)
 
     def __getitem__(self, name):
@@ -38,7 +40,7 @@ class SimulationResult:
             return self.x[self.state_names.index(name)]
         if name not in self._cache:
             self._cache.update(self.model.evaluate([name], self.t, self.x, self.inputs,
-                                                   self.parameters))
+                                                   self.parameters, **self._extra()))
         return self._cache[name]
 
     def evaluate(self, names):
@@ -46,8 +48,11 @@ class SimulationResult:
         todo = [n for n in names if n not in self._cache and n not in self.state_names]
         if todo:
             self._cache.update(self.model.evaluate(todo, self.t, self.x, self.inputs,
-                                                   self.parameters))
+                                                   self.parameters, **self._extra()))
         return {n: self[n] for n in names}
+
+    def _extra(self):
+        return {} if self.internals is None else {"internals": self.internals}
 
     @property
     def energy(self):
@@ -126,6 +131,10 @@ def simulate(model, t_span, x0=None, inputs=None, params=None, method="RK45",
         sol = num.integrate((t0, t1), y0, p, inputs, method=method, t_eval=t_eval,
                             rtol=rtol, atol=atol, **options)
         return _result(sol, num, p, u, t0, t1, raise_on_failure)
+    if getattr(num.equations, "delays", ()):
+        return _result(_integrate_with_history(num, p, u, y0, t0, t1, method, t_eval, rtol,
+                                               atol, options),
+                       num, p, u, t0, t1, raise_on_failure)
     rhs = num.rhs
     if hasattr(num, "ode_function"):
         fun = num.ode_function(u, p)
@@ -157,6 +166,57 @@ def simulate(model, t_span, x0=None, inputs=None, params=None, method="RK45",
     return _result(sol, num, p, u, t0, t1, raise_on_failure)
 
 
+def _integrate_with_history(num, p, u, y0, t0, t1, method, t_eval, rtol, atol, options):
+    """solve_ivp's loop, step by step, recording the history of delayed values
+    after every accepted step (see :mod:`bondgraph.delay`)."""
+    from types import SimpleNamespace
+
+    from scipy.integrate._ivp.ivp import METHODS
+    if method not in METHODS:
+        raise ParameterError(f"method {method!r}; expected one of {sorted(METHODS)}")
+    rhs = num.rhs
+
+    def fun(t, x):
+        return rhs(t, x, u(t), p)
+    num.history_reset(t0, y0, u(t0), p)
+    solver = METHODS[method](fun, t0, y0, t1, rtol=rtol, atol=atol, **options)
+    te = None if t_eval is None else np.asarray(t_eval, dtype=float)
+    ts, ys, ie = [], [], 0
+    if te is None:
+        ts.append(t0)
+        ys.append(np.array(y0, dtype=float))
+    status, message = 0, "The solver successfully reached the end of the integration " \
+        "interval."
+    while solver.status == "running":
+        t_old = solver.t
+        solver.step()
+        if solver.status == "failed":
+            status, message = -1, solver.message
+            break
+        t, y = solver.t, solver.y
+        if num.history_overran(t, y, u(t), p):
+            raise SimulationError(
+                f"simulating '{num.equations.name}' at t = {t:g}: an integration step "
+                f"({t - t_old:.3g} s) was longer than a delay, so it read a history not yet "
+                f"recorded; give max_step below the shortest delay")
+        num.history_push(t, y, u(t), p)
+        if te is None:
+            ts.append(t)
+            ys.append(y.copy())
+        else:
+            dense = None
+            while ie < te.size and te[ie] <= t:
+                dense = dense or solver.dense_output()
+                ts.append(te[ie])
+                ys.append(dense(te[ie]))
+                ie += 1
+    y_out = np.array(ys).T if ys else np.empty((len(y0), 0))
+    return SimpleNamespace(t=np.array(ts), y=y_out, nfev=solver.nfev, njev=solver.njev,
+                           nlu=solver.nlu, status=status, message=message,
+                           success=status >= 0, t_last=solver.t,
+                           path=f"{method} with history")
+
+
 def _result(sol, num, p, u, t0, t1, raise_on_failure):
     if not sol.success and raise_on_failure:
         reached = getattr(sol, "t_last", None)
@@ -164,10 +224,16 @@ def _result(sol, num, p, u, t0, t1, raise_on_failure):
             reached = sol.t[-1] if sol.t.size else t0
         raise SimulationError(f"simulating '{num.equations.name}' failed at t = {reached:g} "
                               f"(of {t1:g}): {sol.message}")
+    internals = None
+    eqs = num.equations
+    if getattr(eqs, "switching", ()) or getattr(eqs, "delays", ()):
+        # Now, while the model's history is this run's: outputs that need the
+        # switching efforts or history values read these.
+        internals = num.internals_along(sol.t, sol.y, u, p)
     return SimulationResult(t=sol.t, x=sol.y, state_names=num.state_names,
                             success=bool(sol.success), message=str(sol.message),
                             nfev=int(sol.nfev), model=num, parameters=p, inputs=u,
-                            solver=sol)
+                            solver=sol, internals=internals)
 
 
 def _as_numeric(model, backend, numeric_model):

@@ -1,5 +1,6 @@
 """Python source of the right-hand side, standalone (imports only math and numpy)."""
 
+from ..exceptions import BondGraphError
 from ..numeric.codegen import python_source
 
 __all__ = ["to_python"]
@@ -20,10 +21,14 @@ def heaviside(x):
     return 1.0 if x > 0 else (0.5 if x == 0 else 0.0)
 
 
-def _solve_spd(M, b):
+def _solve_spd_factor(M, b):
     M = np.triu(M) + np.triu(M, 1).T
     c = np.linalg.cholesky(M)
-    return np.linalg.solve(c.T, np.linalg.solve(c, b))
+    return np.linalg.solve(c.T, np.linalg.solve(c, b)), c
+
+
+def _solve_spd(M, b):
+    return _solve_spd_factor(M, b)[0]
 
 '''
 
@@ -44,6 +49,14 @@ def _solve_algebraic(t, x, u, p, _guess=[None]):
 
 def to_python(eqs):
     """A self-contained Python module defining ``rhs(t, x, u, p)``."""
+    if eqs.switching or eqs.delays:
+        what = [f"stick-slip elements {[sw.element for sw in eqs.switching]}"] \
+            if eqs.switching else []
+        what += ["delayed values"] if eqs.delays else []
+        raise BondGraphError(
+            f"'{eqs.name}' has {' and '.join(what)}, which the numeric layer solves at every "
+            f"evaluation with the library's own routines; a standalone Python export does "
+            f"not carry them. Export C (to_c) or use the model through bondgraph")
     defaults = ""
     if eqs.defaults:
         defaults = "Default parameters:\n" + "".join(

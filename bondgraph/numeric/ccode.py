@@ -260,7 +260,7 @@ def _jacobian_kind(eqs, jacobian):
     if jacobian not in ("auto", "analytic", "fd", "fd1"):
         raise ValueError(f"jacobian = {jacobian!r}; expected 'auto', 'analytic', 'fd', "
                          f"'fd1' or False")
-    if eqs.algebraic:
+    if eqs.algebraic or eqs.switching or eqs.delays:
         return "fd1" if jacobian == "fd1" else "fd"
     if jacobian != "auto":
         return jacobian
@@ -327,10 +327,12 @@ def c_source(eqs, prefix="bg", jacobian=True):
     if nv:
         out.append(" * Staged form: M(x) v = b(x) (Cholesky), then dx/dt = f(t, x, z, v, u).")
     out += _comment_lists(eqs) + [" */", "#include <math.h>", "#include <string.h>", ""]
+    ns, nd = len(eqs.switching), len(eqs.delays)
     out += [f"#define {P}_NX {nx}", f"#define {P}_NU {nu}", f"#define {P}_NP {npar}",
-            f"#define {P}_NV {nv}", f"#define {P}_NZ {nz}",
+            f"#define {P}_NV {nv}", f"#define {P}_NZ {nz}", f"#define {P}_NS {ns}",
+            f"#define {P}_ND {nd}",
             "#ifndef BG_OK", "#define BG_OK 0", "#define BG_NOT_SPD 1",
-            "#define BG_NEWTON_FAILED 2", "#endif"]
+            "#define BG_NEWTON_FAILED 2", "#define BG_SWITCH_SINGULAR 3", "#endif"]
     # Parameters unused by a function are still part of its signature.
     unused = "(void)t; (void)x; (void)u; (void)p; (void)z;"
     out.append(_HELPERS)
@@ -370,18 +372,49 @@ def c_source(eqs, prefix="bg", jacobian=True):
                       f"    if ({prefix}_chol({nv}, M)) return BG_NOT_SPD;",
                       f"    {prefix}_chol_solve({nv}, M, v);"]
 
-    # Right-hand side.
-    out.append(f"int {prefix}_rhs(double t, const double *x, const double *u, const double *p, "
-               f"double *z, double *dx)\n{{")
+    if nd:
+        out += _history_c(eqs, prefix, P, table, printer)
+    if ns:
+        out += _switching_c(eqs, prefix, P, table, printer, nx, nv, nz)
+
+    # Right-hand side; with switching efforts or history values, the full form
+    # also hands them out (outputs along trajectories need them).
+    full = bool(ns or nd)
+    name = f"{prefix}_rhs_full" if full else f"{prefix}_rhs"
+    extra = ", double *s_out, double *h_out" if full else ""
+    out.append(f"{'static ' if full else ''}int {name}(double t, const double *x, "
+               f"const double *u, const double *p, double *z, double *dx{extra})\n{{")
     out.append("    " + unused)
     body = []
+    if nd:
+        body += [f"    double h[{P}_ND];", f"    {prefix}_history_values(t, x, u, p, h);"]
     solve_stages(body)
+    if ns:
+        body += [f"    double s[{P}_NS];", f"    for (int k = 0; k < {P}_NS; ++k) s[k] = 0.0;"]
     out += body
     rhs_table = dict(table)
     if nz:
         rhs_table.update({s: f"zl[{i}]" for i, s in enumerate(eqs.algebraic)})
     out += _block(list(eqs.rhs), rhs_table, printer, [f"dx[{i}]" for i in range(nx)], tag="c")
+    if ns:
+        out += [f"    int src = {prefix}_switching(t, x, u, p, {'zl' if nz else 'z'}, "
+                f"{'v' if nv else 'NULL'}, {'M' if nv else 'NULL'}, {'h' if nd else 'NULL'}, "
+                f"dx, s);", "    if (src) return src;",
+                f"    if (s_out) memcpy(s_out, s, sizeof(double) * {P}_NS);"]
+    if nd:
+        out.append(f"    if (h_out) memcpy(h_out, h, sizeof(double) * {P}_ND);")
+    if full:
+        out.append("    (void)s_out; (void)h_out;")
     out += ["    return BG_OK;", "}"]
+    if full:
+        out += [f"int {prefix}_rhs(double t, const double *x, const double *u, const double *p, "
+                f"double *z, double *dx)\n{{",
+                f"    return {prefix}_rhs_full(t, x, u, p, z, dx, NULL, NULL);", "}",
+                "/* The switching efforts and history values at one state (for outputs). */",
+                f"int {prefix}_internals(double t, const double *x, const double *u, "
+                f"const double *p, double *z, double *s_out, double *h_out)\n{{",
+                f"    double dx[{P}_NX > 0 ? {P}_NX : 1];",
+                f"    return {prefix}_rhs_full(t, x, u, p, z, dx, s_out, h_out);", "}"]
 
     if nv:
         # The velocities alone (outputs along trajectories need them, not dx/dt).
@@ -408,6 +441,124 @@ def c_source(eqs, prefix="bg", jacobian=True):
     out.append(f"\nvoid {prefix}_sizes(int *n)\n{{\n    n[0] = {P}_NX; n[1] = {P}_NU; "
                f"n[2] = {P}_NP; n[3] = {P}_NV; n[4] = {P}_NZ;\n    {' '.join(keep)}\n}}\n")
     return "\n".join(out) + "\n"
+
+
+def _switching_c(eqs, prefix, P, table, printer, nx, nv, nz):
+    """``PREFIX_switching``: the stick-slip efforts (see bondgraph.numeric.stages)."""
+    from .stages import switching_parts
+    from .switching import SWITCHING_C
+    sp = switching_parts(eqs)
+    m = len(eqs.switching)
+    check_symbols(eqs, sp.phi + sp.slip + sp.static + sp.band, "the stick-slip laws")
+    lines = [_pre(prefix, SWITCHING_C).replace(f"{prefix}_NS", f"{P}_NS"),
+             f"static int {prefix}_switching(double t, const double *x, const double *u, "
+             f"const double *p, const double *z, const double *v, const double *Mf, "
+             f"const double *h, double *dx, double *tau)\n{{",
+             "    (void)t; (void)x; (void)u; (void)p; (void)z; (void)v; (void)Mf; (void)h;",
+             f"    double phi[{m}], phit[{m}], slip[{m}], stat[{m}], band[{m}];",
+             f"    double R[{nx * m}], Fx[{m * nx}];",
+             "    memset(R, 0, sizeof(R)); memset(Fx, 0, sizeof(Fx));"]
+    if nv and sp.W:
+        lines += [f"    double Fv[{m * nv}], W[{nv * nx}];",
+                  "    memset(Fv, 0, sizeof(Fv)); memset(W, 0, sizeof(W));"]
+    exprs = sp.phi + sp.phi_t + sp.slip + sp.static + sp.band
+    targets = ([f"phi[{k}]" for k in range(m)] + [f"phit[{k}]" for k in range(m)]
+               + [f"slip[{k}]" for k in range(m)] + [f"stat[{k}]" for k in range(m)]
+               + [f"band[{k}]" for k in range(m)])
+    groups = [("R", sp.R, m), ("Fx", sp.Fx, nx)]
+    if nv and sp.W:
+        groups += [("Fv", sp.Fv, nv), ("W", sp.W, nx)]
+    for name, entries, width in groups:
+        exprs += [e for _, _, e in entries]
+        targets += [f"{name}[{i * width + j}]" for i, j, _ in entries]
+    tab = dict(table)
+    if nz:
+        tab.update({s: f"z[{i}]" for i, s in enumerate(eqs.algebraic)})
+    lines += _block(exprs, tab, printer, targets, tag="w")
+    # G = Fx [dx0, R] (+ Fv M^-1 W [dx0, R]); a0 = G[:, 0] + phit, A = G[:, 1:].
+    lines += [f"    double a0[{m}], A[{m * m}], col[{nx}];",
+              f"    for (int c = 0; c <= {m}; ++c) {{",
+              f"        for (int j = 0; j < {nx}; ++j) col[j] = c == 0 ? dx[j] : R[j*{m} + c - 1];",
+              f"        for (int k = 0; k < {m}; ++k) {{",
+              "            double g = 0.0;",
+              f"            for (int j = 0; j < {nx}; ++j) g += Fx[k*{nx} + j] * col[j];",
+              "            if (c == 0) a0[k] = g + phit[k]; else A[k*" + str(m) + " + c - 1] = g;",
+              "        }"]
+    if nv and sp.W:
+        lines += [f"        double w[{nv}];",
+                  f"        for (int i = 0; i < {nv}; ++i) {{",
+                  "            double g = 0.0;",
+                  f"            for (int j = 0; j < {nx}; ++j) g += W[i*{nx} + j] * col[j];",
+                  "            w[i] = g;", "        }",
+                  f"        {prefix}_chol_solve({nv}, Mf, w);",
+                  f"        for (int k = 0; k < {m}; ++k) {{",
+                  "            double g = 0.0;",
+                  f"            for (int i = 0; i < {nv}; ++i) g += Fv[k*{nv} + i] * w[i];",
+                  "            if (c == 0) a0[k] += g; else A[k*" + str(m) + " + c - 1] += g;",
+                  "        }"]
+    lines += ["    }",
+              f"    int rc = {prefix}_select_tau({m}, phi, slip, stat, band, a0, A, tau);",
+              "    if (rc) return rc;",
+              f"    for (int j = 0; j < {nx}; ++j)",
+              f"        for (int k = 0; k < {m}; ++k) dx[j] += R[j*{m} + k] * tau[k];",
+              "    return BG_OK;", "}"]
+    return lines
+
+
+def _history_c(eqs, prefix, P, table, printer):
+    """The history buffer and its generated look-up and record functions."""
+    from .history import HISTORY_C
+    from .stages import delay_parts
+    dp = delay_parts(eqs)
+    nd = len(eqs.delays)
+    check_symbols(eqs, dp.query + dp.value + dp.initial, "the delayed values")
+    rate_table = dict(table)
+    rate_table.update({s: f"dx[{i}]" for i, s in enumerate(dp.rate_symbols)})
+    sig = "double t, const double *x, const double *u, const double *p"
+    lines = [_pre(prefix, HISTORY_C).replace(f"{prefix}_ND", f"{P}_ND"),
+             f"static void {prefix}_history_values({sig}, double *h)\n{{",
+             "    (void)t; (void)x; (void)u; (void)p;", f"    double q[{nd}];"]
+    lines += _block(dp.query, table, printer, [f"q[{k}]" for k in range(nd)], tag="hq")
+    lines += [f"    for (int k = 0; k < {nd}; ++k) h[k] = {prefix}_hist_lookup(k, q[k]);", "}",
+              f"static void {prefix}_history_sample({sig}, const double *dx, double *a, "
+              f"double *y, double *ad, double *yd)\n{{",
+              "    (void)t; (void)x; (void)u; (void)p; (void)dx;"]
+    lines += _block(dp.along + dp.value + dp.along_rate + dp.value_rate, rate_table, printer,
+                    [f"{v}[{k}]" for v in ("a", "y", "ad", "yd") for k in range(nd)], tag="hs")
+    lines += ["}",
+              f"int {prefix}_rhs(double t, const double *x, const double *u, const double *p, "
+              f"double *z, double *dx);",
+              "/* Start the history at (t0, x0): the initial offsets, then the first record",
+              "   (its rates from the right-hand side, which reads the offsets only). */",
+              f"int {prefix}_history_reset({sig})\n{{",
+              f"    double a[{nd}], y[{nd}], ad[{nd}], yd[{nd}], dx[{P}_NX];",
+              f"    memset(dx, 0, sizeof(dx));",
+              "    (void)t; (void)x; (void)u; (void)p;"]
+    lines += _block(dp.initial, table, printer,
+                    [f"{prefix}_hist_offset[{k}]" for k in range(nd)], tag="hi")
+    lines += [f"    {prefix}_hist_overruns = 0;",
+              f"    {prefix}_history_sample(t, x, u, p, dx, a, y, ad, yd);",
+              f"    for (int k = 0; k < {nd}; ++k) {{ ad[k] = 0.0; yd[k] = 0.0; }}",
+              f"    if ({prefix}_hist_record(t, a, y, ad, yd, 1)) return -3;",
+              f"    double zz[{P}_NZ > 0 ? {P}_NZ : 1] = {{0}};",
+              f"    int rc = {prefix}_rhs(t, x, u, p, zz, dx);",
+              "    if (rc) return rc;",
+              f"    {prefix}_history_sample(t, x, u, p, dx, a, y, ad, yd);",
+              f"    return {prefix}_hist_record(t, a, y, ad, yd, 1);", "}",
+              "/* Record the end of an accepted step (dx: the rates there). */",
+              f"int {prefix}_history_push({sig}, const double *dx)\n{{",
+              f"    double a[{nd}], y[{nd}], ad[{nd}], yd[{nd}];",
+              f"    {prefix}_history_sample(t, x, u, p, dx, a, y, ad, yd);",
+              f"    return {prefix}_hist_record(t, a, y, ad, yd, 0);", "}",
+              "/* 1 if a look-up at (t, x) lies beyond the history recorded so far. */",
+              f"int {prefix}_history_overran({sig})\n{{",
+              "    (void)t; (void)x; (void)u; (void)p;", f"    double q[{nd}];"]
+    lines += _block(dp.query, table, printer, [f"q[{k}]" for k in range(nd)], tag="ho")
+    lines += [f"    for (int k = 0; k < {nd}; ++k)",
+              f"        if ({prefix}_hist[k].n && q[k] > {prefix}_hist[k].a[{prefix}_hist[k].n - 1]) "
+              "return 1;",
+              "    return 0;", "}"]
+    return lines
 
 
 def _analytic_jacobian(eqs, prefix, table, printer, nx, nv):

@@ -55,10 +55,13 @@ class _Printer(PythonCodePrinter):
 
 
 def symbol_table(eqs):
-    """Code names for every symbol: ``x_i``, ``u_i``, ``p_i``, ``v_i``, ``z_i``, ``t``."""
+    """Code names for every symbol: ``x_i``, ``u_i``, ``p_i``, ``v_i``, ``z_i``, ``t``,
+    and ``s_i`` (switching efforts), ``h_i`` (history values)."""
     table = {eqs.time: sympy.Symbol("t")}
     for prefix, syms in (("x", eqs.states), ("u", eqs.inputs), ("p", eqs.parameters),
-                         ("v", eqs.velocities), ("z", eqs.algebraic)):
+                         ("v", eqs.velocities), ("z", eqs.algebraic),
+                         ("s", [sw.symbol for sw in eqs.switching]),
+                         ("h", [d.symbol for d in eqs.delays])):
         for i, s in enumerate(syms):
             table[s] = sympy.Symbol(f"{prefix}_{i}")
     return table
@@ -152,22 +155,39 @@ def python_source(eqs, what="rhs", extra=None):
     vs = [table[s].name for s in eqs.velocities]
     zs = [table[s].name for s in eqs.algebraic]
     pre = _unpack(xs, "x") + _unpack(us, "u") + _unpack(ps, "p")
+    ss = [table[sw.symbol].name for sw in eqs.switching]
+    hs = [table[d.symbol].name for d in eqs.delays]
     if what == "rhs":
         check_symbols(eqs, list(eqs.rhs), "the right-hand side")
         lines = _header(eqs, "rhs", ["t", "x", "u", "p"], f"dx/dt of '{eqs.name}'.")
         lines += pre
+        if hs:
+            # History values first: nothing else depends on them but the rates.
+            lines.append("    h = _history_values(t, x, u, p)")
+            lines += _unpack(hs, "h")
         if zs:
             lines.append("    z = _solve_algebraic(t, x, u, p)")
             lines += _unpack(zs, "z")
         if vs:
             lines.append("    M, b = stage(t, x, u, p" + (", z" if zs else ", None") + ")")
-            lines.append("    v = _solve_spd(M, b)")
+            lines.append("    v, _factor = _solve_spd_factor(M, b)")
             lines += _unpack(vs, "v")
+        if ss:
+            # Rates at zero switching effort; the switching stage adds R tau.
+            lines.append("    " + " = ".join(ss) + " = 0.0")
         n = len(xs)
         lines.append(f"    dx = empty({n})")
         lines += _body(list(eqs.rhs), table, printer, [f"dx[{i}]" for i in range(n)])
+        if ss:
+            lines.append("    dx = _switch(t, x, u, p, " + ("z" if zs else "None") + ", "
+                         + ("v" if vs else "None") + ", " + ("h" if hs else "None") + ", "
+                         + ("_factor" if vs else "None") + ", dx)")
         lines.append("    return dx")
         return "\n".join(lines) + "\n"
+    if what == "switch_parts":
+        return _switch_source(eqs, table, printer, pre, zs, vs, hs)
+    if what in ("delay_query", "delay_sample", "delay_initial"):
+        return _delay_source(eqs, what, table, printer, pre)
     if what == "stage":
         n = len(vs)
         entries, targets = stage_entries(eqs, lambda i, j: f"M[{i}, {j}]")
@@ -196,9 +216,10 @@ def python_source(eqs, what="rhs", extra=None):
     if what in ("energy", "outputs"):
         named = {"H": eqs.energy} if what == "energy" else dict(extra or {})
         check_symbols(eqs, list(named.values()), f"the {what}")
-        lines = _header(eqs, what, ["t", "x", "u", "p", "v", "z"],
+        lines = _header(eqs, what, ["t", "x", "u", "p", "v", "z", "s", "h"],
                         f"Vectorised {what} of '{eqs.name}'; returns a dict of arrays.")
-        lines += pre + _unpack(vs, "v") + _unpack(zs, "z")
+        lines += pre + _unpack(vs, "v") + _unpack(zs, "z") + _unpack(ss, "s") \
+            + _unpack(hs, "h")
         keys = list(named)
         tmp = [f"_o{i}" for i in range(len(keys))]
         lines += _body([named[k] for k in keys], table, printer, tmp)
@@ -206,6 +227,66 @@ def python_source(eqs, what="rhs", extra=None):
         return "\n".join(lines) + "\n"
     raise ValueError(f"unknown function {what!r}; expected rhs, stage, residual, energy or "
                      f"outputs")
+
+
+def _switch_source(eqs, table, printer, pre, zs, vs, hs):
+    """``switch_parts(t, x, u, p, z, v, h)``: the arrays of the switching stage."""
+    from .stages import switching_parts
+    sp = switching_parts(eqs)
+    n, m, nv = len(eqs.states), len(eqs.switching), len(eqs.velocities)
+    check_symbols(eqs, sp.phi + sp.slip + sp.static + sp.band, "the stick-slip laws")
+    lines = _header(eqs, "switch_parts", ["t", "x", "u", "p", "z", "v", "h"],
+                    f"Flows, laws and sensitivities of the stick-slip efforts of "
+                    f"'{eqs.name}'.")
+    lines += pre + _unpack(zs, "z") + _unpack(vs, "v") + _unpack(hs, "h")
+    lines += [f"    phi = empty({m})", f"    phit = empty({m})", f"    slip = empty({m})",
+              f"    stat = empty({m})", f"    band = empty({m})",
+              f"    R = zeros(({n}, {m}))", f"    Fx = zeros(({m}, {n}))",
+              f"    Fv = zeros(({m}, {max(nv, 1)}))", f"    W = zeros(({max(nv, 1)}, {n}))"]
+    exprs = sp.phi + sp.phi_t + sp.slip + sp.static + sp.band
+    targets = ([f"phi[{k}]" for k in range(m)] + [f"phit[{k}]" for k in range(m)]
+               + [f"slip[{k}]" for k in range(m)] + [f"stat[{k}]" for k in range(m)]
+               + [f"band[{k}]" for k in range(m)])
+    for name, entries in (("R", sp.R), ("Fx", sp.Fx), ("Fv", sp.Fv), ("W", sp.W)):
+        exprs += [e for _, _, e in entries]
+        targets += [f"{name}[{i}, {j}]" for i, j, _ in entries]
+    lines += _body(exprs, table, printer, targets)
+    lines.append("    return phi, phit, slip, stat, band, R, Fx, "
+                 + ("Fv, W" if nv else "None, None"))
+    return "\n".join(lines) + "\n"
+
+
+def _delay_source(eqs, what, table, printer, pre):
+    """``delay_query(t, x, u, p)`` (the look-up points), ``delay_sample(t, x, u, p,
+    dx)`` (what a step records) and ``delay_initial(p)`` (the offsets)."""
+    from .stages import delay_parts
+    dp = delay_parts(eqs)
+    nd = len(eqs.delays)
+    if what == "delay_query":
+        check_symbols(eqs, dp.query, "the delay variables")
+        lines = _header(eqs, what, ["t", "x", "u", "p"], "Where each history value is read.")
+        lines += pre + [f"    out = empty({nd})"]
+        lines += _body(dp.query, table, printer, [f"out[{k}]" for k in range(nd)])
+        lines.append("    return out")
+    elif what == "delay_sample":
+        table = dict(table)
+        names = [f"r_{i}" for i in range(len(eqs.states))]
+        table.update({s: sympy.Symbol(n) for s, n in zip(dp.rate_symbols, names)})
+        lines = _header(eqs, what, ["t", "x", "u", "p", "dx"],
+                        "Delay variables, values and their rates, to record after a step.")
+        lines += pre + _unpack(names, "dx")
+        lines += [f"    a = empty({nd})", f"    y = empty({nd})", f"    ad = empty({nd})",
+                  f"    yd = empty({nd})"]
+        lines += _body(dp.along + dp.value + dp.along_rate + dp.value_rate, table, printer,
+                       [f"{v}[{k}]" for v in ("a", "y", "ad", "yd") for k in range(nd)])
+        lines.append("    return a, y, ad, yd")
+    else:
+        lines = _header(eqs, what, ["p"], "The history offsets before the start.")
+        lines += _unpack([table[s].name for s in eqs.parameters], "p")
+        lines += [f"    out = empty({nd})"]
+        lines += _body(dp.initial, table, printer, [f"out[{k}]" for k in range(nd)])
+        lines.append("    return out")
+    return "\n".join(lines) + "\n"
 
 
 def safe_identifier(name):

@@ -204,6 +204,18 @@ class CompiledModel(NumericModel):
             self._c_vel.argtypes, self._c_vel.restype = sig, ctypes.c_int
         except AttributeError:          # no velocities (or an older library)
             self._c_vel = None
+        ns, nd = len(eqs.switching), len(eqs.delays)
+        if ns or nd:
+            lib.bg_internals.argtypes, lib.bg_internals.restype = \
+                [_dbl, _vp, _vp, _vp, _vp, _vp, _vp], ctypes.c_int
+        if nd:
+            hsig = [_dbl, _vp, _vp, _vp]
+            for name in ("bg_history_reset", "bg_history_overran"):
+                fn = getattr(lib, name)
+                fn.argtypes, fn.restype = hsig, ctypes.c_int
+            lib.bg_history_push.argtypes = hsig + [_vp]
+            lib.bg_history_push.restype = ctypes.c_int
+        self._s_buf, self._h_buf = np.zeros(max(ns, 1)), np.zeros(max(nd, 1))
         self._output_fns = {}
         self._n = len(eqs.states)
         # Newton warm start of the algebraic unknowns, shared by all calls.
@@ -232,6 +244,11 @@ class CompiledModel(NumericModel):
                 f"'{self.equations.name}': Newton on the algebraic loop "
                 f"({', '.join(map(str, self.equations.algebraic))}) did not converge at "
                 f"t={t}")
+        if rc == 3:
+            raise SimulationError(
+                f"'{self.equations.name}': the stick-slip efforts of "
+                f"{[sw.element for sw in self.equations.switching]} are not determined at "
+                f"t={t} (their flows do not respond to them independently)")
         raise SimulationError(f"'{self.equations.name}': the compiled right-hand side "
                               f"returned error code {rc} at t={t}")
 
@@ -433,8 +450,48 @@ class CompiledModel(NumericModel):
                                message=message, success=status >= 0, t_last=sol.t_last,
                                path=f"C {method}")
 
+    # -- switching efforts and history values -------------------------------------
+    def _vectors(self, x, u, p):
+        return (np.ascontiguousarray(x, dtype=np.float64),
+                np.ascontiguousarray(u if np.size(u) else np.zeros(1), dtype=np.float64),
+                np.ascontiguousarray(p, dtype=np.float64))
+
+    def internals(self, t, x, u, p):
+        eqs = self.equations
+        if not (eqs.switching or eqs.delays):
+            return NumericModel.internals(self.numpy_model, t, x, u, p)
+        x, u, p = self._vectors(x, u, p)
+        rc = self._lib.bg_internals(float(t), _ptr(x), _ptr(u), _ptr(p), self._zp,
+                                    _ptr(self._s_buf), _ptr(self._h_buf))
+        if rc:
+            self._check(rc, t)
+        z = np.empty(0) if not eqs.algebraic else self._z[:len(eqs.algebraic)].copy()
+        v = self.velocities(t, x, u, p)
+        return (z, v, self._s_buf[:len(eqs.switching)].copy(),
+                self._h_buf[:len(eqs.delays)].copy())
+
+    def history_reset(self, t0, x0, u0, p):
+        if self.equations.delays:
+            x, u, p = self._vectors(x0, u0, p)
+            rc = self._lib.bg_history_reset(float(t0), _ptr(x), _ptr(u), _ptr(p))
+            if rc:
+                self._check(rc, t0)
+
+    def history_push(self, t, x, u, p, dx=None):
+        if self.equations.delays:
+            dx = self.rhs(t, x, u, p) if dx is None else np.ascontiguousarray(dx, dtype=float)
+            x, u, p = self._vectors(x, u, p)
+            if self._lib.bg_history_push(float(t), _ptr(x), _ptr(u), _ptr(p), _ptr(dx)):
+                raise SimulationError("out of memory while recording the history")
+
+    def history_overran(self, t, x, u, p):
+        if not self.equations.delays:
+            return False
+        x, u, p = self._vectors(x, u, p)
+        return bool(self._lib.bg_history_overran(float(t), _ptr(x), _ptr(u), _ptr(p)))
+
     # -- along trajectories -----------------------------------------------------------
-    def evaluate(self, names, t, x, u_of_t, p):
+    def evaluate(self, names, t, x, u_of_t, p, internals=None):
         """Named quantities (``"H"`` or outputs) along a trajectory ``x`` (n, k).
 
         The velocities come from the compiled ``bg_velocities`` (one C call per
@@ -444,7 +501,7 @@ class CompiledModel(NumericModel):
         """
         eqs = self.equations
         if eqs.algebraic or (eqs.velocities and self._c_vel is None):
-            return self.numpy_model.evaluate(names, t, x, u_of_t, p)
+            return self.numpy_model.evaluate(names, t, x, u_of_t, p, internals)
         from .model import apply_outputs, output_function
         fn = output_function(eqs, names, self._output_fns)
         t = np.asarray(t, dtype=float)
@@ -464,7 +521,10 @@ class CompiledModel(NumericModel):
                     self._check(rc, float(t[j]))
             V = vs.T
         Z = np.empty((0, k))
-        return apply_outputs(fn, names, t, x, U, p, V, Z)
+        if internals is None and (eqs.switching or eqs.delays):
+            internals = self.internals_along(t, x, u_of_t, p)
+        S, H = internals if internals is not None else (None, None)
+        return apply_outputs(fn, names, t, x, U, p, V, Z, S, H)
 
     def velocities(self, t, x, u, p):
         """Solve ``M v = b`` at one state (compiled when possible)."""

@@ -35,6 +35,8 @@ STATUS_MESSAGES = {
     -1: "Required step size is less than spacing between numbers.",
     -2: "The right-hand side failed",
     -3: "Out of memory while storing the output.",
+    -4: "An integration step was longer than a delay (it would read a history not yet "
+        "recorded); give max_step below the shortest delay.",
 }
 
 
@@ -167,6 +169,13 @@ int bg_integrate_rk45(double t0, double t1, const double *y0, const double *p,
     sol->t_last = t0;
 #define BG_FAIL_RHS { sol->status = -2; sol->rhs_code = c.rc; sol->nfev = c.nfev; \
                       sol->t_last = t; return sol->status; }
+#if BG_ND > 0
+    /* Delayed values: the history starts at (t0, y0) (bondgraph.numeric.history). */
+    bg_inputs(&c, t);
+    { const int hrc = bg_history_reset(t, y, c.u, p);
+      if (hrc) { sol->status = hrc == -3 ? -3 : -2; sol->rhs_code = hrc; sol->t_last = t;
+                 return sol->status; } }
+#endif
     if (bg_f(&c, t, y, f)) BG_FAIL_RHS
     double h_abs;
     if (first_step > 0.0) h_abs = first_step;
@@ -234,6 +243,13 @@ int bg_integrate_rk45(double t0, double t1, const double *y0, const double *p,
             sol->nrejected++;
         }
         sol->nsteps++;
+#if BG_ND > 0
+        bg_inputs(&c, t_new);
+        if (bg_history_overran(t_new, y_new, c.u, p)) {
+            sol->status = -4; sol->nfev = c.nfev; sol->t_last = t; return -4;
+        }
+        if (bg_history_push(t_new, y_new, c.u, p, K[6])) { sol->status = -3; return -3; }
+#endif
         if (n_eval == 0) {
             if (bg_push(sol, t_new, y_new)) { sol->status = -3; return -3; }
         } else {

@@ -17,6 +17,11 @@ __all__ = ["NumericModel", "numeric_model", "BACKENDS"]
 
 
 def _solve_spd(M, b):
+    return _solve_spd_factor(M, b)[0]
+
+
+def _solve_spd_factor(M, b):
+    """``(M^{-1} b, L)`` with ``L`` the Cholesky factor (``M = L L^T``)."""
     # Only the upper triangle is filled by the generated code.
     M = np.triu(M) + np.triu(M, 1).T
     try:
@@ -25,12 +30,13 @@ def _solve_spd(M, b):
         raise SimulationError("the mass matrix is not positive definite at this state "
                               "(the model left its physical range?)") from None
     y = np.linalg.solve(c, b)
-    return np.linalg.solve(c.T, y)
+    return np.linalg.solve(c.T, y), c
 
 
 def _scalar_namespace():
     ns = {name: getattr(math, name) for name in dir(math) if not name.startswith("_")}
     ns.update(abs=abs, empty=np.empty, zeros=np.zeros, _solve_spd=_solve_spd,
+              _solve_spd_factor=_solve_spd_factor,
               heaviside=lambda x: 1.0 if x > 0 else (0.5 if x == 0 else 0.0),
               sign=lambda x: math.copysign(1.0, x) if x != 0 else 0.0,
               Max=max, Min=min, inf=math.inf, nan=math.nan)
@@ -69,18 +75,22 @@ def output_function(eqs, names, cache):
     return cache[key]
 
 
-def apply_outputs(fn, names, t, x, U, p, V, Z):
+def apply_outputs(fn, names, t, x, U, p, V, Z, S=None, H=None):
     """Evaluate a generated output function along a trajectory: vectorised when
-    its expressions allow (no Piecewise), else point by point."""
+    its expressions allow (no Piecewise), else point by point. ``S`` and ``H``
+    hold the switching efforts and history values at each point."""
     k = t.size
+    S = np.empty((0, k)) if S is None else S
+    H = np.empty((0, k)) if H is None else H
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         try:
-            res = fn(t, x, U, p, V, Z)
+            res = fn(t, x, U, p, V, Z, S, H)
         except (TypeError, ValueError):
             res = None
     if res is None:
-        cols = [fn(t[j], x[:, j], U[:, j], p, V[:, j], Z[:, j]) for j in range(k)]
+        cols = [fn(t[j], x[:, j], U[:, j], p, V[:, j], Z[:, j], S[:, j], H[:, j])
+                for j in range(k)]
         res = {n: np.array([c[n] for c in cols], dtype=float) for n in names}
     return {n: np.broadcast_to(np.asarray(res[n], dtype=float), (k,)).copy() for n in names}
 
@@ -108,6 +118,17 @@ class NumericModel:
             ns["_solve_algebraic"] = self._solve_algebraic
         if eqs.velocities:
             self._compile(python_source(eqs, "stage"), ns)
+        if eqs.switching:
+            self._compile(python_source(eqs, "switch_parts"), ns)
+            ns["_switch"] = self._switch
+            self._tau = np.zeros(len(eqs.switching))
+        if eqs.delays:
+            for what in ("delay_query", "delay_sample", "delay_initial"):
+                self._compile(python_source(eqs, what), ns)
+            ns["_history_values"] = self._history_values
+            from .history import History
+            self.history = History(len(eqs.delays))
+            self._h = np.zeros(len(eqs.delays))
         self._compile(python_source(eqs, "rhs"), ns)
         self._ns = ns
         self.rhs = ns["rhs"]
@@ -142,6 +163,85 @@ class NumericModel:
         raise SimulationError(f"'{self.equations.name}': Newton on the algebraic loop "
                               f"({', '.join(map(str, self.equations.algebraic))}) did not "
                               f"converge at t={t}")
+
+    # -- switching efforts and history values ----------------------------------
+    def _switch(self, t, x, u, p, z, v, h, factor, dx0):
+        from .switching import solve_switching
+        phi, phit, slip, stat, band, R, Fx, Fv, W = self._ns["switch_parts"](t, x, u, p, z,
+                                                                             v, h)
+
+        def msolve(B):
+            y = np.linalg.solve(factor, B)
+            return np.linalg.solve(factor.T, y)
+        tau = solve_switching(phi, phit, slip, stat, band, R, Fx, Fv, W, dx0, msolve,
+                              [sw.element for sw in self.equations.switching])
+        self._tau = tau
+        return dx0 + R @ tau
+
+    def _history_values(self, t, x, u, p):
+        query = self._ns["delay_query"](t, x, u, p)
+        h = np.array([self.history.lookup(k, a) for k, a in enumerate(query)])
+        self._h = h
+        return h
+
+    def history_reset(self, t0, x0, u0, p):
+        """Start the history at ``(t0, x0)`` (models with delayed values)."""
+        eqs = self.equations
+        if not eqs.delays:
+            return
+        # Before the first record every lookup returns the initial value, so the
+        # rates at the start are well defined.
+        self.history.reset_empty()
+        zeros = np.zeros(len(eqs.states))
+        a, y, _, _ = self._ns["delay_sample"](t0, x0, u0, p, zeros)
+        self.history.reset(t0, a, y, np.zeros_like(a), np.zeros_like(y),
+                           self._ns["delay_initial"](p))
+        dx = self.rhs(t0, x0, u0, p)
+        a, y, ad, yd = self._ns["delay_sample"](t0, x0, u0, p, dx)
+        self.history.reset(t0, a, y, ad, yd, self._ns["delay_initial"](p))
+
+    def history_push(self, t, x, u, p, dx=None):
+        """Record an accepted step's end (models with delayed values)."""
+        if not self.equations.delays:
+            return
+        if dx is None:
+            dx = self.rhs(t, x, u, p)
+        self.history.push(t, *self._ns["delay_sample"](t, x, u, p, dx))
+
+    def history_overran(self, t, x, u, p):
+        """Whether a look-up at ``(t, x)`` lies beyond the recorded history."""
+        if not self.equations.delays:
+            return False
+        return self.history.overran(self._ns["delay_query"](t, x, u, p))
+
+    def internals_along(self, t, x, u_of_t, p):
+        """Switching efforts and history values ``(S, H)`` at the points of a
+        trajectory (arrays (m, k) and (n_d, k)), computed while the history of
+        that trajectory is still the one recorded."""
+        eqs = self.equations
+        k = np.size(t)
+        S = np.empty((len(eqs.switching), k))
+        H = np.empty((len(eqs.delays), k))
+        if eqs.switching or eqs.delays:
+            for j in range(k):
+                _, _, S[:, j], H[:, j] = self.internals(t[j], x[:, j], u_of_t(t[j]), p)
+        return S, H
+
+    def internals(self, t, x, u, p):
+        """``(z, v, s, h)`` at one state: algebraic unknowns, velocities,
+        switching efforts and history values (empty arrays where the model has
+        none), as the right-hand side computes them."""
+        eqs = self.equations
+        if eqs.switching or eqs.delays:
+            self.rhs(t, x, u, p)
+        z = self._solve_algebraic(t, x, u, p) if eqs.algebraic else np.empty(0)
+        v = np.empty(0)
+        if eqs.velocities:
+            M, b = self._ns["stage"](t, x, u, p, z if eqs.algebraic else None)
+            v = _solve_spd(M, b)
+        s = self._tau.copy() if eqs.switching else np.empty(0)
+        h = self._h.copy() if eqs.delays else np.empty(0)
+        return z, v, s, h
 
     def velocities(self, t, x, u, p):
         """Solve ``M v = b`` at one state (empty if the model has no velocities)."""
@@ -233,8 +333,10 @@ class NumericModel:
         return u
 
     # -- along trajectories ------------------------------------------------------
-    def evaluate(self, names, t, x, u_of_t, p):
-        """Named quantities (``"H"`` or outputs) along a trajectory ``x`` (n, k)."""
+    def evaluate(self, names, t, x, u_of_t, p, internals=None):
+        """Named quantities (``"H"`` or outputs) along a trajectory ``x`` (n, k);
+        ``internals`` = ``(S, H)`` from :meth:`internals_along` when the model
+        has switching efforts or history values."""
         eqs = self.equations
         fn = output_function(eqs, names, self._vector_fns)
         t = np.asarray(t, dtype=float)
@@ -242,15 +344,14 @@ class NumericModel:
         U = np.array([u_of_t(ti) for ti in t]).T if eqs.inputs else np.empty((0, k))
         V = np.empty((len(eqs.velocities), k))
         Z = np.empty((len(eqs.algebraic), k))
-        if eqs.velocities or eqs.algebraic:
+        S = np.empty((len(eqs.switching), k))
+        H = np.empty((len(eqs.delays), k))
+        if eqs.velocities or eqs.algebraic or eqs.switching or eqs.delays:
             for j in range(k):
-                if eqs.algebraic:
-                    Z[:, j] = self._solve_algebraic(t[j], x[:, j], U[:, j], p)
-                if eqs.velocities:
-                    M, b = self._ns["stage"](t[j], x[:, j], U[:, j], p,
-                                             Z[:, j] if eqs.algebraic else None)
-                    V[:, j] = _solve_spd(M, b)
-        return apply_outputs(fn, names, t, x, U, p, V, Z)
+                Z[:, j], V[:, j], S[:, j], H[:, j] = self.internals(t[j], x[:, j], U[:, j], p)
+        if internals is not None:
+            S, H = internals
+        return apply_outputs(fn, names, t, x, U, p, V, Z, S, H)
 
 
 def _compiled_backend(eqs, **options):
