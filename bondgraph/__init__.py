@@ -21,22 +21,23 @@ _os.environ.setdefault("SYMPY_CACHE_SIZE", "100000")
 
 from .causality import CausalityResult, assign_causality
 from .elements import (GY, MGY, MTF, TF, C, CField, Element, I, ICField, IField, MSe, MSf,
-                       MultiportTF, One, Port, R, RField, Se, Sf, Zero)
+                       MultiportTF, One, Port, R, RField, Se, Sf, StickSlip, Zero)
 from .equations import StateEquations, derive_equations
 from .exceptions import (BondGraphError, CacheError, CausalityConflictError, InvalidPortError,
                          MissingSymbolError, ParameterError, SimulationError,
                          UnresolvableError, ValidationError)
 from .graph import Bond, BondGraph
+from .delay import Delayed
 from .simulate import SimulationResult, simulate
 from .symbols import Input, inputs, t
 
 __version__ = "0.1.0"
 
 __all__ = [
-    "BondGraph", "Bond", "Port", "Element", "Se", "Sf", "MSe", "MSf", "R", "RField", "C", "I",
+    "BondGraph", "Bond", "Port", "Element", "Se", "Sf", "MSe", "MSf", "R", "RField", "StickSlip", "C", "I",
     "CField", "IField", "ICField", "TF", "GY", "MTF", "MGY", "MultiportTF", "Zero", "One",
     "assign_causality", "CausalityResult", "derive_equations", "StateEquations",
-    "Input", "inputs", "t", "simulate", "SimulationResult",
+    "Input", "inputs", "t", "Delayed", "simulate", "SimulationResult",
     "BondGraphError", "ValidationError", "InvalidPortError", "ParameterError",
     "CausalityConflictError", "UnresolvableError", "MissingSymbolError", "SimulationError",
     "CacheError",

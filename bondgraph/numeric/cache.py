@@ -92,10 +92,17 @@ def equations_key(eqs):
     # next (it follows set iteration); it is internal to the generated code, so
     # the key ignores the order of the residuals.
     residuals = () if eqs.residuals is None else tuple(sorted(canon(r) for r in eqs.residuals))
+    # Switching efforts and history values are compiled too (their laws, flows,
+    # delays and offsets).
+    extra = tuple(canon(sympy.Tuple(sw.symbol, sw.flow, sw.slip, sw.static, sw.band))
+                  for sw in getattr(eqs, "switching", ())) + \
+        tuple(canon(sympy.Tuple(d.symbol, d.expr, d.lag, d.along, d.initial))
+              for d in getattr(eqs, "delays", ()))
     return digest(eqs.name, eqs.state_names, eqs.input_names, eqs.parameter_names,
                   tuple(s.name for s in eqs.velocities),
                   tuple(sorted(z.name for z in eqs.algebraic)),
-                  canon(eqs.rhs), canon(eqs.mass_matrix), canon(eqs.momenta), residuals)
+                  canon(eqs.rhs), canon(eqs.mass_matrix), canon(eqs.momenta), residuals,
+                  *extra)
 
 
 _DUMMY_INDEX = re.compile(r", dummy_index=\d+")
