@@ -16,10 +16,12 @@ give no steady torque and no steady twist, contradicting its Fig. 6.
 
 import numpy as np
 
-from bondgraph import R
+import sympy
+
+from bondgraph import R, RField
 from bondgraph.exceptions import ParameterError
 
-__all__ = ["add_modal_damping", "add_bottom_damping", "PAPER_RATIOS"]
+__all__ = ["add_modal_damping", "add_bottom_damping", "add_fluid_damping", "PAPER_RATIOS"]
 
 #: Damping ratios of the paper's simulations.
 PAPER_RATIOS = {"x": 0.01, "y": 0.01, "z": 0.1, "psi": (0.1, 0.2)}
@@ -74,3 +76,36 @@ def add_bottom_damping(string, R_f=65.0, z=None):
     string.add(R("bottom_damping", float(R_f)))
     string.connect(port, "bottom_damping")
     return port
+
+
+def add_fluid_damping(string, torsional=None, lateral=None):
+    """Viscous damping of the drilling fluid along the string (note D5).
+
+    ``torsional`` [N m s/rad per m] acts on the absolute spin rate
+    ``theta_dot + psi_dot(z)`` and ``lateral`` [N s/m per m] on the centre line's
+    velocity in the inertial (non-rotating) frame, each a number or one per
+    section; by default the string layout's ``mud.torsional_damping`` and
+    ``mud.lateral_damping``. One R-field ``fluid`` with the Rayleigh function
+    ``1/2 qdot^T D(q) qdot`` (:meth:`StringEnergy.distributed_form`) on every
+    coordinate it involves. Returns the R-field's name, or None if both are 0.
+    """
+    mud = string.layout.mud
+    torsional = mud.torsional_damping if torsional is None else torsional
+    lateral = mud.lateral_damping if lateral is None else lateral
+    for pname, value in (("torsional", torsional), ("lateral", lateral)):
+        arr = np.atleast_1d(np.asarray(value, dtype=float))
+        if np.any(~np.isfinite(arr)) or np.any(arr < 0):
+            raise ParameterError(f"fluid damping: {pname}={value!r}; expected numbers >= 0")
+    if not np.any(np.asarray(torsional, dtype=float)) and \
+            not np.any(np.asarray(lateral, dtype=float)):
+        return None
+    D = string.energy.distributed_form(lateral=lateral, polar=torsional)
+    used = [j for j in range(D.shape[0]) if any(D[j, k] != 0 for k in range(D.shape[1]))]
+    coords = [string.coords[j] for j in used]
+    Dq = D.extract(used, used).xreplace(string._to_state)
+    field = RField("fluid", coords,
+                   dissipation=lambda f: (sympy.Matrix(f).T * Dq * sympy.Matrix(f))[0, 0] / 2)
+    string.add(field)
+    for c in coords:
+        string.connect(f"j_{c}", f"fluid.{c}")
+    return "fluid"

@@ -21,7 +21,7 @@ The forces act at the centre line through ``Γ(z_i, q)`` (eqs. 26, 29) — no
 import numpy as np
 import sympy
 
-from bondgraph import MSe
+from bondgraph import MSe, RField
 from bondgraph.exceptions import ParameterError
 
 __all__ = ["WallContact", "add_wall_contact", "default_contact_depths"]
@@ -42,35 +42,113 @@ class WallContact(MSe):
         super().__init__(name, force)
 
 
-def add_wall_contact(string, depths=None, clearance=0.1, stiffness=2.5e6, shape="axis"):
+def add_wall_contact(string, depths=None, clearance=0.1, stiffness=2.5e6, shape="axis",
+                     friction=0.0, regularisation=0.01, radius=None):
     """Add Hertzian contact at ``depths`` [m] to a DrillString; returns the depths.
 
     Each point gets a 2-axis transformer ``contact<i>`` and two
     :class:`WallContact` sources ``wall<i>_x``, ``wall<i>_y``.
+
+    Parameters
+    ----------
+    depths : sequence of float, optional
+        Contact stations [m], any depths in any section; default the paper's 8
+        points from 300 m to L.
+    clearance : float or sequence of float
+        Radial clearance ``l_c`` [m] at each station (one for all, or one each).
+    stiffness : float
+        Hertz constant ``k_c`` [N/m^1.5].
+    shape : {"axis", "radial"}
+        Square hole (the paper's per-axis law) or round hole.
+    friction : float
+        Coulomb coefficient ``mu_w`` of the tangential wall friction (note D6):
+        with ``friction > 0`` (round hole only) each station also gets an
+        R-field ``friction<i>`` on the point's velocity and the spin rate there,
+        ``F_t = -mu_w F_n v_t / sqrt(v_t^2 + v_eps^2)`` along the wall's
+        tangent, with ``v_t`` the contact point's slip speed (spin ``r_o Omega``
+        plus the tangential part of the centre line's velocity) and the torque
+        ``r_o F_t`` on the spin: the string can roll and whirl backwards.
+    regularisation : float
+        ``v_eps`` [m/s] of the friction law.
+    radius : float or sequence of float, optional
+        Outer radius ``r_o`` [m] at each station; default half the OD of the
+        section there.
     """
     L = string.layout.L
     depths = default_contact_depths(L) if depths is None else tuple(depths)
-    for pname, value in (("clearance", clearance), ("stiffness", stiffness)):
+    clearances = _per_station("clearance", clearance, len(depths))
+    for pname, value in (("stiffness", stiffness), ("friction", friction)):
         if not isinstance(value, (int, float)) or not np.isfinite(value) or value < 0:
             raise ParameterError(f"wall contact: {pname}={value!r}; expected a number >= 0")
+    if not isinstance(regularisation, (int, float)) or not regularisation > 0:
+        raise ParameterError(f"wall contact: regularisation={regularisation!r}; expected a "
+                             f"speed > 0 in m/s")
     if shape not in ("axis", "radial"):
         raise ParameterError(f"wall contact: shape={shape!r}; expected 'axis' or 'radial'")
+    if friction and shape != "radial":
+        raise ParameterError("wall contact: friction needs shape='radial' (the tangent of a "
+                             "round hole); the per-axis square hole has none")
     for i, z in enumerate(depths):
-        if not isinstance(z, (int, float)) or not 0 <= z <= L:
+        if isinstance(z, bool) or not isinstance(z, (int, float)) or not 0 <= z <= L:
             raise ParameterError(f"wall contact: point {i} at z={z!r} m is outside the "
                                  f"string; expected 0 <= z <= L = {L} m")
-    k, lc = sympy.Float(stiffness), sympy.Float(clearance)
+    radii = (_per_station("radius", radius, len(depths)) if radius is not None else
+             [string.layout.section_at(z).OD / 2 for z in depths])
+    k = sympy.Float(stiffness)
     for i, z in enumerate(depths):
+        lc = sympy.Float(clearances[i])
         X, Y, _ = string.position(z)
         if shape == "axis":
             fx = -k * sympy.Max(0, X - lc) ** 1.5 + k * sympy.Max(0, -X - lc) ** 1.5
             fy = -k * sympy.Max(0, Y - lc) ** 1.5 + k * sympy.Max(0, -Y - lc) ** 1.5
         else:
             r = sympy.sqrt(X ** 2 + Y ** 2 + sympy.Float(1e-300))
-            mag = -k * sympy.Max(0, r - lc) ** 1.5 / r
-            fx, fy = mag * X, mag * Y
-        ports = string.add_point(f"contact{i}", z, axes=("x", "y"))
+            normal = k * sympy.Max(0, r - lc) ** 1.5
+            fx, fy = -normal / r * X, -normal / r * Y
+        if not friction:
+            ports = string.add_point(f"contact{i}", z, axes=("x", "y"))
+        else:
+            node = string.add_node(f"contact{i}", z, axes=("x", "y"), spin=True)
+            ports = [node["x"], node["y"]]
         for axis, force, port in zip(("x", "y"), (fx, fy), ports):
             string.add(WallContact(f"wall{i}_{axis}", force))
             string.connect(f"wall{i}_{axis}", port)
+        if friction:
+            string.add(_friction(f"friction{i}", X, Y, r, normal, radii[i], friction,
+                                 regularisation))
+            for axis in ("x", "y", "spin"):
+                string.connect(node[axis], f"friction{i}.{axis}")
     return depths
+
+
+def _friction(name, X, Y, r, normal, r_o, mu, v_eps):
+    """The wall friction R-field of one station (see :func:`add_wall_contact`).
+
+    Its efforts are the reactions to the forces on the string (bonds point
+    into the field): the power it absorbs is ``mu F_n v_t^2 / sqrt(v_t^2 +
+    v_eps^2) >= 0``.
+    """
+    # One coefficient for every station: a parameter study changes them together.
+    mu_s, veps = sympy.Symbol("mu_wall"), sympy.Symbol("veps_wall")
+
+    def law(f):
+        fx, fy, spin = f
+        v_t = (-Y * fx + X * fy) / r + sympy.Float(r_o) * spin
+        F_t = -mu_s * normal * v_t / sympy.sqrt(v_t ** 2 + veps ** 2)
+        return [F_t * Y / r, -F_t * X / r, -sympy.Float(r_o) * F_t]
+    field = RField(name, ["x", "y", "spin"], law=law)
+    field.defaults[mu_s] = float(mu)
+    field.defaults[veps] = float(v_eps)
+    return field
+
+
+def _per_station(what, value, n):
+    values = list(value) if isinstance(value, (list, tuple, np.ndarray)) else [value] * n
+    if len(values) != n:
+        raise ParameterError(f"wall contact: {what} has {len(values)} entries; expected one "
+                             f"or {n} (one per station)")
+    for v in values:
+        if isinstance(v, bool) or not isinstance(v, (int, float, np.floating)) \
+                or not np.isfinite(v) or v < 0:
+            raise ParameterError(f"wall contact: {what}={v!r}; expected a number >= 0 [m]")
+    return [float(v) for v in values]

@@ -18,6 +18,7 @@ CASES = {
     "case1": "models.case1",
     "case2": "models.case2",
     "case3": "models.case3",
+    "drilling": "models.drilling",
 }
 
 

@@ -461,20 +461,32 @@ def _switching_c(eqs, prefix, P, table, printer, nx, nv, nz):
     if nv and sp.W:
         lines += [f"    double Fv[{m * nv}], W[{nv * nx}];",
                   "    memset(Fv, 0, sizeof(Fv)); memset(W, 0, sizeof(W));"]
-    exprs = sp.phi + sp.phi_t + sp.slip + sp.static + sp.band
-    targets = ([f"phi[{k}]" for k in range(m)] + [f"phit[{k}]" for k in range(m)]
-               + [f"slip[{k}]" for k in range(m)] + [f"stat[{k}]" for k in range(m)]
-               + [f"band[{k}]" for k in range(m)])
-    groups = [("R", sp.R, m), ("Fx", sp.Fx, nx)]
+    # First what every evaluation needs (flows, laws, R); the sensitivities
+    # only when an element is inside its band (sticking or about to).
+    exprs = sp.phi + sp.slip + sp.static + sp.band + [e for _, _, e in sp.R]
+    targets = ([f"phi[{k}]" for k in range(m)] + [f"slip[{k}]" for k in range(m)]
+               + [f"stat[{k}]" for k in range(m)] + [f"band[{k}]" for k in range(m)]
+               + [f"R[{i * m + j}]" for i, j, _ in sp.R])
+    tab = dict(table)
+    if nz:
+        tab.update({s: f"z[{i}]" for i, s in enumerate(eqs.algebraic)})
+    lines += _block(exprs, tab, printer, targets, tag="w")
+    lines += ["    int inside = 0;",
+              f"    for (int k = 0; k < {m}; ++k) inside |= fabs(phi[k]) <= band[k];",
+              "    if (!inside) {",
+              f"        for (int k = 0; k < {m}; ++k) tau[k] = slip[k];",
+              f"        for (int j = 0; j < {nx}; ++j)",
+              f"            for (int k = 0; k < {m}; ++k) dx[j] += R[j*{m} + k] * tau[k];",
+              "        return BG_OK;", "    }"]
+    exprs = list(sp.phi_t)
+    targets = [f"phit[{k}]" for k in range(m)]
+    groups = [("Fx", sp.Fx, nx)]
     if nv and sp.W:
         groups += [("Fv", sp.Fv, nv), ("W", sp.W, nx)]
     for name, entries, width in groups:
         exprs += [e for _, _, e in entries]
         targets += [f"{name}[{i * width + j}]" for i, j, _ in entries]
-    tab = dict(table)
-    if nz:
-        tab.update({s: f"z[{i}]" for i, s in enumerate(eqs.algebraic)})
-    lines += _block(exprs, tab, printer, targets, tag="w")
+    lines += ["    {"] + _block(exprs, tab, printer, targets, tag="ws", indent="        ") + ["    }"]
     # G = Fx [dx0, R] (+ Fv M^-1 W [dx0, R]); a0 = G[:, 0] + phit, A = G[:, 1:].
     lines += [f"    double a0[{m}], A[{m * m}], col[{nx}];",
               f"    for (int c = 0; c <= {m}; ++c) {{",

@@ -32,6 +32,9 @@ def solve_switching(phi, phi_t, slip, static, band, R, Fx, Fv, W, xdot0, msolve,
     -------
     ndarray (m,)
     """
+    stick = np.abs(phi) <= band
+    if not stick.any():
+        return np.asarray(slip, dtype=float).copy()
     cols = np.column_stack([xdot0, R])
     G = Fx @ cols
     if Fv is not None and W is not None and W.size:

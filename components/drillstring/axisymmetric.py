@@ -66,23 +66,31 @@ class AxisymmetricMass:
         The coordinates, ordered as :func:`kinematics.coordinate_names`.
     """
 
-    def __init__(self, basis: ModalBasis, counts, q):
+    def __init__(self, basis: ModalBasis, counts, q, lateral=None, axial=None, polar=None,
+                 tip=None):
         lay = basis.layout
         L = lay.L
         n_x, n_y, n_z, n_r = counts
         self.counts, self.q = tuple(counts), tuple(q)
-        mb, Jb = lay.bha_mass, lay.bha_inertia
+        # The properties per length default to the layout's masses; another set
+        # (damping coefficients per length) gives the same quadratic form of a
+        # Rayleigh dissipation function.
+        lateral = lay.mu_lateral if lateral is None else np.asarray(lateral, dtype=float)
+        axial = lay.mu if axial is None else np.asarray(axial, dtype=float)
+        polar = lay.polar if polar is None else np.asarray(polar, dtype=float)
+        mb, Jb, ecc = (lay.bha_mass, lay.bha_inertia, lay.bha_eccentricity) if tip is None \
+            else tip
         Nt, Zt, Yt = basis.N_tip, basis.Z_tip, basis.Y_tip
-        self.m_xy = L * basis.total(lay.mu_lateral) + mb
-        self.m_z = L * basis.total(lay.mu) + mb
-        self.b = L * basis.lateral_mean(lay.mu_lateral) + mb * Nt
-        self.b_z = L * basis.sine_mean(lay.mu, n_z) + mb * Zt
-        self.G = L * basis.lateral_gram(lay.mu_lateral) + mb * np.outer(Nt, Nt)
-        self.G_z = L * basis.sine_gram(lay.mu, n_z) + mb * np.outer(Zt, Zt)
-        self.J_tot = L * basis.total(lay.polar) + Jb
-        self.j = L * basis.sine_mean(lay.polar, n_r) + Jb * Yt
-        self.G_psi = L * basis.sine_gram(lay.polar, n_r) + Jb * np.outer(Yt, Yt)
-        self.imbalance = mb * lay.bha_eccentricity
+        self.m_xy = L * basis.total(lateral) + mb
+        self.m_z = L * basis.total(axial) + mb
+        self.b = L * basis.lateral_mean(lateral) + mb * Nt
+        self.b_z = L * basis.sine_mean(axial, n_z) + mb * Zt
+        self.G = L * basis.lateral_gram(lateral) + mb * np.outer(Nt, Nt)
+        self.G_z = L * basis.sine_gram(axial, n_z) + mb * np.outer(Zt, Zt)
+        self.J_tot = L * basis.total(polar) + Jb
+        self.j = L * basis.sine_mean(polar, n_r) + Jb * Yt
+        self.G_psi = L * basis.sine_gram(polar, n_r) + Jb * np.outer(Yt, Yt)
+        self.imbalance = mb * ecc
         self.N_tip, self.Y_tip = Nt, Yt
         i = 4
         self.ix = list(range(i, i + n_x)); i += n_x

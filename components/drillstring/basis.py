@@ -105,8 +105,12 @@ class ModalBasis:
 
     def gram(self, per_section, f, g=None) -> np.ndarray:
         """``int_0^1 p f_i g_j ds`` for shape arrays ``f`` (n, K) and ``g`` (m, K)."""
+        same = g is None
         g = f if g is None else g
-        return (f * (self._prop(per_section) * self.w)) @ g.T
+        out = (f * (self._prop(per_section) * self.w)) @ g.T
+        # Exactly symmetric (the products round differently above and below
+        # the diagonal).
+        return (out + out.T) / 2 if same else out
 
     def mean(self, per_section, f) -> np.ndarray:
         """``int_0^1 p f_i ds``."""
@@ -118,7 +122,8 @@ class ModalBasis:
 
     def weighted(self, values, f, g) -> np.ndarray:
         """``int_0^1 h f_i g_j ds`` for a function ``h`` given by its node values."""
-        return (f * (np.asarray(values, dtype=float) * self.w)) @ g.T
+        out = (f * (np.asarray(values, dtype=float) * self.w)) @ g.T
+        return (out + out.T) / 2 if f is g else out
 
     @cached_property
     def geometric_gram(self) -> np.ndarray:
@@ -136,4 +141,5 @@ class ModalBasis:
         m = nodes or int(np.ceil(0.6 * 2 * top * s_p)) + 40
         x, w = gauss_legendre(m)
         d = lateral_shapes(self.n_lat, s_p * x, 1)
-        return (d * (s_p * w)) @ d.T
+        out = (d * (s_p * w)) @ d.T
+        return (out + out.T) / 2

@@ -185,6 +185,33 @@ class DrillString(BondGraph):
         lam = self.spin_rate_row(z)
         return self._transformer(name, lam, [name], ["spin"])[0]
 
+    def add_node(self, name, z, axes=("x", "y"), spin=False):
+        """A station at depth ``z`` where several elements act on the same point:
+        the point transformer ``<name>`` (axes of ``Γ(z, q)``) and, with
+        ``spin=True``, the spin transformer ``<name>_spin`` (``Λ(z)``), each
+        point-side port on a 1-junction (``<name>_j<axis>``, ``<name>_jspin``)
+        whose flow is the point's velocity (spin rate) and to which any number
+        of elements attach: bonded from the junction, an element absorbs power
+        (an R-field); bonded towards it, it delivers power (a force source).
+
+        Returns ``{axis: junction name}`` (and ``"spin"``).
+        """
+        ports = self.add_point(name, z, axes=axes)
+        out = {}
+        # Bonds from the junction into the transformer: the junction's flow is
+        # then the point's velocity (spin rate) with its sign.
+        for axis, port in zip(axes, ports):
+            j = f"{name}_j{axis}"
+            self.add(One(j))
+            self.connect(j, port)
+            out[axis] = j
+        if spin:
+            port = self.add_spin(f"{name}_spin", z)
+            self.add(One(f"{name}_jspin"))
+            self.connect(f"{name}_jspin", port)
+            out["spin"] = f"{name}_jspin"
+        return out
+
     def _transformer(self, name, matrix, exposed, b_ports):
         matrix = sympy.Matrix(matrix)
         cols = [j for j in range(matrix.shape[1]) if any(matrix[i, j] != 0

@@ -283,6 +283,23 @@ class StringEnergy:
         compressive, adds ``-P F(1)/L`` to the lateral stiffness (note D4)."""
         return self._basis.slope_gram_to(1.0) / self.L
 
+    def distributed_form(self, lateral=0.0, axial=0.0, polar=0.0) -> sp.ImmutableMatrix:
+        """The matrix ``D(q)`` of ``1/2 qdot^T D qdot = 1/2 int [c_xy |a_dot_xy|^2 +
+        c_z a_dot_z^2 + c_r (theta_dot + psi_dot)^2] dz`` for coefficients per
+        length (one number, or one per section): the Rayleigh dissipation
+        function of viscous damping along the string in the inertial frame
+        (note D5). Axisymmetric sections with the exact rotation only."""
+        if self.method != "closed":
+            raise ParameterError("distributed damping needs the closed-form kinematics "
+                                 "(an axisymmetric section with rotation='exact')")
+        n = len(self.layout.sections)
+        per = [np.broadcast_to(np.asarray(c, dtype=float), (n,)) for c in
+               (lateral, axial, polar)]
+        form = AxisymmetricMass(self._basis, (self.n_x, self.n_y, self.n_z, self.n_r), self.q,
+                                lateral=per[0], axial=per[1], polar=per[2],
+                                tip=(0.0, 0.0, 0.0))
+        return form.mass_matrix()
+
     # -- modal damping (eq. 27, physics note 10) ---------------------------
     @cached_property
     def _mass_at_rest(self) -> np.ndarray:

@@ -1,0 +1,240 @@
+"""Bit–rock interaction at the bit of a drill string (note D1 of docs/physics.md).
+
+Two laws, each added to a :class:`~components.drillstring.DrillString` at its
+bit (``z = L``), acting on the bit's spin ``omega_b = theta_dot + psi_dot(L)``
+and on its axial position ``U`` (the centre line's ``a_z(L)``, with the
+foreshortening when the string has it), so that a user assembles a drilling
+model the way Case 1 is assembled.
+
+Velocity-weakening friction (Navarro-López & Cortés 2007, JSV 307; the stick
+phase after Karnopp 1985)::
+
+    T_b = W r mu(omega_b) sign(omega_b),
+    mu(omega) = mu_c + (mu_s - mu_c) exp(-gamma |omega| / v_f),
+
+with the weight on bit ``W`` (the parameter ``W_ob``, shared with the hook
+load of the drilling model) and, inside the speed band ``|omega_b| <= D_v``,
+a true stick: the bit torque holds the bit still (the Karnopp stick-slip
+element, :class:`bondgraph.StickSlip`) as long as that takes no more than
+``W r mu_s``. ``stick="smooth"`` replaces the stick by ``tanh(omega/D_v)``.
+The axial reaction comes from the rock below the bit, :func:`add_rock_contact`.
+
+Cutting and frictional contact of a drag bit (Richard, Germay & Detournay
+2007, JSV 305; Germay et al. 2009, JSV 325), with ``n`` blades of a bit of
+radius ``a``::
+
+    d   = n [U(t) - U(t*)],      Phi(t) - Phi(t*) = 2 pi / n      (depth of cut)
+    W_c = a zeta eps d+,  T_c = a^2 eps d+ / 2                       (cutting)
+    W_f = a sigma l c(d), T_f = a mu gamma W_f / 2                   (contact)
+
+``Phi = theta + psi(L)`` the bit's angle, ``d+ = max(d, 0)`` (no cutting when
+the bit has left the rock surface cut by the previous blade: bit bounce) and
+``c(d) = min(1, d+ / d_eps)`` a contact indicator that mobilises the wear
+flats over the first ``d_eps`` of depth (a regularisation of their switch at
+``d = 0``; default 0.1 mm). The delay is the state-dependent one of the bit's
+own axial position one blade passage earlier: a :class:`bondgraph.Delayed`
+value of ``U`` along ``Phi`` (see :mod:`bondgraph.delay` for how it is
+integrated). The torque is a stick-slip element again, sliding at
+``T_c [omega > 0] + T_f sign(omega)`` (no cutting while turning backwards)
+and sticking up to ``T_c + T_f``; the axial force ``W_c + W_f`` acts upwards
+on the bit.
+
+Sign convention: ``z`` and ``U`` point down; the forces of the rock on the
+string are upward (negative ``z``) and the torques oppose the spin.
+"""
+
+import math
+
+import sympy
+
+from bondgraph import MSe, R, C, StickSlip, Delayed
+from bondgraph.exceptions import ParameterError
+
+__all__ = ["add_velocity_weakening_bit", "add_rgd_bit", "add_rock_contact",
+           "VELOCITY_WEAKENING", "RGD", "rgd_equilibrium_depth", "BIT_LAWS"]
+
+#: Velocity-weakening law (Navarro-López & Cortés 2007, Table 1: a 12 1/4 in bit).
+VELOCITY_WEAKENING = dict(wob=97347.0, radius=0.155575, mu_static=0.8, mu_coulomb=0.5,
+                          gamma=0.9, v_f=1.0, band=1e-3)
+
+#: Richard-Germay-Detournay drag bit: the values of Richard, Germay & Detournay (2007)
+#: for their reference case (bit radius 0.108 m there; here the drilling
+#: model's bit radius), intrinsic specific energy 60 MPa, contact stress 60 MPa.
+RGD = dict(radius=0.155575, blades=4, epsilon=60e6, zeta=0.6, sigma=60e6, wear_flat=1.2e-3,
+           mu=0.6, gamma=1.0, contact_depth=1e-4, band=1e-3)
+
+#: The bit laws by name (the drilling model's option ``bit``).
+BIT_LAWS = ("velocity_weakening", "rgd")
+
+
+def _check(law, name, value, positive=True):
+    if isinstance(value, bool) or not isinstance(value, (int, float)) \
+            or not math.isfinite(value) or value < 0 or (positive and value == 0):
+        want = "a number > 0" if positive else "a number >= 0"
+        raise ParameterError(f"{law} bit: {name}={value!r}; expected {want}")
+    return float(value)
+
+
+def _bit_ports(string):
+    """The bit's spin and axial junctions (made once)."""
+    if "bit_jspin" not in string.elements:
+        string.add_node("bit", string.layout.L, axes=("z",), spin=True)
+    return "bit_jspin", "bit_jz"
+
+
+def _parameters(element, values):
+    """Named parameters, with defaults carried by ``element``."""
+    syms = {}
+    for name, value in values.items():
+        sym = sympy.Symbol(name)
+        element.defaults[sym] = float(value)
+        syms[name] = sym
+    return syms
+
+
+def add_velocity_weakening_bit(string, wob=None, radius=None, mu_static=None,
+                               mu_coulomb=None, gamma=None, v_f=None, band=None,
+                               stick="karnopp", wob_symbol="W_ob"):
+    """Velocity-weakening bit friction on the string's bit (module docstring).
+
+    Parameters (defaults :data:`VELOCITY_WEAKENING`): ``wob`` [N], ``radius`` [m],
+    ``mu_static``, ``mu_coulomb`` (-), ``gamma`` (-), ``v_f`` [rad/s], ``band``
+    ``D_v`` [rad/s]; ``stick`` ``"karnopp"`` (true stick) or ``"smooth"``
+    (``tanh(omega/D_v)``). They become the named parameters ``W_ob``,
+    ``r_bit``, ``mu_s_bit``, ``mu_c_bit``, ``gamma_bit``, ``vf_bit`` (and the
+    band ``D_bit``), which a parameter study changes without a rebuild.
+
+    Returns
+    -------
+    dict
+        The parameter symbols by name.
+    """
+    d = dict(VELOCITY_WEAKENING)
+    given = dict(wob=wob, radius=radius, mu_static=mu_static, mu_coulomb=mu_coulomb,
+                 gamma=gamma, v_f=v_f, band=band)
+    d.update({k: v for k, v in given.items() if v is not None})
+    for k in ("radius", "v_f", "band"):
+        _check("velocity-weakening", k, d[k])
+    for k in ("wob", "mu_static", "mu_coulomb", "gamma"):
+        _check("velocity-weakening", k, d[k], positive=False)
+    if d["mu_coulomb"] > d["mu_static"]:
+        raise ParameterError(f"velocity-weakening bit: mu_coulomb={d['mu_coulomb']!r} > "
+                             f"mu_static={d['mu_static']!r}; expected mu_c <= mu_s")
+    if stick not in ("karnopp", "smooth"):
+        raise ParameterError(f"velocity-weakening bit: stick={stick!r}; expected 'karnopp' "
+                             f"or 'smooth'")
+    spin, _ = _bit_ports(string)
+    W, r, mus, muc, gam, vf = (sympy.Symbol(n) for n in
+                               (wob_symbol, "r_bit", "mu_s_bit", "mu_c_bit", "gamma_bit",
+                                "vf_bit"))
+
+    def mu(w):
+        return muc + (mus - muc) * sympy.exp(-gam * sympy.Abs(w) / vf)
+    if stick == "karnopp":
+        el = StickSlip("bit_friction", slip=lambda w: W * r * mu(w) * sympy.sign(w),
+                       static=W * r * mus, band=d["band"])
+    else:
+        Dv = sympy.Symbol("D_bit")
+        el = R("bit_friction", law=lambda w: W * r * mu(w) * sympy.tanh(w / Dv))
+        el.defaults[Dv] = d["band"]
+    params = _parameters(el, {wob_symbol: d["wob"], "r_bit": d["radius"],
+                              "mu_s_bit": d["mu_static"], "mu_c_bit": d["mu_coulomb"],
+                              "gamma_bit": d["gamma"], "vf_bit": d["v_f"]})
+    string.add(el)
+    string.connect(spin, "bit_friction")
+    return params
+
+
+def add_rock_contact(string, stiffness=1e8, damping=1e6, preload=0.0):
+    """The rock below the bit as a unilateral spring and damper on its axial
+    position (for bit laws without their own axial reaction).
+
+    The spring's state is the penetration ``delta`` (its own state, integrating
+    the bit's axial velocity from ``preload`` [m]); the reaction
+    ``k max(delta, 0)`` and the damping ``c delta_dot`` (while in contact)
+    push the bit up. Named ``rock`` (stiffness parameter ``rock_k`` [N/m],
+    damping ``rock_c`` [N s/m]).
+    """
+    k = _check("rock contact", "stiffness", stiffness)
+    c = _check("rock contact", "damping", damping, positive=False)
+    _, axial = _bit_ports(string)
+    ks, cs = sympy.Symbol("rock_k"), sympy.Symbol("rock_c")
+    spring = C("rock", energy=lambda q: ks * sympy.Max(q, 0) ** 2 / 2)
+    spring.defaults[ks] = k
+    delta = spring.state
+    damper = R("rock_damping", law=lambda f: cs * f * sympy.Heaviside(delta))
+    damper.defaults[cs] = c
+    string.add(spring, damper)
+    string.connect(axial, "rock")
+    string.connect(axial, "rock_damping")
+    string.rock_preload = float(preload)
+    return {"rock_k": ks, "rock_c": cs}
+
+
+def rgd_equilibrium_depth(wob, radius, epsilon, zeta, sigma, wear_flat, contact_depth):
+    """The depth of cut per revolution ``d0`` [m] at which the bit carries ``wob``
+    at rest on the rock: ``a zeta eps d + a sigma l min(1, d / d_eps) = W``."""
+    a = radius
+    cut, flat = a * zeta * epsilon, a * sigma * wear_flat
+    if wob <= flat:
+        return wob / flat * contact_depth if flat > 0 else wob / cut
+    return contact_depth + (wob - flat) / cut if contact_depth else (wob - flat) / cut
+
+
+def add_rgd_bit(string, wob=97347.0, radius=None, blades=None, epsilon=None, zeta=None,
+                sigma=None, wear_flat=None, mu=None, gamma=None, contact_depth=None,
+                band=None):
+    """The Richard-Germay-Detournay cutting and contact law on the string's bit
+    (module docstring), with the depth of cut from the bit's own axial position
+    one blade passage earlier.
+
+    Parameters (defaults :data:`RGD`): ``radius`` ``a`` [m], ``blades`` ``n``,
+    ``epsilon`` [Pa], ``zeta`` (-), ``sigma`` [Pa], ``wear_flat`` ``l`` [m]
+    (total over the blades), ``mu``, ``gamma`` (-), ``contact_depth``
+    ``d_eps`` [m], ``band`` [rad/s]. ``wob`` [N] sets the history before the
+    start: the depth of cut that carries it at rest (:func:`rgd_equilibrium_depth`),
+    so that the drilling equilibrium is also the start of the cutting law.
+    Parameters ``eps_bit``, ``zeta_bit``, ``sigma_bit``, ``l_bit``, ``mu_bit``,
+    ``gamma_bit``, ``a_bit`` change without a rebuild; the blade count does
+    not (it sets the delay).
+    """
+    d = dict(RGD)
+    given = dict(radius=radius, blades=blades, epsilon=epsilon, zeta=zeta, sigma=sigma,
+                 wear_flat=wear_flat, mu=mu, gamma=gamma, contact_depth=contact_depth, band=band)
+    d.update({k: v for k, v in given.items() if v is not None})
+    for k in ("radius", "epsilon", "zeta", "band"):
+        _check("RGD", k, d[k])
+    for k in ("sigma", "wear_flat", "mu", "gamma", "contact_depth"):
+        _check("RGD", k, d[k], positive=False)
+    n = d["blades"]
+    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+        raise ParameterError(f"RGD bit: blades={n!r}; expected an integer >= 1")
+    spin, axial = _bit_ports(string)
+    L = string.layout.L
+    U = string.position(L)[2]
+    Phi = string.state("theta") + string.twist(L)
+    a, eps, zeta, sig, lf, mub, gam = (sympy.Symbol(s) for s in (
+        "a_bit", "eps_bit", "zeta_bit", "sigma_bit", "l_bit", "mu_bit", "gamma_bit"))
+    d0 = rgd_equilibrium_depth(wob, d["radius"], d["epsilon"], d["zeta"], d["sigma"],
+                               d["wear_flat"], d["contact_depth"])
+    d_eps = sympy.Float(d["contact_depth"]) if d["contact_depth"] else None
+    depth = n * (U - Delayed(U, sympy.Float(2 * math.pi / n), along=Phi,
+                             initial=sympy.Float(-d0 / n)))
+    cut = sympy.Max(depth, 0)
+    contact = sympy.Min(1, cut / d_eps) if d_eps is not None else sympy.Heaviside(depth)
+    W_c, T_c = a * zeta * eps * cut, a**2 * eps * cut / 2
+    W_f = a * sig * lf * contact
+    T_f = a * mub * gam * W_f / 2
+    torque = StickSlip("bit_friction",
+                       slip=lambda w: T_c * (1 + sympy.sign(w)) / 2 + T_f * sympy.sign(w),
+                       static=T_c + T_f, band=d["band"])
+    force = MSe("bit_force", -(W_c + W_f))
+    params = _parameters(torque, {"a_bit": d["radius"], "eps_bit": d["epsilon"],
+                                  "zeta_bit": d["zeta"], "sigma_bit": d["sigma"],
+                                  "l_bit": d["wear_flat"], "mu_bit": d["mu"],
+                                  "gamma_bit": d["gamma"]})
+    string.add(torque, force)
+    string.connect(spin, "bit_friction")
+    string.connect("bit_force", axial)
+    string.rgd_depth = d0
+    return params

@@ -1,0 +1,200 @@
+"""The static drilling equilibrium of a string on bottom: axial force, neutral
+point, hook load, the buckling check and the natural frequencies by direction
+(note D2 of docs/physics.md).
+
+With the bit on bottom the hook carries the buoyed weight less the weight on
+bit ``WOB``; the effective tension along the string is (Lubinski 1950)::
+
+    T(z) = W_below(z) - WOB,      W_below(z) = int_z^L w dz + W_bha,
+
+``w`` the buoyed weight per length of each section. It vanishes at the
+neutral point ``z_n``; for one uniform section ``z_n = L - WOB / w``. Above it
+the string is in tension, below it in compression.
+
+Buckling: the compressed part must stay straight. The check uses the finite
+element reference of the stepped string
+(:func:`components.drillstring.reference.critical_bit_load`), laterally pinned
+at the bit (it is in the hole it cuts) and at the stabilisers: the global
+modes of the dynamic model cannot represent a buckled shape a few tens of
+metres long (their own critical load is far higher), so a string the modal
+model would hold straight may in truth have buckled. A weight on bit above
+the critical load is refused by name (:class:`BucklingError`), as is a model
+whose own lateral stiffness is not positive at the equilibrium.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import eigh
+
+from .layout import StringLayout
+from .reference import critical_bit_load
+from .section import ParameterError
+
+__all__ = ["AxialLoads", "axial_loads", "BucklingError", "check_buckling",
+           "frequencies_by_direction"]
+
+
+class BucklingError(ParameterError):
+    """The string buckles under the weight on bit: the message names the load,
+    the critical load, the compressed sections and what would help."""
+
+
+@dataclass(frozen=True)
+class AxialLoads:
+    """The axial equilibrium of a string on bottom.
+
+    Attributes
+    ----------
+    wob : float
+        Weight on bit [N].
+    buoyed_weight : float
+        Weight of the string in the fluid [N] (sections and BHA body).
+    hook_load : float
+        ``buoyed_weight - wob`` [N].
+    neutral_point : float
+        Depth ``z_n`` [m] where the effective tension vanishes (``L`` for
+        ``wob = 0``).
+    neutral_section : str
+        The section holding the neutral point.
+    """
+    wob: float
+    buoyed_weight: float
+    hook_load: float
+    neutral_point: float
+    neutral_section: str
+    layout: StringLayout
+
+    def tension(self, z):
+        """Effective tension ``T(z)`` [N] (positive in tension)."""
+        return self.layout.weight_below(z) - self.wob
+
+    def as_dict(self) -> dict:
+        return dict(wob=self.wob, buoyed_weight=self.buoyed_weight,
+                    hook_load=self.hook_load, neutral_point=self.neutral_point,
+                    neutral_section=self.neutral_section,
+                    compressed_length=self.layout.L - self.neutral_point)
+
+
+def axial_loads(layout: StringLayout, wob: float) -> AxialLoads:
+    """Hook load and neutral point of ``layout`` with ``wob`` [N] on the bit.
+
+    Raises
+    ------
+    ParameterError
+        ``wob`` negative, or above the string's buoyed weight (the hook would
+        have to push).
+    """
+    W = layout.buoyed_weight
+    if isinstance(wob, bool) or not isinstance(wob, (int, float)) or not np.isfinite(wob) \
+            or wob < 0:
+        raise ParameterError(f"wob={wob!r}; expected a weight on bit >= 0 in N")
+    if wob > W:
+        raise ParameterError(
+            f"wob={wob:.6g} N is above the string's buoyed weight {W:.6g} N; expected "
+            f"0 <= wob <= {W:.6g} N (the hook cannot push the string down)")
+    # T(z) = W_below(z) - wob decreases with depth; find its zero.
+    depths = layout.depths
+    below = layout.weight_below(depths)
+    if wob <= below[-1]:
+        z_n = layout.L                     # even the BHA body alone carries it
+    else:
+        k = int(np.nonzero(below >= wob)[0][-1])      # last boundary still in tension
+        w = layout.buoyed_weight_per_length[k]
+        z_n = float(depths[k] + (below[k] - wob) / w)
+    return AxialLoads(wob=float(wob), buoyed_weight=float(W), hook_load=float(W - wob),
+                      neutral_point=float(z_n),
+                      neutral_section=layout.section_at(min(z_n, layout.L)).name,
+                      layout=layout)
+
+
+def check_buckling(energy, loads: AxialLoads, stabilisers=(), elements=400):
+    """Refuse a weight on bit above the buckling load (module docstring).
+
+    Parameters
+    ----------
+    energy : StringEnergy
+        The modal model (with foreshortening), for its own lateral stiffness.
+    loads : AxialLoads
+    stabilisers : sequence of float
+        Depths [m] of stabilisers in contact with the wall (lateral supports),
+        besides the bit.
+
+    Returns
+    -------
+    dict
+        ``critical_bit_load`` (FE reference, with the supports) and
+        ``critical_bit_load_model`` (the modal model's own) [N].
+    """
+    layout = loads.layout
+    supports = sorted({float(layout.L), *map(float, stabilisers)})
+    critical = critical_bit_load(layout, elements=elements, supports=supports)
+    n = energy.n_x
+    model_critical = np.inf
+    if n:
+        g = energy.groups["qx"]
+        idx = list(range(g.start, g.stop))
+        Kw = (energy.stiffness + energy.geometric_stiffness)[np.ix_(idx, idx)]
+        F1 = energy.tip_slope_gram()[:n, :n]
+        vals = eigh(Kw, F1, eigvals_only=True)
+        model_critical = float(vals[vals > 0].min()) if np.any(vals > 0) else 0.0
+    compressed = [s.name for s, a, b in zip(layout.sections, layout.depths[:-1],
+                                             layout.depths[1:]) if b > loads.neutral_point]
+    where = (f"the compressed part runs from the neutral point at z = "
+             f"{loads.neutral_point:.1f} m (section '{loads.neutral_section}') to the bit at "
+             f"z = {layout.L:.1f} m (sections {compressed})")
+    if loads.wob > critical:
+        raise BucklingError(
+            f"the string buckles under wob = {loads.wob / 1e3:.1f} kN: its critical bit load "
+            f"with lateral supports at the bit and at {list(stabilisers) or 'no stabilisers'} "
+            f"is {critical / 1e3:.1f} kN; {where}. Lower wob, add stabilisers or use "
+            f"stiffer drill collars")
+    if loads.wob > model_critical:
+        raise BucklingError(
+            f"the modal model buckles under wob = {loads.wob / 1e3:.1f} kN: its own critical "
+            f"bit load with n_x = {n} lateral modes is {model_critical / 1e3:.1f} kN; "
+            f"{where}")
+    return dict(critical_bit_load=float(critical), critical_bit_load_model=model_critical,
+                supports=supports)
+
+
+def frequencies_by_direction(energy, mass, wob=0.0, axial_stiffness=0.0, count=4):
+    """Undamped natural frequencies [rad/s] by direction at the equilibrium.
+
+    Each direction's elastic coordinates, with the string's boundary
+    conditions while drilling: laterally (``q_x``) clamped at the top and
+    under the effective tension of the weight below less ``wob`` (note D4);
+    axially (``z, q_z``) free at the top (a constant hook load) and on an
+    axial spring ``axial_stiffness`` [N/m] at the bit (the rock, or the
+    cutting law's ``n a zeta eps``); in torsion (``q_psi``) clamped at the
+    top (a stiff speed controller) and free at the bit (sliding).
+
+    Parameters
+    ----------
+    energy : StringEnergy
+    mass : ndarray (n_q, n_q)
+        ``M(q)`` at the equilibrium (the drive's inertia on ``theta`` does not
+        matter: ``theta`` is held).
+    """
+    out = {}
+    K = energy.stiffness + energy.geometric_stiffness
+    g = energy.groups
+
+    def solve(idx, Kb):
+        if not idx:
+            return []
+        vals = eigh(Kb, mass[np.ix_(idx, idx)], eigvals_only=True)
+        return [float(np.sign(v) * np.sqrt(abs(v))) for v in vals[:count]]
+    idx = list(range(g["qx"].start, g["qx"].stop))
+    Kl = K[np.ix_(idx, idx)] - wob * energy.tip_slope_gram()[:len(idx), :len(idx)]
+    out["lateral"] = solve(idx, Kl)
+    idx = [2] + list(range(g["qz"].start, g["qz"].stop))
+    Ka = K[np.ix_(idx, idx)].copy()
+    tip = np.concatenate([[1.0], energy.shape_values(1.0)["Z"]])
+    Ka += axial_stiffness * np.outer(tip, tip)
+    out["axial"] = solve(idx, Ka) if axial_stiffness > 0 else solve(idx[1:], Ka[1:, 1:])
+    idx = list(range(g["qpsi"].start, g["qpsi"].stop))
+    out["torsional"] = solve(idx, K[np.ix_(idx, idx)])
+    return out
