@@ -4,8 +4,21 @@ Order, following Karnopp, Margolis & Rosenberg (System Dynamics, ch. 5):
 
 1. fixed-causality elements (sources, rectangular transformers), each
    followed by propagation through junctions, transformers and gyrators;
-2. storage one element at a time, multiport fields first, preferring integral
-   causality, each followed by propagation;
+2. storage one element at a time, preferring integral causality, each
+   followed by propagation, in this order:
+
+   a. multiport fields (they cannot be eliminated);
+   b. one-port storage with a nonlinear law;
+   c. linear one-port storage;
+
+   within each class in the order the elements were added. When storage
+   elements compete (two capacitors in parallel, two inertias geared
+   rigidly) the one offered integral causality last takes derivative
+   causality: linear storage whenever there is one -- eliminated explicitly,
+   where a nonlinear one needs an implicit solve -- whatever the order of
+   the elements. Between elements of one class, both choices give the same
+   dynamics, and the order lets a model say which keeps the state (the top
+   drive's inertia, not its derivative action: ``components/top_drive.py``);
 3. resistors not yet decided (resistance causality: the resistor sets the
    effort), each followed by propagation;
 4. any bond still open (between junctions and two-ports), arbitrarily.
@@ -15,6 +28,11 @@ the equation step eliminates it. A zero-order causal cycle between bond
 variables is an *algebraic loop*; both are reported by name. Two fixed
 constraints that disagree are a *causal conflict*: an error naming the
 elements that imposed them. Nothing here imports numpy or SymPy.
+
+Propagation is linear in the number of bonds: each junction keeps its open
+ports and the ports that impose its common variable up to date as bonds are
+decided, so that a visit costs O(1) plus the bonds it decides, and every
+bond is decided once (``benchmarks/causality_scaling.py``).
 """
 
 from dataclasses import dataclass, field
@@ -114,6 +132,15 @@ class _Assigner:
         self.origin = [None] * len(self.bonds)   # the element whose decision set it
         self.rules = {name: el.causal_rule() for name, el in flat.elements.items()}
         self.conflicts = []
+        # Per junction, kept up to date as bonds are decided, so that visiting a
+        # junction costs O(1) plus the bonds it decides: its open ports (in port
+        # order) and its "strong" ports (those with effort_out == rule.value).
+        self.open = {}
+        self.strong = {}
+        for name, el in flat.elements.items():
+            if isinstance(self.rules[name], ExactlyOne):
+                self.open[name] = dict.fromkeys(el._ports.values())
+                self.strong[name] = []
 
     # -- primitives -------------------------------------------------------------
     def other_end(self, port):
@@ -131,8 +158,13 @@ class _Assigner:
         if self.setter[k] is None:
             self.setter[k] = want
             self.origin[k] = origin
-            queue.append(self.bonds[k].tail.element)
-            queue.append(self.bonds[k].head.element)
+            for end in (self.bonds[k].tail, self.bonds[k].head):
+                name = end.element.name
+                if name in self.open:
+                    del self.open[name][end]
+                    if (end == want) == self.rules[name].value:
+                        self.strong[name].append(end)
+                queue.append(end.element)
             return
         if self.setter[k] != want:
             through = [p.element for p in (self.bonds[k].tail, self.bonds[k].head)
@@ -151,49 +183,62 @@ class _Assigner:
         self.conflicts.append((str(where), names, text))
 
     def propagate(self, queue):
+        """Apply the junction and two-port rules until nothing changes.
+
+        Every visit is O(1) apart from the bonds it decides, and each bond is
+        decided once, so a propagation costs O(bonds it decides) and the whole
+        assignment O(bonds)."""
         while queue:
             el = queue.pop()
             rule = self.rules[el.name]
-            ports = list(el._ports.values())
             if isinstance(rule, Transfer) or isinstance(rule, Gyrate):
-                a, b = (el._ports[p] for p in rule.ports)
-                same = isinstance(rule, Gyrate)
-                for x, y in ((a, b), (b, a)):
-                    vx = self.eo(x)
-                    if vx is not None and self.eo(y) is None:
-                        self.set(y, vx if same else not vx, self.origin[self.bond_of[x]],
-                                 queue)
-                va, vb = self.eo(a), self.eo(b)
-                if va is not None and vb is not None and (va == vb) != same:
-                    self.conflict(el.name, [self.origin[self.bond_of[a]],
-                                            self.origin[self.bond_of[b]]],
-                                  f"{el.kind} '{el.name}': its two ports cannot both "
-                                  f"{'set' if va else 'receive'} the effort"
-                                  if not same else
-                                  f"GY '{el.name}': one port sets the effort, the other not")
+                self._two_port(el, rule, queue)
             elif isinstance(rule, ExactlyOne):
-                v = rule.value
-                known = [p for p in ports if self.eo(p) is not None]
-                strong = [p for p in known if self.eo(p) == v]
-                open_ = [p for p in ports if self.eo(p) is None]
-                what = "effort" if el.kind == "0" else "flow"
-                if len(strong) > 1:
-                    self.conflict(el.name, [self.origin[self.bond_of[p]] for p in strong],
-                                  f"{el.kind}-junction '{el.name}': "
-                                  + " and ".join(f"'{self.origin[self.bond_of[p]]}'"
-                                                 for p in strong)
-                                  + f" both impose its {what}")
-                elif len(strong) == 1:
-                    for p in open_:
-                        self.set(p, not v, self.origin[self.bond_of[strong[0]]], queue)
-                elif len(open_) == 1:
-                    self.set(open_[0], v, self.origin[self.bond_of[known[0]]]
-                             if known else el.name, queue)
-                elif not open_:
-                    self.conflict(el.name, [self.origin[self.bond_of[p]] for p in known],
-                                  f"{el.kind}-junction '{el.name}': no bond imposes its "
-                                  f"{what} (every neighbour "
-                                  f"{'takes' if v is False else 'sets'} it)")
+                self._junction(el, rule, queue)
+
+    def _two_port(self, el, rule, queue):
+        a, b = (el._ports[p] for p in rule.ports)
+        same = isinstance(rule, Gyrate)
+        for x, y in ((a, b), (b, a)):
+            vx = self.eo(x)
+            if vx is not None and self.eo(y) is None:
+                self.set(y, vx if same else not vx, self.origin[self.bond_of[x]], queue)
+        va, vb = self.eo(a), self.eo(b)
+        if va is not None and vb is not None and (va == vb) != same:
+            self.conflict(el.name, [self.origin[self.bond_of[a]],
+                                    self.origin[self.bond_of[b]]],
+                          f"{el.kind} '{el.name}': its two ports cannot both "
+                          f"{'set' if va else 'receive'} the effort"
+                          if not same else
+                          f"GY '{el.name}': one port sets the effort, the other not")
+
+    def _junction(self, el, rule, queue):
+        v = rule.value
+        strong, open_ = self.strong[el.name], self.open[el.name]
+        what = "effort" if el.kind == "0" else "flow"
+        if len(strong) > 1:
+            order = {p: i for i, p in enumerate(el._ports.values())}
+            strong = sorted(strong, key=order.__getitem__)
+            self.conflict(el.name, [self.origin[self.bond_of[p]] for p in strong],
+                          f"{el.kind}-junction '{el.name}': "
+                          + " and ".join(f"'{self.origin[self.bond_of[p]]}'" for p in strong)
+                          + f" both impose its {what}")
+        elif len(strong) == 1:
+            origin = self.origin[self.bond_of[strong[0]]]
+            for p in list(open_):
+                self.set(p, not v, origin, queue)
+        elif len(open_) == 1:
+            last = next(iter(open_))
+            # The origin named is that of the first decided port, in port order.
+            known = next((p for p in el._ports.values() if p != last), None)
+            self.set(last, v, self.origin[self.bond_of[known]] if known is not None
+                     else el.name, queue)
+        elif not open_:
+            self.conflict(el.name, [self.origin[self.bond_of[p]]
+                                    for p in el._ports.values()],
+                          f"{el.kind}-junction '{el.name}': no bond imposes its "
+                          f"{what} (every neighbour "
+                          f"{'takes' if v is False else 'sets'} it)")
 
     def decide(self, el, effort_out):
         queue = []
@@ -213,8 +258,8 @@ class _Assigner:
                 for pname, value in rule.effort_out.items():
                     self.set(el._ports[pname], value, el.name, queue)
                 self.propagate(queue)
-        storage = [el for el in elements if isinstance(self.rules[el.name], Preferred)]
-        storage.sort(key=lambda el: 0 if len(el._ports) > 1 else 1)  # fields first
+        storage = sorted((el for el in elements if isinstance(self.rules[el.name], Preferred)),
+                         key=self.storage_rank)
         for el in storage:
             self.decide(el, self.rules[el.name].effort_out)
         for el in elements:
@@ -229,6 +274,9 @@ class _Assigner:
         for el in elements:
             self.propagate([el])
         if self.conflicts:
+            # A rule broken once is seen again on every later visit: report it once.
+            self.conflicts = list({(w, text): (w, ns, text)
+                                   for w, ns, text in self.conflicts}.values())
             lines = [text for _, _, text in self.conflicts]
             names = sorted({n for _, ns, _ in self.conflicts for n in ns})
             raise CausalityConflictError(
@@ -237,10 +285,19 @@ class _Assigner:
                 conflicts=[(w, ns) for w, ns, _ in self.conflicts])
         return self.result(elements, storage)
 
+    def storage_rank(self, el):
+        """The class of storage in the order it is given integral causality (see
+        the module docstring): multiport fields, nonlinear one-ports, linear
+        one-ports; the sort is stable, so each class keeps the graph's order."""
+        if len(el._ports) > 1:
+            return 0
+        return 2 if self.rules[el.name].linear else 1
+
     def result(self, elements, storage):
         effort_out = {el.name: {p: self.eo(port) for p, port in el._ports.items()}
                       for el in elements}
         integral, derivative, states = [], [], []
+        storage = set(storage)
         for el in [e for e in elements if e in storage]:
             pref = self.rules[el.name].effort_out
             if all(effort_out[el.name][p] == v for p, v in pref.items()):
@@ -306,6 +363,7 @@ class _Assigner:
                         if i[1] == o[1] and q != p:
                             g.add_edge(i, o)
         loops = []
+        order = {name: i for i, name in enumerate(self.flat.elements)}
         for comp in nx.strongly_connected_components(g):
             if len(comp) < 2 and not any(g.has_edge(n, n) for n in comp):
                 continue
@@ -314,6 +372,5 @@ class _Assigner:
                 el = owner.get(node)
                 if el is not None and el.kind not in ("0", "1") and el.name not in names:
                     names.append(el.name)
-            order = list(self.flat.elements)
-            loops.append(tuple(sorted(names, key=order.index)))
+            loops.append(tuple(sorted(names, key=order.__getitem__)))
         return tuple(sorted(loops))

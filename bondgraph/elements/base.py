@@ -41,8 +41,13 @@ class Fixed:
 
 @dataclass(frozen=True)
 class Preferred:
-    """Storage: the integral causality; any other is derivative causality."""
+    """Storage: the integral causality; any other is derivative causality.
+
+    ``linear`` marks storage whose law is linear in its state: it is offered
+    integral causality after the nonlinear storage, so that when one of them
+    must take derivative causality it is the one eliminated explicitly."""
     effort_out: dict
+    linear: bool = False
 
 
 @dataclass(frozen=True)

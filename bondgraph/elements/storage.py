@@ -12,9 +12,12 @@ A linear element takes its parameter (compliance ``c``, inertance ``m``); a
 nonlinear one takes ``energy=`` (H) or ``law=`` (the effort of a C, the flow of
 an I), each a function of the state symbol or an expression in it:
 ``C("spring", law=lambda q: k*q**3)`` or, the same,
-``C("spring", law=k*Symbol("q_spring")**3)``. Integral
-causality is preferred; in derivative causality the equation step eliminates
-the element (see :mod:`bondgraph.equations`).
+``C("spring", law=k*Symbol("q_spring")**3)``. The energy of a ``law=``
+element is its integral from 0, computed when first needed and once per
+distinct law (:func:`law_energy`). Integral causality is preferred, and
+offered to nonlinear storage before linear storage (see
+:mod:`bondgraph.causality`); in derivative causality the equation step
+eliminates the element (see :mod:`bondgraph.equations`).
 """
 
 import sympy
@@ -22,7 +25,7 @@ import sympy
 from ..exceptions import ParameterError
 from .base import Element, Preferred
 
-__all__ = ["C", "I"]
+__all__ = ["C", "I", "law_energy"]
 
 
 class _Storage(Element):
@@ -42,33 +45,45 @@ class _Storage(Element):
             raise ParameterError(
                 f"element '{name}' ({self.kind}): give exactly one of "
                 f"{self._param_name}, energy= or law=; got {given or 'none'}")
+        self._linear = None
+        # The energy of a law= element is integrated when first asked for
+        # (see `energy`), not here.
+        self._energy = None
         if value is not None:
             self.parameter = self._param(value, f"{self._symbol_prefix}_{name}",
                                          self._param_name, positive=True)
-            self.energy = self.state ** 2 / (2 * self.parameter)
+            self._energy = self.state ** 2 / (2 * self.parameter)
             self.output = self.state / self.parameter
+            self._linear = True
         else:
             self.parameter = None
             if energy is not None:
-                self.energy = sympy.sympify(_call(energy, self.state, self))
-                self.output = sympy.diff(self.energy, self.state)
+                self._energy = sympy.sympify(_call(energy, self.state, self))
+                self.output = sympy.diff(self._energy, self.state)
             else:
                 self.output = sympy.sympify(_call(law, self.state, self))
-                dummy = sympy.Dummy("s")
-                self.energy = sympy.integrate(self.output.xreplace({self.state: dummy}),
-                                              (dummy, 0, self.state))
+
+    @property
+    def energy(self):
+        """The stored energy ``H(state)``; for a ``law=`` element, the integral of
+        the law from 0, computed on first use and once per distinct law."""
+        if self._energy is None:
+            self._energy = law_energy(self.output, self.state)
+        return self._energy
 
     @property
     def is_linear(self):
         """Whether the output is proportional to the state (a constant parameter)."""
-        return sympy.diff(self.output, self.state, 2) == 0 \
-            and self.output.xreplace({self.state: 0}) == 0
+        if self._linear is None:
+            self._linear = sympy.diff(self.output, self.state, 2) == 0 \
+                and self.output.xreplace({self.state: 0}) == 0
+        return self._linear
 
     def state_symbols(self):
         return (self.state,)
 
     def causal_rule(self):
-        return Preferred({"p": self._integral_effort_out})
+        return Preferred({"p": self._integral_effort_out}, linear=self.is_linear)
 
     def expressions(self):
         return [self.energy, self.output]
@@ -121,6 +136,35 @@ class I(_Storage):
 
     def laws(self, pv, effort_out):
         return [(("f", "p"), self.output)], [(self.state, pv["p"].e)]
+
+
+#: ∫₀ˣ law, by the law written in placeholder symbols (see law_energy).
+_ENERGY_CACHE = {}
+_ENERGY_CACHE_SIZE = 4096
+
+
+def law_energy(law, state):
+    """``∫₀^state law(s) ds``, integrated once per distinct law.
+
+    ``sympy.integrate`` costs 5–30 ms a law; a model often has many elements
+    with the same law and different parameters (``k1*q1**3``, ``k2*q2**3``).
+    The law is rewritten in placeholders -- the state and every other free
+    symbol, ordered by name, each with the same assumptions (which decide how
+    SymPy integrates) -- integrated once, and the result mapped back.
+    """
+    others = sorted(law.free_symbols - {state}, key=lambda s: (s.name, type(s).__name__))
+    x = sympy.Symbol("_bg_x")
+    to_canonical = {state: x}
+    to_canonical.update({s: sympy.Symbol(f"_bg_a{i}", **s.assumptions0)
+                         for i, s in enumerate(others)})
+    key = law.xreplace(to_canonical)
+    if key not in _ENERGY_CACHE:
+        if len(_ENERGY_CACHE) >= _ENERGY_CACHE_SIZE:
+            _ENERGY_CACHE.clear()
+        s = sympy.Symbol("_bg_s")
+        _ENERGY_CACHE[key] = sympy.integrate(key.xreplace({x: s}), (s, 0, x))
+    back = {v: k for k, v in to_canonical.items()}
+    return _ENERGY_CACHE[key].xreplace(back)
 
 
 def _call(fn, arg, element):
