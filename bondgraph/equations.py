@@ -4,36 +4,53 @@ States are the energy variables of the storage in integral causality: ``p``
 of an I, ``q`` of a C, and ``(q, p)`` of an IC-field. The result is a frozen
 :class:`StateEquations` in *staged* form::
 
-    0         = g(t, x, z, u)          algebraic unknowns z (nonlinear loops; rare)
+    0         = g(t, x, z, u)          algebraic unknowns z (nonlinear loops, nonlinear
+                                       storage in derivative causality)
     M(x) v    = b(x)                   velocities v (Lagrangian IC-fields)
     dx/dt     = f(t, x, z, v, u)
 
 When there are neither algebraic unknowns nor velocities, ``f`` is the
 explicit right-hand side ``dx/dt = f(t, x, u)``. The mass matrix is never
-inverted symbolically: the numeric layer solves ``M v = b`` (Cholesky).
+inverted symbolically: the numeric layer solves ``M v = b`` (Cholesky), and
+``g = 0`` by Newton.
 
 How the graph becomes equations
 -------------------------------
 Every element's law is written causally (outputs from inputs) for the
 causality assigned; bond variables are resolved in topological order of their
 dependencies. Algebraic loops are the strongly connected components of that
-order: linear ones are solved symbolically, nonlinear ones become algebraic
-unknowns ``z`` with residuals ``g``. Storage in derivative causality is
-eliminated:
+order. Each is *torn* (:func:`tear`): a few tearing variables are taken as
+unknowns and the rest of the loop is computed from them in sequence, so a
+scalar loop through any number of bonds has one unknown. Linear loops are
+then solved symbolically; in nonlinear ones the tearing variables are
+algebraic unknowns ``z`` with one residual ``g`` each.
 
-* if its imposed variable depends on no IC-field velocity, the storage adds
-  to the rate of the states it depends on; differentiating that imposed
-  variable along the flow gives a linear system in the dependent efforts (or
-  flows), solved symbolically. The states keep their meaning (the momentum of
-  each integral inertia).
+Storage in derivative causality is eliminated. Its imposed variable ``y``
+(the flow of an I, the effort of a C) fixes its state ``s`` through its law
+``φ(s) = y``:
+
+* if ``y`` depends on no IC-field velocity, ``s = φ⁻¹(y)`` -- explicit when
+  ``φ`` is affine in ``s`` (linear storage), else an algebraic unknown with
+  residual ``φ(s) − y`` -- and the element's effort (flow) is
+  ``ṡ = (dy/dt − ∂φ/∂t|ₛ) / (∂φ/∂s)``, which is ``m ẏ`` (``c ė``) for linear
+  storage. ``dy/dt`` is taken along the flow: through the states' rates
+  (which contain the eliminated efforts, so these solve a linear system,
+  symbolically), explicit time (a source given as a function of ``t``) and
+  the inputs, each input ``u`` contributing ``∂y/∂u · u̇`` with ``u̇`` the
+  derivative input of :attr:`Input.derivative <bondgraph.symbols.Input>`
+  (listed in :attr:`StateEquations.input_derivatives`). The states keep
+  their meaning (the momentum of each integral inertia), and the element's
+  energy ``H(s)`` is part of ``H``.
 * if it depends on the velocities ``v`` of a Lagrangian IC-field, through
   ``y = T(q) v + c(t)``, its kinetic co-energy ``½ m y²`` joins the field's:
   the field's mass matrix gains ``m Tᵀ T`` and its momenta become the total
   momenta conjugate to ``q`` (a top drive rigidly geared to a drill string).
 
-A storage element that is nonlinear in derivative causality, or whose imposed
-variable needs the time derivative of an input, raises
-:class:`~bondgraph.exceptions.UnresolvableError` naming it.
+Still refused, with :class:`~bondgraph.exceptions.UnresolvableError` naming
+the elements: a multiport field in derivative causality, storage in
+derivative causality driven through a nonlinear algebraic loop (its rate
+would need ``dz/dt``) or by another such element, and eliminated efforts
+(flows) that enter their own equations nonlinearly.
 """
 
 from dataclasses import dataclass, field
@@ -47,7 +64,7 @@ from .elements.storage import _Storage
 from .exceptions import BondGraphError, UnresolvableError
 from .symbols import Input, t as TIME
 
-__all__ = ["StateEquations", "derive_equations"]
+__all__ = ["StateEquations", "derive_equations", "tear"]
 
 
 @dataclass(frozen=True)
@@ -79,6 +96,13 @@ class StateEquations:
         ``f_<element>``, ``e_<element>.<port>``; flows inward) and the graph's
         declared outputs.
     causality : CausalityResult
+    bond_values : tuple
+        ``(tail, head, e, f)`` of every bond, as expressions.
+    input_derivatives : dict
+        ``{u: u̇}``: the inputs whose time derivative the equations use (storage
+        in derivative causality driven by them), each with the input that
+        carries it (:attr:`Input.derivative <bondgraph.symbols.Input>`); both
+        are in ``inputs``.
     """
     name: str
     time: sympy.Symbol
@@ -96,6 +120,7 @@ class StateEquations:
     outputs: dict
     causality: object
     bond_values: tuple = field(repr=False, default=())
+    input_derivatives: dict = field(default_factory=dict)
 
     @property
     def state_names(self):
@@ -175,6 +200,24 @@ def derive_equations(graph, causality=None):
 
 
 class _Deriver:
+    """One derivation, in stages (each a method, in the order ``run`` calls them):
+
+    1. ``run`` writes every element's law for its causality: an expression
+       for each bond variable it sets (``assigned``), implicit laws
+       (``implicit``), the rates of integral storage; storage in derivative
+       causality gets a placeholder ``D`` for its effort (flow)
+       (``_dependent``) and multiport fields their port flows
+       (``_field_outputs``);
+    2. ``_resolve`` orders the bond variables by dependency and solves the
+       algebraic loops (``_solve_loop``, torn by :func:`tear`);
+    3. ``_split_dependents`` separates the storage in derivative causality
+       absorbed into an IC-field's mass matrix (``_field_equations``) from
+       the plain one, which ``_eliminate`` solves for (with ``_rate``, the
+       time derivative along the flow);
+    4. ``run`` collects states, inputs, parameters and outputs into the
+       :class:`StateEquations`.
+    """
+
     def __init__(self, flat, causality):
         self.flat = flat
         self.cz = causality
@@ -194,6 +237,11 @@ class _Deriver:
         for k, b in enumerate(flat.bonds):
             self.bond_of[b.tail] = (k, -1)
             self.bond_of[b.head] = (k, +1)
+        # A deterministic order of the bond variables (tearing ties, unknowns).
+        self.var_order = {v: 2 * k + i for i, vs in enumerate((self.e, self.f))
+                          for k, v in enumerate(vs)}
+        #: {input: the input carrying its time derivative}, for those needed.
+        self.input_derivatives = {}
 
     def pv(self, el):
         out = {}
@@ -272,10 +320,12 @@ class _Deriver:
         rates = [(s, _sub(expr, Ds_absorbed)) for s, expr in rates]
         rates = sorted(rates + field_rates, key=lambda r: self.order[r[0]])
 
-        D_values, dep_energy = self._eliminate(plain, rates)
+        D_values, dep_energy, dep_z, dep_residuals = self._eliminate(plain, rates)
         if D_values:
             rates = [(s, _sub(expr, D_values)) for s, expr in rates]
         energy_terms.append(dep_energy)
+        z.extend(dep_z)
+        residuals.extend(dep_residuals)
         energy = sympy.Add(*energy_terms)
 
         states = tuple(s for s, _ in rates)
@@ -299,11 +349,14 @@ class _Deriver:
             (list(mom) if mom is not None else []) + list(residuals) + [energy]
         free = set().union(*(sympy.sympify(x).free_symbols for x in exprs)) if exprs else set()
         free |= set().union(*(sympy.sympify(x).free_symbols for x in self.flat_outputs()))
+        # Derivative inputs are inputs even when only port outputs use them.
+        free |= set(self.input_derivatives.values())
         leftover = [s for s in free if isinstance(s, sympy.Dummy) and s not in z]
         if leftover or (free & all_D):
             raise BondGraphError(f"internal error: unresolved variables {leftover} in the "
                                  f"equations of '{self.flat.name}'")
         inputs = tuple(sorted((s for s in free if isinstance(s, Input)), key=lambda s: s.name))
+        _check_input_names(inputs, self.flat.name)
         params = tuple(sorted((s for s in free - known if not isinstance(s, (Input, sympy.Dummy))),
                               key=lambda s: s.name))
         clash = {s.name for s in params} & {s.name for s in states}
@@ -317,7 +370,8 @@ class _Deriver:
             name=self.flat.name, time=TIME, states=states, inputs=inputs, parameters=params,
             defaults=defaults, rhs=rhs, velocities=tuple(velocities), mass_matrix=mass,
             momenta=mom, algebraic=tuple(z), residuals=res, energy=energy,
-            outputs=outputs, causality=self.cz, bond_values=bond_values)
+            outputs=outputs, causality=self.cz, bond_values=bond_values,
+            input_derivatives=dict(self.input_derivatives))
 
     def flat_outputs(self):
         return list(self.flat.outputs.values())
@@ -338,11 +392,6 @@ class _Deriver:
                 f"'{el.name}' ({el.kind}) is in derivative causality; multiport fields must "
                 f"keep integral causality. Reorder or add a compliance between it and the "
                 f"element that drives it", [el.name])
-        if not el.is_linear:
-            raise UnresolvableError(
-                f"'{el.name}' ({el.kind}) is nonlinear and in derivative causality; it cannot "
-                f"be eliminated exactly. Give it integral causality (e.g. add a compliance "
-                f"or a small inertia next to it), or make it linear", [el.name])
         k, sign = self.bond_of[el._ports["p"]]
         D = sympy.Dummy(f"D_{el.name}")
         if el.kind == "I":      # flow imposed; the effort is m·df/dt
@@ -387,29 +436,43 @@ class _Deriver:
         return values, z, residuals
 
     def _solve_loop(self, nodes, assigned, implicit_vars, values, z, residuals):
-        eqs = []
-        for var in nodes:
-            if var in implicit_vars:
-                eqs.append(_sub(implicit_vars[var][0], values))
-            else:
-                eqs.append(var - _sub(assigned[var], values))
+        """One algebraic loop (a strongly connected set of bond variables).
+
+        The loop is torn (:func:`tear`): the tearing variables are taken as
+        unknowns, every other variable on the loop is computed from them in
+        sequence, and each tearing variable gives one residual. Linear
+        residuals are solved symbolically; otherwise the tearing variables are
+        the algebraic unknowns ``z``.
+        """
+        inside = set(nodes)
+        uses = {var: (set() if var in implicit_vars else assigned[var].free_symbols & inside)
+                for var in nodes}
+        torn, sequence = tear(nodes, uses, forced=[v for v in nodes if v in implicit_vars],
+                              key=self.var_order.__getitem__)
+        local = dict(values)
+        local.update({var: var for var in torn})
+        for var in sequence:
+            local[var] = _sub(assigned[var], local)
+        eqs = [_sub(implicit_vars[var][0], local) if var in implicit_vars
+               else var - _sub(assigned[var], local) for var in torn]
         names = self._loop_elements(nodes)
         try:
-            A, b = sympy.linear_eq_to_matrix(eqs, nodes)
+            A, b = sympy.linear_eq_to_matrix(eqs, torn)
         except (sympy.polys.polyerrors.PolynomialError, ValueError, NotImplementedError):
             A = None
-        if A is not None and not (A.free_symbols & set(nodes)):
+        if A is not None and not (A.free_symbols & inside):
             sol = _solve_linear(A, b, f"the algebraic loop through {names} is singular (its "
                                       f"equations are dependent)", names)
-            for var, value in zip(nodes, sol):
-                values[var] = sympy.together(value) if len(nodes) <= 4 else value
+            solved = {var: sympy.together(value) if len(torn) <= 4 else value
+                      for var, value in zip(torn, sol)}
+            values.update(solved)
+            for var in sequence:
+                values[var] = local[var].xreplace(solved)
             return
-        # Nonlinear loop: every variable on it is an algebraic unknown.
-        for var in nodes:
-            z.append(var)
-            values[var] = var
-        for var, eq in zip(nodes, eqs):
-            residuals.append(eq.xreplace(values))
+        # Nonlinear: the tearing variables are the algebraic unknowns.
+        z.extend(torn)
+        residuals.extend(eqs)
+        values.update({var: local[var] for var in nodes})
 
     def _loop_elements(self, nodes):
         bonds = {self.e.index(v) if v in self.e else self.f.index(v) for v in nodes}
@@ -491,43 +554,83 @@ class _Deriver:
         return rates, energy, sympy.ImmutableMatrix(M), list(b)
 
     def _eliminate(self, plain, rates):
-        """Solve for the efforts (flows) of plain dependent storage."""
+        """Eliminate the plain storage in derivative causality.
+
+        Element with law ``φ`` (its output as a function of its state ``s``,
+        the effort of a C or the flow of an I) and imposed variable ``y``:
+        ``φ(s) = y``, so that its state is ``s = φ⁻¹(y)`` -- explicit when
+        ``φ`` is affine in ``s``, else an algebraic unknown with the residual
+        ``φ(s) − y`` -- and its rate (the effort of an I, the flow of a C) is::
+
+            D = ds/dt = (dy/dt − ∂φ/∂t|ₛ) / (∂φ/∂s)
+
+        ``dy/dt`` is taken along the flow: ``∂y/∂t + ∂y/∂x ẋ + ∂y/∂u u̇``, with
+        ``ẋ`` the rates (which contain the D's) and ``u̇`` the derivative
+        inputs. The D's solve the resulting linear system.
+
+        Returns ``(D values, energy, algebraic unknowns, residuals)``.
+        """
         if not plain:
-            return {}, sympy.S.Zero
+            return {}, sympy.S.Zero, [], []
         rate_of = dict(rates)
         Ds = [D for _, D, _ in plain]
-        eqs, energy = [], []
+        eqs, energy, z, residuals = [], [], [], []
         for el, D, y in plain:
-            bad = [s for s in y.free_symbols if isinstance(s, Input)]
-            if bad:
-                raise UnresolvableError(
-                    f"'{el.name}' ({el.kind}) is in derivative causality and its imposed "
-                    f"{'flow' if el.kind == 'I' else 'effort'} depends on the input(s) "
-                    f"{sorted(map(str, bad))}; eliminating it needs their time derivative. "
-                    f"Give the element integral causality", [el.name])
             if y.free_symbols & set(Ds):
                 raise UnresolvableError(
                     f"'{el.name}' ({el.kind}) in derivative causality depends on another "
                     f"dependent storage element; the graph has a structurally singular "
                     f"storage set", [el.name])
-            dydt = sympy.diff(y, TIME)
-            for s in y.free_symbols:
-                if s in rate_of:
-                    dydt += sympy.diff(y, s) * rate_of[s]
-                elif isinstance(s, sympy.Dummy):
-                    raise UnresolvableError(
-                        f"'{el.name}' ({el.kind}) in derivative causality is driven through "
-                        f"a nonlinear algebraic loop; it cannot be eliminated", [el.name])
-            m = 1 / sympy.diff(el.output, el.state)   # inertance or compliance
-            eqs.append(D - m * dydt)
-            energy.append(m * y ** 2 / 2)
-        A, b = sympy.linear_eq_to_matrix(eqs, Ds)
+            s, phi = el.state, el.output
+            slope = sympy.diff(phi, s)
+            if sympy.diff(slope, s) == 0:
+                s_value = (y - phi.xreplace({s: 0})) / slope
+            else:
+                s_value = s
+                z.append(s)
+                residuals.append(phi - y)
+            rate = (self._rate(y, rate_of, el) - self._rate(phi, rate_of, el)) / slope
+            eqs.append(D - rate.xreplace({s: s_value}))
+            energy.append(el.energy.xreplace({s: s_value}))
         names = [el.name for el, _, _ in plain]
+        try:
+            A, b = sympy.linear_eq_to_matrix(eqs, Ds)
+        except (sympy.polys.polyerrors.PolynomialError, ValueError):
+            A = None
+        if A is None or A.free_symbols & set(Ds):
+            raise UnresolvableError(
+                f"the storage in derivative causality {names} cannot be eliminated: its "
+                f"efforts (flows) enter their own equations nonlinearly (through a "
+                f"nonlinear resistor?); give one of them integral causality", names)
         sol = _solve_linear(A, b, f"the storage in derivative causality {names} cannot be "
                                   f"eliminated: its equations are singular", names)
         values = {D: sympy.factor_terms(sympy.together(s)) if len(Ds) <= 3 else s
                   for D, s in zip(Ds, sol)}
-        return values, sympy.Add(*energy)
+        return values, sympy.Add(*energy), z, residuals
+
+    def _rate(self, expr, rate_of, el):
+        """d(expr)/dt along the flow, holding ``el``'s own state fixed (see
+        :meth:`_eliminate`); records the derivative inputs it uses."""
+        out = sympy.diff(expr, TIME)
+        for sym in expr.free_symbols:
+            if sym == TIME or sym == el.state:
+                continue
+            if sym in rate_of:
+                out += sympy.diff(expr, sym) * rate_of[sym]
+            elif isinstance(sym, Input):
+                du = self.input_derivatives.setdefault(sym, sym.derivative)
+                out += sympy.diff(expr, sym) * du
+            elif isinstance(sym, sympy.Dummy):
+                raise UnresolvableError(
+                    f"'{el.name}' ({el.kind}) in derivative causality is driven through "
+                    f"a nonlinear algebraic loop; it cannot be eliminated", [el.name])
+            elif sym in self.all_states or sym in self.all_velocities:
+                raise UnresolvableError(
+                    f"'{el.name}' ({el.kind}) in derivative causality depends on {sym}, "
+                    f"which is not a state of the equations (it belongs to storage in "
+                    f"derivative causality); give one of them integral causality",
+                    [el.name])
+        return out
 
     def _outputs(self, values, D_values, absorbed):
         outputs = {}
@@ -547,6 +650,73 @@ class _Deriver:
                     outputs[f"f_{tag}"] = f
         outputs.update(self.flat.outputs)
         return outputs
+
+
+def tear(nodes, uses, forced=(), key=None):
+    """Tear an algebraic loop: a few variables to take as unknowns, the rest
+    computed from them in sequence.
+
+    Parameters
+    ----------
+    nodes : sequence
+        The loop's variables.
+    uses : dict
+        ``{variable: the variables of the loop its expression uses}``.
+    forced : sequence
+        Variables that must be torn (those with no explicit expression, such
+        as the flow of a resistor kept implicit).
+    key : callable, optional
+        A total order of the variables, for ties (default: ``nodes`` order).
+
+    Returns
+    -------
+    (torn, sequence)
+        The tearing variables (in ``key`` order), and every other variable in
+        an order in which each uses only tearing variables and variables
+        before it.
+
+    Notes
+    -----
+    Finding the fewest tearing variables (a minimum feedback vertex set) is
+    NP-hard; this is the usual greedy heuristic. After the forced variables,
+    as long as the untorn variables contain a cycle, the variable of each
+    remaining strongly connected component with the largest
+    ``(uses within it) × (used by within it)`` is torn -- the one on most
+    cycles, as far as local counts tell -- ties going to the first in
+    ``key`` order. A loop that is a single cycle (a scalar loop, however many
+    bonds it runs through) is torn at one variable.
+    """
+    rank = {v: i for i, v in enumerate(sorted(nodes, key=key) if key else nodes)}
+    torn = set(forced)
+    g = nx.DiGraph()
+    g.add_nodes_from(v for v in nodes if v not in torn)
+    g.add_edges_from((u, v) for v in g for u in uses[v] if u not in torn)
+    while True:
+        cyclic = [c for c in nx.strongly_connected_components(g)
+                  if len(c) > 1 or any(g.has_edge(v, v) for v in c)]
+        if not cyclic:
+            break
+        for comp in cyclic:
+            sub = g.subgraph(comp)
+            best = max(comp, key=lambda v: (sub.in_degree(v) * sub.out_degree(v), -rank[v]))
+            torn.add(best)
+        g.remove_nodes_from(torn)
+    sequence = list(nx.lexicographical_topological_sort(g, key=rank.__getitem__))
+    return sorted(torn, key=rank.__getitem__), sequence
+
+
+def _check_input_names(inputs, model):
+    """Two inputs of one name (declared with different derivatives) are an error."""
+    seen = {}
+    for u in inputs:
+        if u.name in seen:
+            decl = sorted((w.declared_derivative for w in (seen[u.name], u)),
+                          key=lambda d: (d is not None, d or ""))
+            raise BondGraphError(
+                f"'{model}': the input '{u.name}' is used with two declarations of its "
+                f"derivative ({', '.join(repr(d) if d else 'none' for d in decl)}); "
+                f"declare it the same way everywhere")
+        seen[u.name] = u
 
 
 def _solve_linear(A, b, message, names):

@@ -74,7 +74,11 @@ def simulate(model, t_span, x0=None, inputs=None, params=None, method="RK45",
     x0 : dict or sequence, optional
         Initial state, by state name (missing ones 0) or in state order.
     inputs : dict, optional
-        Input name -> number or function of time.
+        Input name -> number or function of time (or, on the compiled
+        backend, a table ``(t_k, u_k)``). An input whose time derivative the
+        equations use (:attr:`StateEquations.input_derivatives`) may be given
+        as a pair ``(u, du)`` of functions of time; its derivative input may
+        also be given by name, and is 0 when the input is a constant.
     params : dict, optional
         Parameter name -> value, overriding the defaults.
     method, t_eval, rtol, atol, **options

@@ -78,9 +78,10 @@ def parse_expression(text, inputs=(), where="expression"):
     Parameters
     ----------
     text : str
-    inputs : collection of str
+    inputs : collection of str, or dict
         Names that are :class:`~bondgraph.symbols.Input` signals; every other
-        name is a plain symbol (``t`` is time).
+        name is a plain symbol (``t`` is time). A dict maps each to the name of
+        its declared derivative input (or None).
     where : str
         Where the text comes from, for error messages
         (e.g. ``"element 'spring' (C), field 'energy'"``).
@@ -108,7 +109,8 @@ def parse_expression(text, inputs=(), where="expression"):
     if count > _MAX_NODES:
         raise ModelFileError(f"{where}: expression has {count} syntax nodes; at most "
                              f"{_MAX_NODES} are accepted")
-    return _Builder(frozenset(inputs), where, text).build(tree.body)
+    inputs = dict(inputs) if isinstance(inputs, dict) else dict.fromkeys(inputs)
+    return _Builder(inputs, where, text).build(tree.body)
 
 
 class _Builder:
@@ -179,7 +181,7 @@ class _Builder:
         if name in FUNCTIONS and "." not in name:
             self.fail(node, f"the function {name!r} used as a value")
         if name in self.inputs:
-            return Input(name)
+            return Input(name, derivative=self.inputs[name])
         return sympy.Symbol(name)
 
     def _binary(self, node):

@@ -28,7 +28,9 @@ the junction a new port, in file order), or ``"instance.port"`` for a
 sub-model's exposed port. Every name in an expression is a parameter, a state
 (``q_spring``, ``p_field.theta``), time ``t``, or an input listed in
 ``"inputs"``; a nonlinear resistor's law is written in its flow ``f_<name>``
-(and its inverse in its effort ``e_<name>``).
+(and its inverse in its effort ``e_<name>``). An input declared with its
+derivative (``Input("V", derivative="dV")``) is listed in the optional
+``"input_derivatives": {"V": "dV"}``.
 
 Saving is deterministic (sorted keys, file order = graph order), so loading a
 file and saving it again gives the same bytes. Loading never executes code:
@@ -67,7 +69,8 @@ VERSION = 1
 #: Largest model file read, in bytes.
 MAX_FILE_SIZE = 50_000_000
 
-_GRAPH_KEYS = {"name", "elements", "submodels", "bonds", "exposed", "outputs", "inputs"}
+_GRAPH_KEYS = {"name", "elements", "submodels", "bonds", "exposed", "outputs", "inputs",
+               "input_derivatives"}
 _TOP_KEYS = _GRAPH_KEYS | {"format", "version"}
 
 
@@ -274,11 +277,15 @@ def _graph_dict(graph, path, stack):
         raise ModelFileError(f"sub-model '{path}' contains itself")
     stack = stack + (graph,)
     elements = [_element_dict(el, path) for el in graph.elements.values()]
-    input_names, symbol_names = set(), set()
+    input_names, symbol_names, declared = set(), set(), {}
 
     def collect(expr):
         for s in expr.free_symbols:
             (input_names if isinstance(s, Input) else symbol_names).add(s.name)
+            if isinstance(s, Input) and declared.setdefault(s.name, s.declared_derivative) \
+                    != s.declared_derivative:
+                raise ModelFileError(f"in '{path}': the input '{s.name}' is declared with "
+                                     f"two different derivatives")
     for el in graph.elements.values():
         for expr in _all_expressions(el):
             collect(expr)
@@ -296,9 +303,13 @@ def _graph_dict(graph, path, stack):
         bonds.append([_end_text(b.tail, path, k, b), _end_text(b.head, path, k, b)])
     submodels = [{"instance": inst, "model": _graph_dict(sub, f"{path}.{inst}", stack)}
                  for inst, sub in graph.submodels.items()]
-    return {"name": graph.name, "elements": elements, "submodels": submodels,
-            "bonds": bonds, "exposed": dict(graph.exposed), "outputs": outputs,
-            "inputs": sorted(input_names)}
+    out = {"name": graph.name, "elements": elements, "submodels": submodels,
+           "bonds": bonds, "exposed": dict(graph.exposed), "outputs": outputs,
+           "inputs": sorted(input_names)}
+    derivatives = {n: d for n, d in sorted(declared.items()) if d}
+    if derivatives:
+        out["input_derivatives"] = derivatives
+    return out
 
 
 def _all_expressions(el):
@@ -432,6 +443,13 @@ def _graph_from(doc, where, depth):
         raise ModelFileError(f"{where}: 'name' is {name!r}; expected an identifier")
     here = f"{where}, model '{name}'"
     inputs = _string_list(doc.get("inputs", []), f"{here}: 'inputs'")
+    derivatives = doc.get("input_derivatives", {})
+    if not isinstance(derivatives, dict) or not all(
+            k in inputs and isinstance(v, str) and v and v != k
+            for k, v in derivatives.items()):
+        raise ModelFileError(f"{here}: 'input_derivatives' is {derivatives!r:.80}; expected "
+                             f"an object mapping names in 'inputs' to input names")
+    inputs = {n: derivatives.get(n) for n in inputs}
     try:
         bg = BondGraph(name)
     except BondGraphError as exc:

@@ -35,7 +35,7 @@ from ..exceptions import BondGraphError, ParameterError, SimulationError
 from . import cache as _cache
 from .ccode import c_source
 from .integrators import C_METHODS, INTEGRATOR_C, STATUS_MESSAGES, CSolution
-from .model import NumericModel
+from .model import NumericModel, with_input_derivatives
 
 __all__ = ["CompiledModel", "compiled_model", "find_compiler", "CompilerWarning",
            "DEFAULT_CFLAGS"]
@@ -291,7 +291,7 @@ class CompiledModel(NumericModel):
 
     # -- inputs ----------------------------------------------------------------
     def _normalise_inputs(self, inputs):
-        inputs = {getattr(k, "name", k): v for k, v in (inputs or {}).items()}
+        inputs = with_input_derivatives(self.equations, inputs)
         out = {}
         for k, v in inputs.items():
             if isinstance(v, tuple) and len(v) == 2 and not callable(v):

@@ -13,7 +13,7 @@ import numpy as np
 from ..exceptions import MissingSymbolError, ParameterError, SimulationError
 from .codegen import python_source
 
-__all__ = ["NumericModel", "numeric_model", "BACKENDS"]
+__all__ = ["NumericModel", "numeric_model", "BACKENDS", "with_input_derivatives"]
 
 
 def _solve_spd(M, b):
@@ -26,6 +26,41 @@ def _solve_spd(M, b):
                               "(the model left its physical range?)") from None
     y = np.linalg.solve(c, b)
     return np.linalg.solve(c.T, y)
+
+
+def with_input_derivatives(eqs, inputs):
+    """``inputs`` (name -> value) with the derivative inputs the equations use
+    (:attr:`StateEquations.input_derivatives`) filled in.
+
+    An input given as a pair ``(u, du)`` -- a function of time and its
+    derivative (a function or a number) -- supplies both; a constant input
+    has the derivative 0. A derivative input named explicitly is kept.
+
+    Raises
+    ------
+    ParameterError
+        If a derivative is given both ways.
+    """
+    inputs = {getattr(k, "name", k): v for k, v in (inputs or {}).items()}
+    derivative = {u.name: du.name for u, du in
+                  getattr(eqs, "input_derivatives", {}).items()}
+    out = dict(inputs)
+    for name, value in inputs.items():
+        pair = isinstance(value, (tuple, list)) and len(value) == 2 and callable(value[0])
+        target = derivative.get(name)
+        if pair:
+            out[name] = value[0]
+            if target is None:
+                continue            # the equations do not use this derivative
+            if target in inputs:
+                raise ParameterError(
+                    f"'{eqs.name}': the derivative of input '{name}' is given twice: as "
+                    f"the second item of inputs['{name}'] and as inputs['{target}']")
+            out[target] = value[1]
+        elif target is not None and target not in inputs and not callable(value) \
+                and not isinstance(value, (tuple, list)):
+            out[target] = 0.0       # a constant input
+    return out
 
 
 def _scalar_namespace():
@@ -208,17 +243,23 @@ class NumericModel:
         return out
 
     def input_function(self, inputs=None):
-        """``u(t)`` from a dict of numbers or functions of time (all inputs needed)."""
-        inputs = {getattr(k, "name", k): v for k, v in (inputs or {}).items()}
+        """``u(t)`` from a dict of numbers or functions of time (all inputs needed);
+        see :func:`with_input_derivatives` for the derivative inputs."""
+        inputs = with_input_derivatives(self.equations, inputs)
         unknown = [k for k in inputs if k not in self.input_names]
         if unknown:
             raise MissingSymbolError(f"'{self.equations.name}' has no input(s) {unknown}; "
                                      f"its inputs are {list(self.input_names)}")
         missing = [n for n in self.input_names if n not in inputs]
         if missing:
+            of = {du.name: u.name for u, du in
+                  getattr(self.equations, "input_derivatives", {}).items()}
+            hint = "".join(f"; '{n}' is the time derivative of '{of[n]}': give it, or "
+                           f"inputs={{'{of[n]}': (function, derivative)}}"
+                           for n in missing if n in of)
             raise MissingSymbolError(f"'{self.equations.name}': no value for input(s) "
                                      f"{missing}; give numbers or functions of t in "
-                                     f"inputs={{name: value}}")
+                                     f"inputs={{name: value}}{hint}")
         consts = np.array([0.0 if callable(inputs[n]) else float(inputs[n])
                            for n in self.input_names])
         funcs = [(i, inputs[n]) for i, n in enumerate(self.input_names) if callable(inputs[n])]

@@ -10,9 +10,10 @@ import sympy
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-from bondgraph import (TF, C, CausalityConflictError, I, MissingSymbolError, One,
-                       ParameterError, R, Se, Sf, SimulationError, UnresolvableError,
-                       ValidationError, Zero, assign_causality, derive_equations)
+from bondgraph import (TF, BondGraphError, C, CausalityConflictError, I, IField, Input,
+                       MissingSymbolError, One, ParameterError, R, Se, Sf, SimulationError,
+                       UnresolvableError, ValidationError, Zero, assign_causality,
+                       derive_equations)
 from bondgraph.simulate import simulate
 
 from graphs import graph_of
@@ -108,15 +109,50 @@ def test_failing_simulation_may_return_the_partial_result():
 
 # -- equations -------------------------------------------------------------------
 
-def test_nonlinear_storage_in_derivative_causality_is_unresolvable():
-    bg = graph_of("gear", [Se("tau"), One("w1"), I("J1", 1.0), TF("n", 2.0), One("w2"),
-                         I("J2", law=lambda p: p + p**3)],
-                [("tau", "w1"), ("w1", "J1"), ("w1", "n.p1"), ("n.p2", "w2"), ("w2", "J2")])
-    assert assign_causality(bg).derivative == ("J2",)
-    with pytest.raises(UnresolvableError, match=r"'J2' \(I\) is nonlinear and in derivative "
-                                                r"causality") as info:
+def test_multiport_field_in_derivative_causality_is_unresolvable():
+    field = IField("pair", ["a", "b"], energy=lambda p: p[0] ** 2 / 2 + p[1] ** 2 / 2)
+    bg = graph_of("driven_field", [Sf("s", 1.0), field, Se("e", 0.0)],
+                  [("s", "pair.a"), ("e", "pair.b")])
+    assert assign_causality(bg).derivative == ("pair",)
+    with pytest.raises(UnresolvableError, match=r"'pair' \(I-field\) is in derivative "
+                                                r"causality; multiport fields must keep "
+                                                r"integral causality") as info:
         derive_equations(bg)
-    assert info.value.elements == ["J2"]
+    assert info.value.elements == ["pair"]
+
+
+def test_one_input_declared_with_two_derivatives_is_refused():
+    bg = graph_of("two_decl", [Se("S1", Input("V", derivative="dV")), Se("S2", Input("V")),
+                               Zero("n"), C("c1", 1.0), One("j"), C("c2", 1.0)],
+                  [("S1", "n"), ("n", "c1"), ("S2", "j"), ("j", "c2")])
+    with pytest.raises(BondGraphError, match=r"'two_decl': the input 'V' is used with two "
+                                             r"declarations of its derivative \(none, 'dV'\)"):
+        derive_equations(bg)
+    with pytest.raises(ParameterError, match=r"input 'V': derivative='V'; expected the name "
+                                             r"of another input"):
+        Input("V", derivative="V")
+
+
+@pytest.fixture(scope="module")
+def cap_across_source():
+    return derive_equations(graph_of("vc", [Se("V"), Zero("n"), C("cap", 1.0), R("r", 1.0)],
+                                     [("V", "n"), ("n", "cap"), ("n", "r")]))
+
+
+def test_missing_input_derivative_names_what_to_give(cap_across_source):
+    with pytest.raises(MissingSymbolError, match=r"no value for input\(s\) \['V_dot'\]; .*"
+                                                 r"'V_dot' is the time derivative of 'V': "
+                                                 r"give it, or inputs=\{'V': \(function, "
+                                                 r"derivative\)\}"):
+        simulate(cap_across_source, (0.0, 1.0), inputs={"V": math.sin})
+
+
+def test_input_derivative_given_twice_is_refused(cap_across_source):
+    with pytest.raises(ParameterError, match=r"'vc': the derivative of input 'V' is given "
+                                             r"twice: as the second item of inputs\['V'\] "
+                                             r"and as inputs\['V_dot'\]"):
+        simulate(cap_across_source, (0.0, 1.0),
+                 inputs={"V": (math.sin, math.cos), "V_dot": math.cos})
 
 
 def test_nonlinear_algebraic_loop_simulates_implicitly():
@@ -131,7 +167,11 @@ def test_nonlinear_algebraic_loop_simulates_implicitly():
     assert cz.loops == (("R1", "R2"),)
     eqs = derive_equations(bg, cz)
     assert eqs.state_names == ("q_cap",)
-    assert len(eqs.algebraic) > 0 and not eqs.is_explicit
+    # Torn at one variable (the implicit flow of R2), where it had 4 unknowns.
+    assert len(eqs.algebraic) == 1 and not eqs.is_explicit
+    f, = eqs.algebraic
+    assert sympy.expand(eqs.residuals[0] - (2 * (f**3 + f) - sympy.Symbol("e_src")
+                                            + sympy.Symbol("q_cap") / sympy.Symbol("C_cap"))) == 0
 
     def reference(t, y):
         drive = e_src - y[0] / c
@@ -143,6 +183,32 @@ def test_nonlinear_algebraic_loop_simulates_implicitly():
     np.testing.assert_allclose(res["q_cap"], ref.y[0], rtol=1e-8, atol=1e-12)
     # The charge tends to c·e (the loop passes no flow at q = c e).
     assert 0 < res["q_cap"][-1] < c * e_src
+
+
+def test_a_scalar_loop_through_many_bonds_is_torn_at_one_variable():
+    # Se → 1{R1} –TF n1– 1{R2} –TF n2– 1{R3} → 0{C}, every R with e = f³ + f:
+    # one loop through 10 bonds (14 algebraic unknowns before tearing). With
+    # the flow f of R1: e = φ(f) + n1 (φ(n1 f) + n2 (φ(n1 n2 f) + q/c)), q̇ = n1 n2 f.
+    e_src, c, n1, n2 = 2.0, 0.5, 2.0, 0.5
+    law = lambda f: f**3 + f  # noqa: E731
+    bg = graph_of("nl3", [Se("src", e_src), One("a"), R("R1", law=law), TF("n1", n1), One("b"),
+                          R("R2", law=law), TF("n2", n2), One("c"), R("R3", law=law),
+                          Zero("z"), C("cap", c)],
+                  [("src", "a"), ("a", "R1"), ("a", "n1.p1"), ("n1.p2", "b"), ("b", "R2"),
+                   ("b", "n2.p1"), ("n2.p2", "c"), ("c", "R3"), ("c", "z"), ("z", "cap")])
+    assert assign_causality(bg).loops == (("R1", "n1", "R2", "n2", "R3"),)
+    eqs = derive_equations(bg)
+    assert len(eqs.algebraic) == 1
+
+    def reference(t, y):
+        def kvl(f):
+            return law(f) + n1 * (law(n1 * f) + n2 * (law(n1 * n2 * f) + y[0] / c)) - e_src
+        return [n1 * n2 * brentq(kvl, -10.0, 10.0, xtol=1e-15, rtol=1e-15)]
+
+    times = [0.0, 0.5, 1.0, 3.0]
+    res = simulate(eqs, (0.0, 3.0), t_eval=times, rtol=1e-11, atol=1e-12)
+    ref = solve_ivp(reference, (0.0, 3.0), [0.0], t_eval=times, rtol=1e-11, atol=1e-12)
+    np.testing.assert_allclose(res["q_cap"], ref.y[0], rtol=1e-8, atol=1e-12)
 
 
 def test_nonlinear_laws_given_as_expressions_equal_the_function_form():

@@ -73,4 +73,4 @@ def test_shared_library_via_ctypes(tmp_path):
     np.testing.assert_allclose(dx, numeric_model(eqs).rhs(0.0, x, u, p), rtol=1e-12)
     sizes = (ctypes.c_int * 5)()
     lib.nl_sizes(sizes)
-    assert list(sizes) == [1, 1, 2, 0, 4]
+    assert list(sizes) == [1, 1, 2, 0, 1]   # the loop is torn at one variable
