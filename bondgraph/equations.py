@@ -61,7 +61,7 @@ import sympy
 from .causality import assign_causality
 from .elements.fields import ICField
 from .elements.storage import _Storage
-from .exceptions import BondGraphError, UnresolvableError
+from .exceptions import BondGraphError, ParameterError, UnresolvableError
 from .symbols import Input, t as TIME
 
 __all__ = ["StateEquations", "derive_equations", "tear"]
@@ -712,7 +712,7 @@ def _check_input_names(inputs, model):
         if u.name in seen:
             decl = sorted((w.declared_derivative for w in (seen[u.name], u)),
                           key=lambda d: (d is not None, d or ""))
-            raise BondGraphError(
+            raise ParameterError(
                 f"'{model}': the input '{u.name}' is used with two declarations of its "
                 f"derivative ({', '.join(repr(d) if d else 'none' for d in decl)}); "
                 f"declare it the same way everywhere")

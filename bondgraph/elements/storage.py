@@ -150,7 +150,9 @@ def law_energy(law, state):
     with the same law and different parameters (``k1*q1**3``, ``k2*q2**3``).
     The law is rewritten in placeholders -- the state and every other free
     symbol, ordered by name, each with the same assumptions (which decide how
-    SymPy integrates) -- integrated once, and the result mapped back.
+    SymPy integrates) -- integrated once, and the result mapped back. When
+    the integral has no closed form in the functions generated code
+    evaluates, it is the 16-point Gauss–Legendre rule of the law instead.
     """
     others = sorted(law.free_symbols - {state}, key=lambda s: (s.name, type(s).__name__))
     x = sympy.Symbol("_bg_x")
@@ -162,9 +164,39 @@ def law_energy(law, state):
         if len(_ENERGY_CACHE) >= _ENERGY_CACHE_SIZE:
             _ENERGY_CACHE.clear()
         s = sympy.Symbol("_bg_s")
-        _ENERGY_CACHE[key] = sympy.integrate(key.xreplace({x: s}), (s, 0, x))
+        energy = sympy.integrate(key.xreplace({x: s}), (s, 0, x))
+        if not _elementary(energy):
+            energy = _gauss_legendre(key, x)
+        _ENERGY_CACHE[key] = energy
     back = {v: k for k, v in to_canonical.items()}
     return _ENERGY_CACHE[key].xreplace(back)
+
+
+#: Functions the generated code (Python and C) evaluates.
+_ELEMENTARY = (sympy.exp, sympy.log, sympy.sin, sympy.cos, sympy.tan, sympy.asin,
+               sympy.acos, sympy.atan, sympy.atan2, sympy.sinh, sympy.cosh, sympy.tanh,
+               sympy.asinh, sympy.acosh, sympy.atanh, sympy.Abs, sympy.sign,
+               sympy.Heaviside, sympy.Piecewise, sympy.Max, sympy.Min, sympy.erf,
+               sympy.floor, sympy.ceiling)
+_GL_RULE = []
+
+
+def _elementary(expr):
+    return not expr.has(sympy.Integral) and all(
+        isinstance(f, _ELEMENTARY) for f in expr.atoms(sympy.Function))
+
+
+def _gauss_legendre(law, x):
+    """``∫₀ˣ law`` by the 16-point Gauss–Legendre rule, when SymPy finds no
+    closed form in elementary functions (``sin(q³)`` integrates to a
+    hypergeometric function, which generated code cannot evaluate). The rule
+    is exact for polynomial laws of degree ≤ 31, and for a law smooth on
+    ``[0, x]`` accurate to rounding."""
+    if not _GL_RULE:
+        from sympy.integrals.quadrature import gauss_legendre
+        _GL_RULE.extend(zip(*gauss_legendre(16, 20)))
+    return x / 2 * sympy.Add(*(w * law.xreplace({x: x * (1 + node) / 2})
+                               for node, w in _GL_RULE))
 
 
 def _call(fn, arg, element):

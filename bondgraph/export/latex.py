@@ -37,7 +37,11 @@ def to_latex(eqs, environment="align*"):
               + list(eqs.velocities)):
         symbols[s] = latex_name(s.name)
     for i, z in enumerate(eqs.algebraic):
-        symbols[z] = f"z_{{{i + 1}}}"
+        # Loop variables are anonymous; the state of nonlinear storage in
+        # derivative causality keeps its name.
+        symbols[z] = f"z_{{{i + 1}}}" if isinstance(z, sympy.Dummy) else latex_name(z.name)
+    for u, du in getattr(eqs, "input_derivatives", {}).items():
+        symbols[du] = f"\\dot{{{latex_name(u.name)}}}"
 
     def tex(expr):
         return sympy.latex(expr, symbol_names=symbols)

@@ -287,3 +287,41 @@ def test_nonlinear_storage_keeps_the_state_against_two_linear_ones():
         eqs = derive_equations(bg)
         assert eqs.states == (sympy.Symbol("p_nl"),) and eqs.is_explicit
         assert set(eqs.causality.derivative) == {"a", "b"}
+
+
+def test_declared_derivatives_survive_a_model_file_and_print_as_dots():
+    from bondgraph.export.json_model import dumps, loads
+    from bondgraph.export.latex import to_latex
+    bg = rc_branch(Input("V", derivative="dV"))
+    text = dumps(bg)
+    again = loads(text)
+    assert dumps(again) == text and '"input_derivatives"' in text
+    eqs = derive_equations(again)
+    assert eqs.input_derivatives == {Input("V", derivative="dV"): Input("dV")}
+    assert str(derive_equations(bg).outputs["f_cap"]) == str(eqs.outputs["f_cap"])
+    nl = derive_equations(graph_of("nl", [Sf("v"), One("j"), I("mass", law=phi)],
+                                   [("v", "j"), ("j", "mass")]))
+    assert "0 &= - v + p_{mass}^{3} + p_{mass}" in to_latex(nl)
+
+
+def test_an_inerter_between_a_speed_source_and_a_mass():
+    """An inerter b (an inertia on the relative velocity v − ω) drives a mass
+    m1: b (v̇ − ω̇) = m1 ω̇, so ṗ = m1 ω̇ = m1 b v̇ / (m1 + b) -- the input's
+    derivative enters the state equation itself::
+
+        Sf:v → 1:A → 0:k → 1:B → I:mass
+                        → 1:rel → I:inerter
+    """
+    from bondgraph.export.latex import to_latex
+    m1 = sympy.Symbol("m1", positive=True)
+    bg = graph_of("inerter", [Sf("v"), One("A"), Zero("k"), One("B"), I("mass", m1), One("rel"),
+                              I("inerter", b)],
+                  [("v", "A"), ("A", "k"), ("k", "B"), ("B", "mass"), ("k", "rel"),
+                   ("rel", "inerter")])
+    eqs = derive_equations(bg)
+    v, v_dot, p = Input("v"), Input("v_dot"), sympy.Symbol("p_mass")
+    assert eqs.causality.derivative == ("inerter",)
+    assert _equal(eqs.rhs[0], m1 * b * v_dot / (m1 + b))
+    assert _equal(eqs.energy, p**2 / (2 * m1) + b * (v - p / m1) ** 2 / 2)
+    assert _equal(_dHdt(eqs), -eqs.outputs["e_v"] * eqs.outputs["f_v"])
+    assert "\\dot{v}" in to_latex(eqs)

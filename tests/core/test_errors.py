@@ -10,7 +10,7 @@ import sympy
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-from bondgraph import (TF, BondGraphError, C, CausalityConflictError, I, IField, Input,
+from bondgraph import (TF, C, CausalityConflictError, I, IField, Input,
                        MissingSymbolError, One, ParameterError, R, Se, Sf, SimulationError,
                        UnresolvableError, ValidationError, Zero, assign_causality,
                        derive_equations)
@@ -125,7 +125,7 @@ def test_one_input_declared_with_two_derivatives_is_refused():
     bg = graph_of("two_decl", [Se("S1", Input("V", derivative="dV")), Se("S2", Input("V")),
                                Zero("n"), C("c1", 1.0), One("j"), C("c2", 1.0)],
                   [("S1", "n"), ("n", "c1"), ("S2", "j"), ("j", "c2")])
-    with pytest.raises(BondGraphError, match=r"'two_decl': the input 'V' is used with two "
+    with pytest.raises(ParameterError, match=r"'two_decl': the input 'V' is used with two "
                                              r"declarations of its derivative \(none, 'dV'\)"):
         derive_equations(bg)
     with pytest.raises(ParameterError, match=r"input 'V': derivative='V'; expected the name "

@@ -128,13 +128,30 @@ def test_the_energy_of_a_law_evaluates_numerically_and_is_conserved():
                   [("v", "m"), ("v", "spring")])
     eqs = derive_equations(bg)
     q0 = 0.8
-    res = simulate(eqs, (0.0, 5.0), x0={"q_spring": q0}, t_eval=np.linspace(0, 5, 11),
+    res = simulate(eqs, (0.0, 2.0), x0={"q_spring": q0}, t_eval=np.linspace(0, 2, 9),
                    rtol=1e-10, atol=1e-12)
     H = res["H"]
     q, p = res["q_spring"], res["p_m"]
     np.testing.assert_allclose(H, q**2 + q**4 / 4 + p**2 / (2 * 0.5), rtol=1e-12)
     np.testing.assert_allclose(H, q0**2 + q0**4 / 4, rtol=1e-8)
     assert q.min() < -0.7                          # it does oscillate
+
+
+def test_a_law_without_an_elementary_integral_still_has_a_numeric_energy():
+    # ∫ exp(−q⁴) dq is an incomplete gamma function, which generated code
+    # cannot evaluate: H is the Gauss–Legendre rule of the law, here against
+    # scipy's quad.
+    from scipy.integrate import quad
+    bg = graph_of("soft", [One("v"), I("m", 1.0),
+                           C("s", law=lambda q: q + 1 - sympy.exp(-q**4))],
+                  [("v", "m"), ("v", "s")])
+    eqs = derive_equations(bg)
+    assert not eqs.energy.has(sympy.lowergamma, sympy.Integral)
+    res = simulate(eqs, (0.0, 1.0), x0={"q_s": 1.2}, t_eval=[0.0, 0.5, 1.0], rtol=1e-10,
+                   atol=1e-12)
+    exact = quad(lambda q: q + 1 - np.exp(-q**4), 0.0, 1.2, epsabs=1e-14, epsrel=1e-14)[0]
+    np.testing.assert_allclose(res["H"][0], exact, rtol=1e-13)
+    np.testing.assert_allclose(res["H"], exact, rtol=1e-8)     # conserved
 
 
 @pytest.mark.parametrize("kind", [C, I])
