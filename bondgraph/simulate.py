@@ -230,9 +230,10 @@ def _result(sol, num, p, u, t0, t1, raise_on_failure):
                               f"(of {t1:g}): {sol.message}")
     internals = None
     eqs = num.equations
-    if getattr(eqs, "switching", ()) or getattr(eqs, "delays", ()):
+    if getattr(eqs, "delays", ()):
         # Now, while the model's history is this run's: outputs that need the
-        # switching efforts or history values read these.
+        # history values (or switching efforts that depend on them) read these.
+        # Switching efforts alone are recomputed when an output asks for them.
         internals = num.internals_along(sol.t, sol.y, u, p)
     return SimulationResult(t=sol.t, x=sol.y, state_names=num.state_names,
                             success=bool(sol.success), message=str(sol.message),

@@ -176,9 +176,12 @@ def rgd_equilibrium_depth(wob, radius, epsilon, zeta, sigma, wear_flat, contact_
     at rest on the rock: ``a zeta eps d + a sigma l min(1, d / d_eps) = W``."""
     a = radius
     cut, flat = a * zeta * epsilon, a * sigma * wear_flat
-    if wob <= flat:
-        return wob / flat * contact_depth if flat > 0 else wob / cut
-    return contact_depth + (wob - flat) / cut if contact_depth else (wob - flat) / cut
+    if contact_depth and flat:
+        # Within the contact ramp the wear flats carry flat d / d_eps.
+        d = wob / (cut + flat / contact_depth)
+        if d <= contact_depth:
+            return d
+    return max(wob - flat, 0.0) / cut
 
 
 def add_rgd_bit(string, wob=97347.0, radius=None, blades=None, epsilon=None, zeta=None,

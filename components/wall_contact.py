@@ -24,7 +24,8 @@ import sympy
 from bondgraph import MSe, RField
 from bondgraph.exceptions import ParameterError
 
-__all__ = ["WallContact", "add_wall_contact", "default_contact_depths"]
+__all__ = ["WallContact", "add_wall_contact", "default_contact_depths", "contact_forces",
+           "wall_friction"]
 
 
 def default_contact_depths(L, first=300.0, count=8):
@@ -94,17 +95,9 @@ def add_wall_contact(string, depths=None, clearance=0.1, stiffness=2.5e6, shape=
                                  f"string; expected 0 <= z <= L = {L} m")
     radii = (_per_station("radius", radius, len(depths)) if radius is not None else
              [string.layout.section_at(z).OD / 2 for z in depths])
-    k = sympy.Float(stiffness)
     for i, z in enumerate(depths):
-        lc = sympy.Float(clearances[i])
         X, Y, _ = string.position(z)
-        if shape == "axis":
-            fx = -k * sympy.Max(0, X - lc) ** 1.5 + k * sympy.Max(0, -X - lc) ** 1.5
-            fy = -k * sympy.Max(0, Y - lc) ** 1.5 + k * sympy.Max(0, -Y - lc) ** 1.5
-        else:
-            r = sympy.sqrt(X ** 2 + Y ** 2 + sympy.Float(1e-300))
-            normal = k * sympy.Max(0, r - lc) ** 1.5
-            fx, fy = -normal / r * X, -normal / r * Y
+        fx, fy = contact_forces(X, Y, clearances[i], stiffness, shape)
         if not friction:
             ports = string.add_point(f"contact{i}", z, axes=("x", "y"))
         else:
@@ -114,21 +107,39 @@ def add_wall_contact(string, depths=None, clearance=0.1, stiffness=2.5e6, shape=
             string.add(WallContact(f"wall{i}_{axis}", force))
             string.connect(f"wall{i}_{axis}", port)
         if friction:
-            string.add(_friction(f"friction{i}", X, Y, r, normal, radii[i], friction,
-                                 regularisation))
+            string.add(wall_friction(f"friction{i}", X, Y, clearances[i], stiffness,
+                                     radii[i], friction, regularisation))
             for axis in ("x", "y", "spin"):
                 string.connect(node[axis], f"friction{i}.{axis}")
     return depths
 
 
-def _friction(name, X, Y, r, normal, r_o, mu, v_eps):
-    """The wall friction R-field of one station (see :func:`add_wall_contact`).
+def contact_forces(X, Y, clearance, stiffness, shape="radial"):
+    """The wall's Hertzian force ``(F_x, F_y)`` on a centre line at ``(X, Y)``
+    (expressions), for a square (``"axis"``) or round (``"radial"``) hole."""
+    k, lc = sympy.Float(stiffness), sympy.Float(clearance)
+    if shape == "axis":
+        fx = -k * sympy.Max(0, X - lc) ** 1.5 + k * sympy.Max(0, -X - lc) ** 1.5
+        fy = -k * sympy.Max(0, Y - lc) ** 1.5 + k * sympy.Max(0, -Y - lc) ** 1.5
+        return fx, fy
+    r = sympy.sqrt(X ** 2 + Y ** 2 + sympy.Float(1e-300))
+    normal = k * sympy.Max(0, r - lc) ** 1.5
+    return -normal / r * X, -normal / r * Y
 
-    Its efforts are the reactions to the forces on the string (bonds point
-    into the field): the power it absorbs is ``mu F_n v_t^2 / sqrt(v_t^2 +
-    v_eps^2) >= 0``.
+
+def wall_friction(name, X, Y, clearance, stiffness, radius, friction, regularisation):
+    """The R-field of the wall friction at a contact (see :func:`add_wall_contact`),
+    with ports ``x``, ``y`` (the centre line's velocity) and ``spin`` (the spin
+    rate there).
+
+    Its efforts are the reactions to the forces on the pipe (bonds point into
+    the field): the power it absorbs is ``mu F_n v_t^2 / sqrt(v_t^2 + v_eps^2)
+    >= 0``. The coefficient and the regularisation speed are the parameters
+    ``mu_wall`` and ``veps_wall``, shared by every station.
     """
-    # One coefficient for every station: a parameter study changes them together.
+    r = sympy.sqrt(X ** 2 + Y ** 2 + sympy.Float(1e-300))
+    normal = sympy.Float(stiffness) * sympy.Max(0, r - sympy.Float(clearance)) ** 1.5
+    r_o, mu, v_eps = radius, friction, regularisation
     mu_s, veps = sympy.Symbol("mu_wall"), sympy.Symbol("veps_wall")
 
     def law(f):

@@ -226,8 +226,6 @@ def build(**options):
                      stiffness=float(o["contact_stiffness"]),
                      friction=float(o["contact_friction"]),
                      regularisation=float(o["contact_regularisation"]))
-    if not o["contact_friction"]:
-        pass
     extra = {k: o[k] for k in ("mu_static", "mu_coulomb", "gamma") if k in o}
     if o["bit"] == "velocity_weakening":
         add_velocity_weakening_bit(string, wob=float(o["wob"]), band=o["band"], **extra)
@@ -239,6 +237,9 @@ def build(**options):
                                  f"coefficients; bit='rgd' takes the RGD parameters")
         add_rgd_bit(string, wob=float(o["wob"]), band=o["band"])
     model.add(string, name="string")
+    # The equilibrium check before anything is simulated (note D2).
+    model.buckling = check_buckling(string.energy, loads, stabilisers=depths[1:1 + len(
+        o["stabilisers"])])
     omega = o["omega"] if o["omega"] is not None else o["rpm"] * 2 * math.pi / 60
     K = 10.0 * characteristic_impedance(layout) * o["K_factor"]
     drive = TopDrive("drive", setpoint=float(omega), K=K, I_td=o["I_td"])
@@ -269,6 +270,7 @@ class DrillingCase:
         self.rgd_depth = getattr(graph.string, "rgd_depth", None)
         self.rock_preload = getattr(graph.string, "rock_preload", None)
         self.stations = _stations(self.options, self.layout)
+        self.buckling = dict(graph.buckling)
 
 
 def _source_hash():
@@ -441,8 +443,7 @@ def static_summary(case, num, x0, params):
     summary that needs no simulation)."""
     o = case.options
     loads = case.loads
-    stations = case.stations
-    buck = check_buckling(case.energy, loads, stabilisers=stations[0][1:1 + len(o["stabilisers"])])
+    buck = case.buckling
     M = _mass_at(case, num, x0, params)
     axial_k = o["rock_stiffness"] if o["bit"] == "velocity_weakening" else \
         RGD["blades"] * RGD["radius"] * RGD["zeta"] * RGD["epsilon"]

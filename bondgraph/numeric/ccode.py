@@ -414,7 +414,17 @@ def c_source(eqs, prefix="bg", jacobian=True):
                 f"int {prefix}_internals(double t, const double *x, const double *u, "
                 f"const double *p, double *z, double *s_out, double *h_out)\n{{",
                 f"    double dx[{P}_NX > 0 ? {P}_NX : 1];",
-                f"    return {prefix}_rhs_full(t, x, u, p, z, dx, s_out, h_out);", "}"]
+                f"    return {prefix}_rhs_full(t, x, u, p, z, dx, s_out, h_out);", "}",
+                "/* The same at k points (rows of x, u, s_out, h_out). */",
+                f"int {prefix}_internals_many(long k, const double *t, const double *x, "
+                f"const double *u, const double *p, double *z, double *s_out, "
+                f"double *h_out)\n{{",
+                f"    double dx[{P}_NX > 0 ? {P}_NX : 1];",
+                "    for (long j = 0; j < k; ++j) {",
+                f"        const int rc = {prefix}_rhs_full(t[j], x + j * {P}_NX, "
+                f"u + j * ({P}_NU > 0 ? {P}_NU : 1), p, z, dx, s_out + j * ({P}_NS > 0 ? "
+                f"{P}_NS : 1), h_out + j * ({P}_ND > 0 ? {P}_ND : 1));",
+                "        if (rc) return rc;", "    }", "    return BG_OK;", "}"]
 
     if nv:
         # The velocities alone (outputs along trajectories need them, not dx/dt).

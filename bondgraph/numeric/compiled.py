@@ -208,6 +208,8 @@ class CompiledModel(NumericModel):
         if ns or nd:
             lib.bg_internals.argtypes, lib.bg_internals.restype = \
                 [_dbl, _vp, _vp, _vp, _vp, _vp, _vp], ctypes.c_int
+            lib.bg_internals_many.argtypes = [ctypes.c_long] + [_vp] * 7
+            lib.bg_internals_many.restype = ctypes.c_int
         if nd:
             hsig = [_dbl, _vp, _vp, _vp]
             for name in ("bg_history_reset", "bg_history_overran"):
@@ -469,6 +471,24 @@ class CompiledModel(NumericModel):
         v = self.velocities(t, x, u, p)
         return (z, v, self._s_buf[:len(eqs.switching)].copy(),
                 self._h_buf[:len(eqs.delays)].copy())
+
+    def internals_along(self, t, x, u_of_t, p):
+        eqs = self.equations
+        ns, nd = len(eqs.switching), len(eqs.delays)
+        t = np.ascontiguousarray(t, dtype=np.float64)
+        k = t.size
+        if not (ns or nd):
+            return np.empty((0, k)), np.empty((0, k))
+        xs = np.ascontiguousarray(np.asarray(x, dtype=float).T)
+        us = (np.ascontiguousarray(np.array([u_of_t(ti) for ti in t]), dtype=np.float64)
+              if eqs.inputs else np.zeros((k, 1)))
+        S, H = np.empty((k, max(ns, 1))), np.empty((k, max(nd, 1)))
+        p = np.ascontiguousarray(p, dtype=np.float64)
+        rc = self._lib.bg_internals_many(k, _ptr(t), _ptr(xs), _ptr(us), _ptr(p), self._zp,
+                                         _ptr(S), _ptr(H))
+        if rc:
+            self._check(rc, float("nan"))
+        return S[:, :ns].T.copy(), H[:, :nd].T.copy()
 
     def history_reset(self, t0, x0, u0, p):
         if self.equations.delays:

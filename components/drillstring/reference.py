@@ -161,23 +161,26 @@ def lateral_model(layout, elements: int = 400, tension=None, bit_load: float = 0
             return lay.weight_below(zz)
     else:
         T = tension
-    for e in range(n_nodes - 1):
-        a, b = z[e], z[e + 1]
-        le = b - a
-        k = lay.section_index(0.5 * (a + b))
-        EI, mu = lay.EI[k], lay.mu_lateral[k]
-        ke, kbe, me = np.zeros((4, 4)), np.zeros((4, 4)), np.zeros((4, 4))
-        for xi, wi in zip(x, w):
-            n, d1, d2 = shapes(xi, le)
-            zz = a + xi * le
-            ke += wi * le * (EI * np.outer(d2, d2) + (T(np.array([zz]))[0] - bit_load)
-                             * np.outer(d1, d1))
-            kbe += wi * le * np.outer(d1, d1)
-            me += wi * le * mu * np.outer(n, n)
-        idx = [2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3]
-        K[np.ix_(idx, idx)] += ke
-        Kb[np.ix_(idx, idx)] += kbe
-        M[np.ix_(idx, idx)] += me
+    a, b = z[:-1], z[1:]
+    le = b - a
+    sec = np.array([lay.section_index(m) for m in 0.5 * (a + b)])
+    EI, mu = lay.EI[sec], lay.mu_lateral[sec]
+    ke = np.zeros((len(le), 4, 4))
+    kbe = np.zeros_like(ke)
+    me = np.zeros_like(ke)
+    for xi, wi in zip(x, w):
+        tension = np.asarray(T(a + xi * le), dtype=float) - bit_load
+        for e in range(len(le)):
+            n, d1, d2 = shapes(xi, le[e])
+            s1 = np.outer(d1, d1)
+            ke[e] += wi * le[e] * (EI[e] * np.outer(d2, d2) + tension[e] * s1)
+            kbe[e] += wi * le[e] * s1
+            me[e] += wi * le[e] * mu[e] * np.outer(n, n)
+    for e in range(len(le)):
+        sl = slice(2 * e, 2 * e + 4)
+        K[sl, sl] += ke[e]
+        Kb[sl, sl] += kbe[e]
+        M[sl, sl] += me[e]
     M[-2, -2] += lay.bha_mass
     keep = [i for i in range(2, ndof)]
     pinned = {2 * int(np.argmin(np.abs(z - zs))) for zs in supports}
@@ -200,6 +203,6 @@ def critical_bit_load(layout, elements: int = 400, supports=()) -> float:
     buoyed weight, first buckles laterally (the lowest eigenvalue of the FE
     stiffness reaches zero): the smallest ``P`` with ``det(K_w - P K_b) = 0``."""
     K, Kb, _, _ = lateral_model(layout, elements, "weight", 0.0, supports)
-    vals = eigh(K, Kb, eigvals_only=True)
-    positive = vals[vals > 0]
-    return float(positive.min()) if positive.size else math.inf
+    # Hanging under its own weight K is positive definite: the smallest
+    # eigenvalue of the pencil is the critical load.
+    return float(eigh(K, Kb, eigvals_only=True, subset_by_index=[0, 0])[0])

@@ -1,0 +1,141 @@
+"""The drilling model: stick-slip with the velocity-weakening bit, steady cutting
+with the RGD law, the summary it writes, its command line and its refusals."""
+
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from components.bit_rock import RGD, rgd_equilibrium_depth
+from models import drilling
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+@pytest.fixture(scope="module")
+def vw():
+    return drilling.load()
+
+
+def run(model, rpm, t_end=60.0, **kw):
+    case, eqs, num = model
+    params = drilling.parameters(case, rpm=rpm)
+    x0 = drilling.initial_state(case, eqs, num, params)
+    from bondgraph import simulate
+    te = np.linspace(0.0, t_end, int(t_end * 50) + 1)
+    return simulate(num, (0.0, t_end), x0=x0, params=params, rtol=1e-6, atol=1e-8,
+                    t_eval=te, **kw)
+
+
+def test_equilibrium_start_is_at_rest(vw):
+    case, eqs, num = vw
+    params = drilling.parameters(case)
+    x0 = drilling.initial_state(case, eqs, num, params)
+    dx = num.rhs(0.0, x0, np.zeros(0), num.parameter_vector(params))
+    # The axial and lateral momentum rates vanish at the drilling equilibrium
+    # (only the top drive's set-point acts, on the spin).
+    names = eqs.state_names
+    axial = [names.index(n) for n in names if n.startswith(("p_string.ds.qx",
+             "p_string.ds.qy", "p_string.ds.qz")) or
+             n in ("p_string.ds.z", "p_string.ds.x", "p_string.ds.y")]
+    scale = case.loads.wob
+    assert np.max(np.abs(dx[axial])) < 1e-6 * scale
+    # The rock carries the weight on bit.
+    res = run(vw, 40.0, t_end=0.5)
+    wob = res["e_string.rock"] + res["e_string.rock_damping"]
+    assert wob[0] == pytest.approx(case.loads.wob, rel=1e-9)
+
+
+@pytest.mark.parametrize("rpm", [20.0, 40.0])
+def test_stick_slip_limit_cycle_at_40_rpm_and_below(vw, rpm):
+    res = run(vw, rpm)
+    s = drilling.bit_speed_statistics(res.t, res["f_string.bit_friction"])
+    assert s["stick_slip_severity"] >= 1.0
+    assert s["min"] <= 2e-3                  # the bit stops (inside the Karnopp band)
+    assert 0.2 < s["stick_time_fraction"] < 0.9
+    # The cycle is slower than the string's fundamental torsional mode (the
+    # stick phase adds to it; Kyllingstad & Halsey 1988).
+    assert s["dominant_period"] > 2 * math.pi / 1.09
+
+
+def test_no_stick_slip_at_200_rpm(vw):
+    res = run(vw, 200.0)
+    s = drilling.bit_speed_statistics(res.t, res["f_string.bit_friction"])
+    assert s["stick_slip_severity"] < 0.05
+    assert s["mean"] == pytest.approx(200 * 2 * math.pi / 60, rel=2e-3)
+    assert s["stick_time_fraction"] == 0.0
+
+
+def test_rgd_steady_cutting_rate_and_convergence_with_the_history():
+    model = drilling.load(bit="rgd")
+    res = run(model, 200.0, t_end=40.0)
+    t = res.t
+    tail = t >= 20.0
+    U = res["bit_axial"]
+    rop = (U[-1] - U[tail][0]) / (t[-1] - t[tail][0])
+    omega = np.mean(res["f_string.bit_friction"][tail])
+    d0 = rgd_equilibrium_depth(model[0].options["wob"], RGD["radius"], RGD["epsilon"],
+                               RGD["zeta"], RGD["sigma"], RGD["wear_flat"],
+                               RGD["contact_depth"])
+    # Steady cutting: the depth per revolution that carries the weight on bit.
+    assert rop == pytest.approx(d0 * omega / (2 * math.pi), rel=1e-4)
+    # The history is recorded at the accepted steps: halving the largest step
+    # (the history's resolution) changes nothing beyond the tolerance.
+    ropes = []
+    for max_step in (8e-3, 4e-3, 2e-3):
+        r = run(model, 200.0, t_end=6.0, max_step=max_step)
+        ropes.append(r["bit_axial"][-1])
+    assert abs(ropes[1] - ropes[2]) < 1e-6 * abs(ropes[2]) + 1e-7
+    assert abs(ropes[0] - ropes[2]) < 1e-5 * abs(ropes[2]) + 1e-6
+
+
+def test_run_writes_the_summary_and_figures(tmp_path):
+    s = drilling.run(str(tmp_path), t_end=12.0, rpm=40.0)
+    doc = json.loads((tmp_path / "summary.json").read_text())
+    eq = doc["equilibrium"]
+    assert eq["wob"] == pytest.approx(97347.0)
+    assert eq["hook_load"] == pytest.approx(eq["buoyed_weight"] - eq["wob"])
+    assert eq["neutral_section"] == "drill collars"
+    assert set(doc["frequencies"]) == {"axial", "lateral", "torsional"}
+    assert all(len(v) >= 2 for v in doc["frequencies"].values())
+    assert doc["frequencies"]["torsional"][0] == pytest.approx(1.09, rel=0.02)
+    for key in ("mean", "min", "max", "stick_slip_severity", "stick_time_fraction",
+                "dominant_period"):
+        assert key in doc["bit_speed"]
+    assert "whirl_rate" in doc and doc["controller"]["name"] == "pi"
+    assert {"bit.png", "orbit.png", "summary.json"} <= set(os.listdir(tmp_path))
+    assert s["bit_speed"] == doc["bit_speed"]
+
+
+def test_command_line_runs_the_drilling_case(tmp_path):
+    env = dict(os.environ, PYTHONPATH=ROOT, MPLBACKEND="Agg")
+    res = subprocess.run([sys.executable, "-m", "bondgraph", "run", "drilling", "--set",
+                          "rpm=200", "--set", "t_end=4", "--out", str(tmp_path)],
+                         cwd=ROOT, env=env, capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert "stick-slip severity" in res.stdout
+    doc = json.loads((tmp_path / "summary.json").read_text())
+    assert doc["options"]["rpm"] == 200
+
+
+@pytest.mark.parametrize("options,match", [
+    (dict(sections=[("pipe", -10.0, 0.127, 0.1)]), r"section 0 \('pipe'\): length=-10.0"),
+    (dict(sections=[("pipe", 1000.0, 0.1, 0.127)]), r"ID=0.127 m with OD=0.1 m; expected "
+                                                    r"ID < OD"),
+    (dict(wob=2e6), r"wob=2e\+06 N is above the string's buoyed weight"),
+    (dict(bit="pdc"), r"bit='pdc'; expected one of \['velocity_weakening', 'rgd'\]"),
+    (dict(pipe_stations=(5000.0,)), r"pipe station at z=5000.0 m is outside the string"),
+    (dict(stabilisers=(5000.0,)), r"stabiliser 5000.0 m above the bit is outside"),
+    (dict(sections="offshore"), r"sections='offshore'; expected one of"),
+    (dict(rpmm=40), r"unknown option\(s\) \['rpmm'\].*did you mean 'rpm'"),
+    (dict(stabilisers=()), r"buckles under wob = 97.3 kN: .* no stabilisers is 51.8 kN.*"
+                           r"section 'drill collars'"),
+])
+def test_bad_options_are_refused_by_name(options, match):
+    from bondgraph.exceptions import ParameterError
+    with pytest.raises(ParameterError, match=match):
+        drilling.build(**options)
