@@ -6,6 +6,7 @@
     bondgraph check MODEL
     bondgraph equations MODEL [--format latex|python|c|json] [-o FILE]
     bondgraph draw MODEL -o FILE.svg|png|pdf [--expand]
+    bondgraph sweep MODEL --grid NAME=START:STOP:COUNT ... --out DIR   (bondgraph.sweep.command)
 
 ``CASE`` is a registered case study (``case1``, ``case2``, ``case3``), a
 ``module:function`` factory or a model file; ``MODEL`` is a model file
@@ -385,6 +386,9 @@ def _parser():
                    default="auto", help="layout engine (default: dot if installed)")
     d.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
     d.set_defaults(func=_cmd_draw)
+
+    from .sweep.command import add_parser as add_sweep_parser
+    add_sweep_parser(sub, [common])
     return p
 
 

@@ -5,6 +5,7 @@ the builtin exception that fits, so callers may catch either.
     ├── ValidationError (ValueError)       structural problems, reported all at once
     │   └── InvalidPortError (KeyError)    an unknown element or port name
     ├── ParameterError (ValueError)        a bad parameter value given to an element
+    │   └── DesignError                    a parameter study that cannot be run as given
     ├── CausalityConflictError             two sources (or constraints) fight over one bond
     ├── UnresolvableError                  an algebraic loop or dependent storage that
     │                                      cannot be resolved exactly, nor implicitly
@@ -20,6 +21,7 @@ __all__ = [
     "ValidationError",
     "InvalidPortError",
     "ParameterError",
+    "DesignError",
     "CausalityConflictError",
     "UnresolvableError",
     "MissingSymbolError",
@@ -60,6 +62,12 @@ class InvalidPortError(BondGraphError, KeyError):
 class ParameterError(BondGraphError, ValueError):
     """A parameter has an invalid value (names the parameter, the value given and
     what was expected)."""
+
+
+class DesignError(ParameterError):
+    """A parameter-study design that cannot be run: an unknown name, an empty
+    range, a count below 1, a distribution with invalid arguments; raised before
+    any point runs, naming the entry."""
 
 
 class CausalityConflictError(BondGraphError):

@@ -57,6 +57,9 @@ class _Silent:
     def update(self, n=1):
         pass
 
+    def set_postfix_str(self, s="", refresh=True):
+        pass
+
     def close(self):
         pass
 
@@ -67,14 +70,15 @@ class _Silent:
         return False
 
 
-def bar(total=None, desc=None, progress=None, unit="it"):
+def bar(total=None, desc=None, progress=None, unit="it", initial=0):
     """A progress bar (a tqdm object, or a silent stand-in; see the module docstring).
-    Use as a context manager; call ``update(n)``."""
+    Use as a context manager; call ``update(n)`` and ``set_postfix_str(text)``.
+    ``initial`` counts work done before (a resumed study), not in the rate."""
     tqdm = _tqdm(progress)
     if tqdm is None:
         return _Silent()
     return tqdm(total=total, desc=desc, unit=unit, delay=0 if progress else DELAY,
-                leave=False, dynamic_ncols=True)
+                leave=False, dynamic_ncols=True, initial=initial)
 
 
 def track(iterable, desc=None, total=None, progress=None):

@@ -161,7 +161,7 @@ def _result(sol, num, p, u, t0, t1, raise_on_failure):
     if not sol.success and raise_on_failure:
         reached = getattr(sol, "t_last", None)
         if reached is None:
-            reached = sol.t[-1] if sol.t.size else t0
+            reached = sol.t[-1] if len(sol.t) else t0     # solve_ivp: [] if no t_eval reached
         raise SimulationError(f"simulating '{num.equations.name}' failed at t = {reached:g} "
                               f"(of {t1:g}): {sol.message}")
     return SimulationResult(t=sol.t, x=sol.y, state_names=num.state_names,

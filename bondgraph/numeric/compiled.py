@@ -7,8 +7,9 @@ only requirement is a C compiler (``$BONDGRAPH_CC``, ``$CC``, else ``cc``,
 once with :class:`CompilerWarning` and returns the numpy model.
 
 The library holds the right-hand side, its analytic Jacobian (see
-:mod:`bondgraph.numeric.ccode`) and the C integration loop
-(:mod:`bondgraph.numeric.integrators`). It is cached on disk
+:mod:`bondgraph.numeric.ccode`), the C integration loop
+(:mod:`bondgraph.numeric.integrators`) and its batched form for parameter
+studies (:mod:`bondgraph.numeric.batch`). It is cached on disk
 (:mod:`bondgraph.numeric.cache`), keyed on the model's structure, the options,
 the library version, the generator's own source and the compiler and flags.
 
@@ -34,6 +35,7 @@ import numpy as np
 from ..exceptions import BondGraphError, ParameterError, SimulationError
 from . import cache as _cache
 from .ccode import c_source
+from .batch import BATCH_C
 from .integrators import C_METHODS, INTEGRATOR_C, STATUS_MESSAGES, CSolution
 from .model import NumericModel
 
@@ -82,7 +84,7 @@ def _generator_version():
     # library's version number does not (development builds).
     here = Path(__file__).parent
     h = hashlib.sha256()
-    for name in ("ccode.py", "integrators.py", "codegen.py"):
+    for name in ("ccode.py", "integrators.py", "codegen.py", "batch.py"):
         h.update((here / name).read_bytes())
     return h.hexdigest()[:16]
 
@@ -138,7 +140,7 @@ def build_library(eqs, cflags=DEFAULT_CFLAGS, use_cache=True, cache_root=None,
             return SimpleNamespace(path=path, source=source, from_cache=True, key=key,
                                    build_time=0.0)
     start = time.perf_counter()
-    source = c_source(eqs, prefix="bg", jacobian=jacobian) + INTEGRATOR_C
+    source = c_source(eqs, prefix="bg", jacobian=jacobian) + INTEGRATOR_C + BATCH_C
     with tempfile.TemporaryDirectory(prefix="bondgraph-build-") as tmp:
         built = compile_shared(source, Path(tmp) / "model.so", cc, cflags)
         elapsed = time.perf_counter() - start
