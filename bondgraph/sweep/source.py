@@ -95,6 +95,19 @@ class ModelSource:
             return fn, sys.modules.get(self.spec.partition(":")[0])
         return None, None
 
+    def option_defaults(self):
+        """The factory's default values of its build options (those its
+        signature shows), so that ``{}`` and ``{"k": 4.0}`` name one model when 4.0
+        is the default."""
+        fn, _ = self.resolve_factory()
+        try:
+            params = inspect.signature(fn).parameters.values() if fn is not None else ()
+        except (TypeError, ValueError):
+            return {}
+        return {p.name: p.default for p in params if p.default is not p.empty
+                and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)
+                and p.name not in RESERVED_OPTIONS}
+
     def option_names(self):
         """Build options the factory accepts: a set, None if it takes ``**options``
         (then only building tells), or an empty set (files, equations)."""
@@ -204,17 +217,33 @@ def model_source(model, backend="auto"):
 _MEMO = collections.OrderedDict()
 _MEMO_SIZE = 4
 _LOCK = threading.Lock()
+_DEFAULTS = {}
+
+
+def _defaults(source):
+    if source.key not in _DEFAULTS:
+        _DEFAULTS[source.key] = source.option_defaults()
+    return _DEFAULTS[source.key]
+
+
+def _hashable(value):
+    try:
+        hash(value)
+    except TypeError:
+        return repr(value)
+    return value
 
 
 def options_key(options):
-    """A hashable, order-independent key of build options."""
-    return tuple(sorted((k, repr(v)) for k, v in options.items()))
+    """A hashable, order-independent key of build options (4 and 4.0 are one key)."""
+    return tuple(sorted((k, _hashable(v)) for k, v in options.items()))
 
 
 def load(source, options):
     """The :class:`LoadedModel` of ``source`` with ``options``, built once per
     process and kept (the last :data:`_MEMO_SIZE` option combinations)."""
-    key = (source.key, source.backend, options_key(options))
+    key = (source.key, source.backend,
+           options_key({**_defaults(source), **options}))
     with _LOCK:
         hit = _MEMO.get(key)
         if hit is not None:

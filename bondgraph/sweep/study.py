@@ -186,10 +186,10 @@ def _check_combinations(job, design, kinds, groups, base):
         options = _options_of(job, row)
         try:
             loaded = _source.load(job.source, options)
-        except (BondGraphError, TypeError) as exc:
+        except Exception as exc:          # whatever the factory raises for bad options
             shown = {n: options[n] for n in opt_names}
             raise DesignError(f"design entries {shown}: the model does not build with "
-                              f"these options: {exc}") from None
+                              f"these options: {type(exc).__name__}: {exc}") from None
         for name in design.names:
             if kinds[name] != "option" and _classify(name, loaded, set(), "design entry") \
                     != kinds[name]:
@@ -218,7 +218,7 @@ def split_settings(model, settings, backend="auto"):
     known = {k for k in rest if option_names is not None and k in option_names}
     try:
         loaded = _source.load(src, {k: rest[k] for k in known})
-    except (BondGraphError, TypeError) as exc:
+    except Exception as exc:              # whatever the factory raises for bad options
         raise DesignError(f"--set {sorted(known)}: the model {src.spec!r} does not build "
                           f"with these options: {exc}") from None
     eqs = loaded.equations
@@ -350,9 +350,9 @@ def sweep(model, design, metrics=(), keep=(), *, t_end=None, t_span=None, t_eval
         base = _source.load(src, options)
     except DesignError:
         raise
-    except (BondGraphError, TypeError) as exc:
+    except Exception as exc:              # whatever the factory raises for bad options
         raise DesignError(f"the model {src.spec!r} does not build with options "
-                          f"{options}: {exc}") from None
+                          f"{options}: {type(exc).__name__}: {exc}") from None
     _check_fixed(base, params, x0, inputs)
     kinds = {n: _classify(n, base, option_names, "design entry") for n in design.names}
     for name in design.names:
