@@ -82,7 +82,7 @@ def plot_map(result, metric, x=None, y=None, level=None, path=None, title=None,
         finite = values[np.isfinite(values)]
         if finite.min() < level < finite.max():
             cs = ax.contour(xs, ys, values.T, levels=[level], colors="white",
-                            linewidths=2.0)
+                            linewidths=2.0, linestyles="solid")
             ax.clabel(cs, fmt={level: f"{metric} = {level:g}"}, fontsize=8)
     failed = ~np.asarray(result.ok)
     if failed.any():
