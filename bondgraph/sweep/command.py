@@ -93,6 +93,8 @@ def _design(args):
     if args.samples is not None or args.sample:
         if args.samples is None:
             raise DesignError("--sample given without --samples N")
+        if args.samples < 1:
+            raise DesignError(f"--samples {args.samples}: expected N >= 1")
         if not args.sample:
             raise DesignError("--samples given without any --sample NAME=KIND:ARGS")
         dists = {}
@@ -153,6 +155,10 @@ def run(args):
                        **split)
     except DesignError as exc:
         raise _usage(exc) from None
+    except KeyboardInterrupt:
+        print(f"interrupted: the finished points are in {args.out}; run the same command "
+              f"with --resume to go on", file=sys.stderr)
+        raise
     unknown = sorted(set(levels) - set(result.metrics))
     if unknown:
         print(f"note: --level for {unknown}, which are not metrics of this study",

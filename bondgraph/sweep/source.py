@@ -25,7 +25,7 @@ A factory may return
   ``inputs()`` method, if any, supplies the inputs of the simulation.
 
 For a registered case (``case1``, ``drilling``), the case module's ``load``
-is used when it has one, else its ``build``.
+is used when it exports one (in ``__all__``), else its ``build``.
 """
 
 import collections
@@ -83,7 +83,11 @@ class ModelSource:
             return self.factory, inspect.getmodule(self.factory)
         if self.kind == "case":
             module = cli._case_module(self.spec)
-            fn = getattr(module, "load", None) or getattr(module, "build", None)
+            # Only a load the module exports: case2 imports drillstring.load for
+            # its own use, with Case 1's defaults, not as its model.
+            public = getattr(module, "__all__", ())
+            fn = getattr(module, "load", None) if "load" in public else None
+            fn = fn or getattr(module, "build", None)
             if fn is None:
                 raise DesignError(f"case {self.spec!r} has neither load() nor build()")
             return fn, module

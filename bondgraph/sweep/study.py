@@ -176,7 +176,8 @@ def _option_groups(job, design, kinds):
 
 def _check_combinations(job, design, kinds, groups, base):
     """Build every option combination once (warming the cache for the workers)
-    and check the swept names against each model."""
+    and check the swept names against each model (``base``: the model with the
+    fixed options)."""
     from .worker import _options_of
     opt_names = [n for n in design.names if kinds[n] == "option"]
     if not opt_names:
@@ -188,13 +189,18 @@ def _check_combinations(job, design, kinds, groups, base):
             loaded = _source.load(job.source, options)
         except Exception as exc:          # whatever the factory raises for bad options
             shown = {n: options[n] for n in opt_names}
+            eqs = base.equations
             raise DesignError(f"design entries {shown}: the model does not build with "
-                              f"these options: {type(exc).__name__}: {exc}") from None
+                              f"these options: {type(exc).__name__}: {exc} (names that "
+                              f"are no parameter, state or input of '{eqs.name}' are taken "
+                              f"as build options; its parameters are "
+                              f"{list(eqs.parameter_names)})") from None
         for name in design.names:
             if kinds[name] != "option" and _classify(name, loaded, set(), "design entry") \
                     != kinds[name]:
                 raise DesignError(f"design entry '{name}' is a {kinds[name]} of the model "
-                                  f"with {base}, but not with {options}")
+                                  f"with the fixed options {job.options}, but not with "
+                                  f"{options}")
 
 
 def split_settings(model, settings, backend="auto"):
@@ -385,7 +391,7 @@ def sweep(model, design, metrics=(), keep=(), *, t_end=None, t_span=None, t_eval
               solver_options=dict(solver_options or {}), batch=batch)
     _check_run_settings(job, base)
     groups = _option_groups(job, design, kinds)
-    _check_combinations(job, design, kinds, groups, options)
+    _check_combinations(job, design, kinds, groups, base)
 
     # 2. the study directory
     done = _prepare_out(os.fspath(out), src, design, job, resume) if out is not None \
