@@ -13,7 +13,9 @@ same way):
       on threads of one process (the C loop runs without the GIL), and on the
       local pool (the default);
   (d) a Dask ``LocalCluster`` (one worker process per core, one thread each),
-      batched and point by point;
+      batched on fresh workers (which import the library and load the model
+      from the cache first; pool workers are forked with it) and on warm ones,
+      and point by point;
 
   every row checked against (a): the largest difference of any metric is
   printed (the paths are bit-identical, so it is 0);
@@ -133,12 +135,16 @@ def main(argv=None):
                               dashboard_address=None) as cluster, Client(cluster) as client:
                 print(f"  Dask LocalCluster up in {time.perf_counter() - t1:.2f} s "
                       f"({cores} workers x 1 thread)")
+                _, dask_cold = _row("(d) Dask LocalCluster, batched, fresh workers", design,
+                                    ref, executor=client)
+                # The workers keep the model: what every later study on them sees.
                 _, dask_b = _row("(d) Dask LocalCluster, batched", design, ref,
                                  executor=client)
                 _, dask_p = _row("(d) Dask LocalCluster, point by point", design, ref,
                                  executor=client, batch=False)
-            print(f"  Dask / local pool: batched {dask_b / pool:.2f}, point by point "
-                  f"{dask_p / pool_point:.2f} (goal >= 0.75)")
+            print(f"  Dask / local pool: batched {dask_b / pool:.2f} (fresh workers "
+                  f"{dask_cold / pool:.2f}), point by point {dask_p / pool_point:.2f} "
+                  f"(goal >= 0.75)")
     best = max(pool, threads)
     print(f"  batched best {best:.1f} sims/s (goal >= 300); vs one process point by "
           f"point {best / serial:.2f}x")

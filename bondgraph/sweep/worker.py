@@ -154,16 +154,31 @@ def _simulate_point(prep, P_row, y0, inputs):
                     **job.solver_options)
 
 
+#: Bytes of trajectories one batched call may hold (blocks are cut to fit).
+BATCH_BYTES = 64 * 2**20
+
+
 def _batch_results(prep, P, Y0, rows):
-    """SimulationResult (or an error message) per point, from one batched C call."""
+    """SimulationResult (or an error message) per point, from batched C calls."""
+    job = prep.job
+    per_point = 16 * len(job.t_eval) * max(1, len(prep.num.state_names))
+    step = max(1, BATCH_BYTES // per_point)
+    out = []
+    for lo in range(0, len(rows), step):
+        hi = lo + step
+        out.extend(_one_batch(prep, P[lo:hi], Y0[lo:hi], rows[lo:hi]))
+    return out
+
+
+def _one_batch(prep, P, Y0, rows):
     from ..numeric.batch import integrate_batch
     from ..numeric.integrators import STATUS_MESSAGES
     from ..simulate import SimulationResult
     job, num = prep.job, prep.num
     sol = integrate_batch(num, job.t_span, Y0, P, job.t_eval,
                           input_values=prep.input_value_rows(rows),
-                          inputs=prep.table_inputs, rtol=job.rtol,
-                          atol=job.atol, threads=job.threads, **job.solver_options)
+                          inputs=prep.table_inputs, rtol=job.rtol, atol=job.atol,
+                          threads=job.threads, **job.solver_options)
     out = []
     for k in range(len(rows)):
         inputs = prep.inputs_of(rows[k])
@@ -171,11 +186,11 @@ def _batch_results(prep, P, Y0, rows):
             # Failures are rare: run the point alone for the single-point error.
             out.append(_point(prep, P[k], Y0[k], inputs))
             continue
-        solver = _Solver(sol, k)
         out.append(SimulationResult(
             t=sol.t.copy(), x=sol.y[k], state_names=num.state_names, success=True,
             message=STATUS_MESSAGES[int(sol.status[k])], nfev=int(sol.nfev[k]), model=num,
-            parameters=P[k].copy(), inputs=num.input_function(inputs), solver=solver))
+            parameters=P[k].copy(), inputs=num.input_function(inputs),
+            solver=_Solver(sol, k)))
     return out
 
 
