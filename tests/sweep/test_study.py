@@ -279,3 +279,16 @@ def test_command_line_runs_a_grid_and_refuses_bad_designs_with_status_2(tmp_path
         err = capsys.readouterr().err
         assert status == 2 and match in err, (args, err)
         assert not (tmp_path / "bad").exists()
+
+
+def test_monte_carlo_exceedance_and_histogram(tmp_path):
+    from bondgraph.sweep.plots import exceedance, plot_histogram
+    design = Samples({"e_F": Uniform(0.0, 2.0)}, n=200, seed=5)
+    res = sweep("models.demo:msd", design, ["final:q_spring"], t_end=40.0, points=5,
+                executor="serial", **TOL)
+    # settled: the deflection is F C = F / 4, so P(x > 0.3) = P(F > 1.2)
+    p, lo, hi = exceedance(res, "final_q_spring", 0.3)
+    assert p == np.mean(design.columns["e_F"] > 1.2)
+    assert lo < p < hi and hi - lo < 0.15
+    plot_histogram(res, "final_q_spring", level=0.3, path=tmp_path / "h.png")
+    assert (tmp_path / "h.png").stat().st_size > 1000
