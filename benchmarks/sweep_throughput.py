@@ -25,7 +25,10 @@ same way):
   flat means the second is not ~10x the first.
 
 ``simulations/s = points / wall time`` of the ``sweep`` call (model loading by
-the workers included; cluster start-up not). Goals on the 2-core machine:
+the workers included; cluster start-up not); ``ms CPU/sim`` is the CPU time of
+the driver and its pool workers per simulation, which the load of a shared
+machine changes least (``2 cores / CPU per simulation`` is the rate two free
+cores would give). Goals on the 2-core machine:
 batched >= 300/s, Dask within 25 % of the local pool, driver <= 500 MB at
 100 000 points.
 
@@ -38,6 +41,7 @@ Run::
 import argparse
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -80,17 +84,28 @@ def _design(n):
                  "R_string.bottom_damping": np.linspace(40.0, 90.0, b)})
 
 
+def _cpu():
+    """CPU seconds of this process and of its finished children (pool workers)."""
+    me = resource.getrusage(resource.RUSAGE_SELF)
+    ch = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return me.ru_utime + me.ru_stime + ch.ru_utime + ch.ru_stime
+
+
 def _row(label, design, ref=None, **kw):
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), _cpu()
     res = sweep(CASE1, design, METRICS, **SETTINGS, **kw)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, _cpu() - c0
     diff = 0.0
     if ref is not None:
         diff = max(float(np.nanmax(np.abs(res.metrics[m] - ref.metrics[m])))
                    for m in ref.metrics)
     rate = design.size / wall
-    print(f"  {label:<46} {wall:8.2f} s {rate:9.1f} sims/s   max |diff| {diff:.1e}"
-          f"   failed {res.n_failed}", flush=True)
+    # CPU time per simulation is what the load of a shared machine changes least
+    # (Dask workers are not children of this process: not counted).
+    per = f"{1e3 * cpu / design.size:7.2f}" if "executor" not in kw or \
+        isinstance(kw["executor"], str) or kw.get("executor") is None else "      -"
+    print(f"  {label:<46} {wall:8.2f} s {rate:9.1f} sims/s {per} ms CPU/sim"
+          f"   max |diff| {diff:.1e}   failed {res.n_failed}", flush=True)
     return res, rate
 
 

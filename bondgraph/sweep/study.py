@@ -331,6 +331,7 @@ def sweep(model, design, metrics=(), keep=(), *, t_end=None, t_span=None, t_eval
         Before any point runs, for anything in the request that cannot work.
     """
     from .. import progress as _progress
+    start = time.perf_counter()
     if not isinstance(design, Design):
         raise DesignError(f"design = {design!r}; expected a Grid, Points, Samples or a "
                           f"product of them")
@@ -393,17 +394,24 @@ def sweep(model, design, metrics=(), keep=(), *, t_end=None, t_span=None, t_eval
     groups = _option_groups(job, design, kinds)
     _check_combinations(job, design, kinds, groups, base)
 
+    handle = open_executor(executor, jobs)      # a bad executor is refused here, too
+
     # 2. the study directory
-    done = _prepare_out(os.fspath(out), src, design, job, resume) if out is not None \
-        else set()
+    try:
+        done = _prepare_out(os.fspath(out), src, design, job, resume) if out is not None \
+            else set()
+    except BaseException:
+        handle.close(cancel=True)
+        raise
     todo = [idx[~np.isin(idx, list(done))] if done else idx for idx in groups.values()]
     todo = [idx for idx in todo if idx.size]
     n_todo = int(sum(idx.size for idx in todo))
+    if not n_todo:
+        handle.close()
+        handle = None
 
     # 3. the blocks
-    start = time.perf_counter()
     memory = None if out is not None else _Memory(design, job)
-    handle = open_executor(executor, jobs) if n_todo else None
     journal = Journal(os.path.join(out, _dataset.FILES["journal"])) \
         if out is not None and n_todo else None
     stats = dict(computed=0, resumed=len(done), failed=0, paths=set(),
