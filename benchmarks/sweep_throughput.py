@@ -19,6 +19,9 @@ same way):
 
   every row checked against (a): the largest difference of any metric is
   printed (the paths are bit-identical, so it is 0);
+* a small model (the mass-spring-damper, 5000 points), point by point and
+  batched on one process: where the per-call overhead the batched loop removes
+  matters;
 * the driver's peak resident memory (``ru_maxrss`` of the driving process
   only, in a fresh process) for 10 000 and 100 000 points of the
   mass-spring-damper (``models.demo:msd``), metrics only, journal on disk:
@@ -160,6 +163,17 @@ def main(argv=None):
             print(f"  Dask / local pool: batched {dask_b / pool:.2f} (fresh workers "
                   f"{dask_cold / pool:.2f}), point by point {dask_p / pool_point:.2f} "
                   f"(goal >= 0.75)")
+    small = Grid({"R_damper": np.linspace(0.1, 2.0, 100), "C_spring": np.linspace(0.1, 1, 50)})
+    print(f"a small model (models.demo:msd, 2 states, 10 s, 101 outputs) x {small.size} "
+          f"points, one process:")
+    rates = {}
+    for batch in (False, True):
+        t0 = time.perf_counter()
+        sweep("models.demo:msd", small, ["final:q_spring", "max:H"], t_end=10.0,
+              points=101, executor="serial", batch=batch)
+        rates[batch] = small.size / (time.perf_counter() - t0)
+        print(f"  {'batched C' if batch else 'point by point':<46} {rates[batch]:9.0f} sims/s")
+    print(f"  batched / point by point {rates[True] / rates[False]:.2f}x")
     best = max(pool, threads)
     print(f"  batched best {best:.1f} sims/s (goal >= 300); vs one process point by "
           f"point {best / serial:.2f}x")
