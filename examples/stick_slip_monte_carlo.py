@@ -27,8 +27,9 @@ from bondgraph.sweep.plots import exceedance, plot_histogram  # noqa: E402
 
 #: The uncertain bit-law coefficients (model parameters) and their spread.
 FRICTION = {
-    "mu_static": Uniform(0.5, 0.9),      # static friction coefficient of the bit
-    "mu_dynamic": Uniform(0.3, 0.6),     # sliding (Coulomb) coefficient
+    # Around Navarro-López & Cortés's 0.8 and 0.5 (models.drilling's defaults).
+    "mu_static": Uniform(0.65, 0.95),    # static friction coefficient of the bit
+    "mu_coulomb": Uniform(0.35, 0.6),    # sliding (Coulomb) coefficient
 }
 
 

@@ -272,6 +272,18 @@ class DrillingCase:
         self.stations = _stations(self.options, self.layout)
         self.buckling = dict(graph.buckling)
 
+    #: Options that are parameters of the built model (the protocol of
+    #: bondgraph.sweep: swept without a rebuild).
+    tunable = property(lambda self: dict(TUNABLE))
+
+    def parameter_values(self, **overrides):
+        """The model's parameters that the tunable options set (:func:`parameters`)."""
+        return parameters(self, **overrides)
+
+    def initial_state(self, numeric, params=None):
+        """The drilling equilibrium for these parameter values (:func:`initial_state`)."""
+        return initial_state(self, numeric.equations, numeric, params)
+
 
 def _source_hash():
     from .drillstring import source_hash

@@ -66,6 +66,10 @@ def _classify(name, loaded, option_names, where):
     if name in SETTINGS:
         raise DesignError(f"{where} '{name}': a run setting cannot be swept; give it as "
                           f"{name}=... (--set)")
+    # A case may declare options that only set parameters (models.drilling:
+    # rpm, wob): swept without a rebuild.
+    if name in (getattr(loaded.case, "tunable", None) or {}):
+        return "tuned"
     if option_names is None or name in option_names:
         return "option"
     raise DesignError(

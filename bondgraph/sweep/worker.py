@@ -90,8 +90,18 @@ class _Prepared:
     def __init__(self, job, loaded):
         num = loaded.numeric
         self.job, self.loaded, self.num = job, loaded, num
-        self.p0 = num.parameter_vector(job.params)
+        case = loaded.case
+        # A case may set parameters from its options (parameter_values), map
+        # swept options to parameters (tunable) and supply its own initial
+        # state for the parameters of each point (initial_state).
+        base = dict(case.parameter_values()) if hasattr(case, "parameter_values") else {}
+        base.update(job.params)
+        self.p0 = num.parameter_vector(base)
         self.y00 = num.state_vector(job.x0 or None)
+        self.initial = None if job.x0 else getattr(case, "initial_state", None)
+        tunable = getattr(case, "tunable", None) or {}
+        self.tuned = [(j, num.parameter_names.index(tunable[n][0]), tunable[n][1])
+                      for j, n in enumerate(job.names) if job.kinds[n] == "tuned"]
         inputs = {n: 0.0 for n in num.input_names}
         case_inputs = getattr(loaded.case, "inputs", None)
         if callable(case_inputs):
@@ -111,8 +121,14 @@ class _Prepared:
         Y0 = np.tile(self.y00, (len(rows), 1))
         for j, i in self.p_index:
             P[:, i] = rows[:, j]
+        for j, i, convert in self.tuned:
+            P[:, i] = [convert(v) for v in rows[:, j]]
         for j, i in self.x_index:
             Y0[:, i] = rows[:, j]
+        if self.initial is not None:
+            names = self.num.parameter_names
+            for k in range(len(rows)):
+                Y0[k] = self.initial(self.num, dict(zip(names, P[k])))
         return P, Y0
 
     def inputs_of(self, row):
