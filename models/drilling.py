@@ -88,7 +88,7 @@ DEFAULTS = dict(
     rpm=60.0, omega=None, wob=VELOCITY_WEAKENING["wob"], bit="velocity_weakening",
     sections="vertical", mud_density=1200.0, hole_diameter=12.25 * IN,
     contact_friction=0.3, contact_regularisation=0.01, contact_stiffness=2.5e6,
-    stabilisers=(18.0, 36.0), stabiliser_clearance=IN / 16, pipe_stations=(1000.0, 2000.0),
+    stabilisers=(18.0, 36.0), stabiliser_clearance=IN / 16, pipe_stations=None,
     bha_mass=500.0, bha_inertia=6.0, imbalance=0.0,
     torsional_fluid_damping=0.0, lateral_fluid_damping=0.0,
     damping_ratios=(0.01, 0.01, 0.1, (0.1, 0.2)),
@@ -193,7 +193,10 @@ def _stations(o, layout):
                                  f"string (length {L:.1f} m); expected 0 < height < L")
         depths.append(z)
         clearances.append(o["stabiliser_clearance"])
-    for z in o["pipe_stations"]:
+    pipe = o["pipe_stations"]
+    if pipe is None:                  # a third and two thirds down the string
+        pipe = (round(L / 3, 1), round(2 * L / 3, 1))
+    for z in pipe:
         if not 0 < float(z) < L:
             raise ParameterError(f"drilling: pipe station at z={z!r} m is outside the string;"
                                  f" expected 0 < z < L = {L:.1f} m")
@@ -522,7 +525,8 @@ def run(out_dir="out/drilling", t_end=None, backend="auto", **options):
     )
     os.makedirs(out_dir, exist_ok=True)
     with atomic_write(os.path.join(out_dir, "summary.json")) as fh:
-        json.dump(summary, fh, indent=2, default=_json_default)
+        # Strict JSON: a severity of a bit that never turns is null, not Infinity.
+        json.dump(_finite(summary), fh, indent=2, default=_json_default, allow_nan=False)
         fh.write("\n")
 
     fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True, layout="constrained")
@@ -549,6 +553,16 @@ def run(out_dir="out/drilling", t_end=None, backend="auto", **options):
     ax.set_title("lateral orbit of the bit (dashed: clearance)")
     save_figure(fig, os.path.join(out_dir, "orbit.png"))
     return summary
+
+
+def _finite(obj):
+    if isinstance(obj, dict):
+        return {k: _finite(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_finite(v) for v in obj]
+    if isinstance(obj, (float, np.floating)) and not math.isfinite(obj):
+        return None
+    return obj
 
 
 def _json_default(obj):

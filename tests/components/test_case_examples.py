@@ -42,3 +42,12 @@ def test_case2_and_case3_examples_run(tmp_path, script, files):
     assert "figures and tables" in out
     for name in files:
         assert os.path.getsize(tmp_path / name) > 0
+
+
+def test_drilling_example_sticks_at_40_rpm_and_not_at_200(tmp_path):
+    import re
+    out = _run("drilling_stick_slip.py", tmp_path, "--t-end", "30")
+    sev = {float(m.group(1)): float(m.group(2))
+           for m in re.finditer(r"^\s*(\d+) rpm:.*severity ([0-9.]+)", out, re.M)}
+    assert sev[40.0] >= 1.0 and sev[200.0] < 0.1
+    assert os.path.getsize(tmp_path / "stick_slip.png") > 0

@@ -160,3 +160,53 @@ def test_rgd_equilibrium_depth_carries_the_weight():
         d = rgd_equilibrium_depth(wob, a, eps, zeta, sigma, l, d_eps)
         W = a * zeta * eps * max(d, 0) + a * sigma * l * min(1.0, d / d_eps)
         assert W == pytest.approx(wob, rel=1e-12)
+
+
+def test_an_imbalanced_bha_whirls_forward_with_the_spin():
+    # The imbalance drives a synchronous forward whirl; with the fluid's damping
+    # in the inertial frame (not the rotating modal damping, which destabilises
+    # lateral modes above the critical speed, physics note 10) the free modes
+    # die out and the bit's centre line orbits at the spin rate.
+    import sympy
+    from bondgraph import BondGraph
+    from components.damping import add_fluid_damping, add_modal_damping
+    from components.drillstring import DrillString
+    from components.top_drive import TopDrive
+    from components.top_support import add_top_support
+    from models.drilling import whirl
+    lay = StringLayout((PipeSection(L=200.0, cross_section="tube"),), bha_mass=500.0,
+                       bha_inertia=5.0, bha_eccentricity=0.01)
+    model = BondGraph("whirl")
+    s = DrillString("string", lay, n_x=2, n_y=2, n_z=1, n_r=1, foreshortening=True)
+    add_top_support(s)
+    add_modal_damping(s, dict(x=0.0, y=0.0, z=0.1, psi=0.1))
+    assert add_fluid_damping(s, lateral=20.0) == "fluid"
+    model.add(s, name="string")
+    model.add(TopDrive("drive", setpoint=6.0, K=3000.0), name="drive")
+    model.connect("drive.shaft", "string.theta")
+    rename = {q: sympy.Symbol("q_string." + q.name[2:]) for q in s.field.q}
+    X, Y, _ = (e.xreplace(rename) for e in s.position(lay.L))
+    model.output("bx", X)
+    model.output("by", Y)
+    res = simulate(numeric_model(derive_equations(model), "compiled"), (0.0, 40.0),
+                   t_eval=np.linspace(0, 40, 4001), rtol=1e-8, atol=1e-10)
+    v = res.evaluate(["bx", "by", "f_string.ds.theta"])
+    rate, radius = whirl(res.t, v["bx"], v["by"])
+    spin = np.mean(v["f_string.ds.theta"][res.t > 20])
+    assert rate == pytest.approx(spin, rel=1e-3) and spin == pytest.approx(6.0, rel=1e-3)
+    assert radius > 1e-3
+    # The fluid's torsional damping: uniform along a uniform string it is
+    # proportional to the polar inertia, so the rigid spin (an eigenmode) decays
+    # at exp(-c t / J) with J the polar moment per length.
+    sec = PipeSection(L=100.0, cross_section="tube")
+    dead = DrillString("s", StringLayout((sec,)), n_x=1, n_y=1, n_z=1, n_r=1, gravity=False)
+    add_fluid_damping(dead, torsional=0.01)
+    num = numeric_model(derive_equations(dead))
+    M = dead.energy.mass_at_rest()
+    p0 = M @ np.eye(M.shape[0])[3] * 2.0              # p = M v for a rigid spin of 2 rad/s
+    x0 = {f"p_ds.{c}": v for c, v in zip(dead.coords, p0) if v}
+    r = simulate(num, (0.0, 5.0), x0=x0, t_eval=[0.0, 5.0], rtol=1e-11, atol=1e-12)
+    omega = r["f_ds.theta"]
+    assert omega[0] == pytest.approx(2.0, rel=1e-12)
+    assert omega[-1] / omega[0] == pytest.approx(np.exp(-0.01 * 5.0 / sec.polar_inertia),
+                                                 rel=1e-7)
