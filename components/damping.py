@@ -21,7 +21,8 @@ import sympy
 from bondgraph import R, RField
 from bondgraph.exceptions import ParameterError
 
-__all__ = ["add_modal_damping", "add_bottom_damping", "add_fluid_damping", "PAPER_RATIOS"]
+__all__ = ["add_modal_damping", "add_bottom_damping", "add_fluid_damping", "PAPER_RATIOS",
+           "BOTTOM_DAMPING_ON"]
 
 #: Damping ratios of the paper's simulations.
 PAPER_RATIOS = {"x": 0.01, "y": 0.01, "z": 0.1, "psi": (0.1, 0.2)}
@@ -66,13 +67,30 @@ def add_modal_damping(string, ratios=None):
     return coeffs
 
 
-def add_bottom_damping(string, R_f=65.0, z=None):
-    """Viscous torque ``−R_f (θ̇ + ψ̇(z))`` at the bit (``z = L`` by default)."""
+#: What the bottom damping acts on (physics note 9).
+BOTTOM_DAMPING_ON = ("absolute", "twist_rate")
+
+
+def add_bottom_damping(string, R_f=65.0, z=None, on="absolute"):
+    """Viscous torque ``−R_f (θ̇ + ψ̇(z))`` at the bit (``z = L`` by default).
+
+    ``on="twist_rate"`` is the paper's literal reading, ``T_f = R_f ψ̇(z)`` on the
+    twist rate alone (physics note 9): it carries no torque in steady rotation, so
+    the string settles with no twist, which contradicts the paper's Fig. 6.
+    """
     if not isinstance(R_f, (int, float)) or not np.isfinite(R_f) or R_f < 0:
         raise ParameterError(f"bottom damping: R_f={R_f!r}; expected a number >= 0 "
                              f"[N·m·s/rad]")
+    if on not in BOTTOM_DAMPING_ON:
+        raise ParameterError(f"bottom damping: on={on!r}; expected one of "
+                             f"{BOTTOM_DAMPING_ON}")
     z = string.layout.L if z is None else z
-    port = string.add_spin("bit", z)
+    if on == "absolute":
+        port = string.add_spin("bit", z)
+    else:
+        row = sympy.Matrix(string.spin_rate_row(z))
+        row[3] = 0                       # the twist rate alone, without theta_dot
+        port = string._transformer("bit", row, ["bit"], ["spin"])[0]
     string.add(R("bottom_damping", float(R_f)))
     string.connect(port, "bottom_damping")
     return port

@@ -49,8 +49,9 @@ def run(out_dir="out/case1", t_end=20.0, cross_section="ring", method=None, back
               ["mode", "rms_qx", "rms_qy", "rms_qz", "rms_qpsi"], rows)
 
     depths = np.linspace(0.0, L, 41)
-    psi, psi_dot = twist_field(result, eqs, depths, L)
-    top, bit = spin_speeds(result, eqs, L)
+    index = model.options.get("mode_index", "corrected")
+    psi, psi_dot = twist_field(result, eqs, depths, L, index)
+    top, bit = spin_speeds(result, eqs, L, index)
     write_csv(os.path.join(out_dir, "twist.csv"),
               ["t", "psi_L", "psi_dot_L", "omega_top", "omega_bit"],
               zip(result.t, psi[-1], psi_dot[-1], top, bit))

@@ -57,7 +57,7 @@ def run(out_dir="out/case2", t_end=20.0, cross_section="ring", method=None, back
         res = simulate(num, (0.0, t_end), params={"f_drive.setpoint": w}, method=method,
                        rtol=1e-6, atol=1e-8, t_eval=t_eval)
         wall = time.perf_counter() - t1
-        top, bit = spin_speeds(res, eqs, L)
+        top, bit = spin_speeds(res, eqs, L, model.options.get("mode_index", "corrected"))
         torque = drive_torque(res, model, top)
         X, Y = lateral_tip(res, model)
         runs[w] = dict(result=res, top=top, bit=bit, torque=torque, X=X, Y=Y, wall=wall)

@@ -39,7 +39,8 @@ def run(out_dir="out/case3", t_end=5.0, cross_section="ring", method=None, backe
                                   backend=backend, n_x=n, n_y=n, n_z=n, n_r=n_r,
                                   **{**CASE3_OPTIONS, **options})
         eqs, model = info["equations"], info["model"]
-        top, bit = spin_speeds(res, eqs, model.string.section.L)
+        top, bit = spin_speeds(res, eqs, model.string.section.L,
+                               model.options.get("mode_index", "corrected"))
         X, _ = lateral_tip(res, model)
         runs[dof] = dict(t=res.t, top=top, bit=bit, X=X, t_rt=info["t_rt"],
                          build=info["build_time"], nfev=res.nfev)

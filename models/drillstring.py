@@ -44,7 +44,7 @@ DEFAULTS = dict(
     n_x=4, n_y=4, n_z=4, n_r=2, cross_section="ring", rotation="exact", parameters="geometry",
     gravity=True, contact=True, contact_shape="axis", damping=True, bottom_damping=65.0,
     setpoint=5.0, K_factor=1.0, I_td=90.0, coupling=None, quad_nodes=None, drive=True,
-    support=True,
+    support=True, mode_index="corrected", bottom_damping_on="absolute",
 )
 
 
@@ -70,7 +70,10 @@ def build(**options):
     the proportional gain K = 10 ζ_d); ``I_td`` [kg·m²]; ``coupling`` (None:
     rigid; else a stiffness [N·m/rad]); ``quad_nodes``; ``drive`` and
     ``support`` (bool) leave out the top drive or the top support, for studies
-    of the free string.
+    of the free string. Two readings of the paper as printed (defaults are
+    the corrected ones): ``mode_index="paper"`` (axial and torsional shapes
+    ``sin((2n+1) pi s/2)``, physics note 1) and ``bottom_damping_on="twist_rate"``
+    (the bottom damping on ``psi_dot(L)`` alone, physics note 9).
     """
     unknown = set(options) - set(DEFAULTS)
     if unknown:
@@ -81,13 +84,13 @@ def build(**options):
     model = BondGraph("drillstring")
     string = DrillString("string", section, n_x=o["n_x"], n_y=o["n_y"], n_z=o["n_z"],
                          n_r=o["n_r"], rotation=o["rotation"], quad_nodes=o["quad_nodes"],
-                         gravity=o["gravity"])
+                         gravity=o["gravity"], mode_index=o["mode_index"])
     if o["support"]:
         add_top_support(string, hook_load=o["gravity"])
     if o["damping"]:
         add_modal_damping(string)
     if o["bottom_damping"]:
-        add_bottom_damping(string, o["bottom_damping"])
+        add_bottom_damping(string, o["bottom_damping"], on=o["bottom_damping_on"])
     if o["contact"]:
         add_wall_contact(string, shape=o["contact_shape"])
     model.add(string, name="string")

@@ -37,22 +37,23 @@ def _psi_coords(eqs):
     return [c for c in coordinate_names(eqs) if c.startswith("qpsi")]
 
 
-def twist_field(result, eqs, depths, L):
-    """``ψ(z, t)`` and ``ψ̇(z, t)`` on ``depths`` (rows) × time (columns)."""
+def twist_field(result, eqs, depths, L, index="corrected"):
+    """``ψ(z, t)`` and ``ψ̇(z, t)`` on ``depths`` (rows) × time (columns); ``index`` is
+    the model's torsional mode index (physics note 1)."""
     coords = _psi_coords(eqs)
-    Y = sine_shapes(len(coords), np.asarray(depths, dtype=float) / L)  # (n_r, n_z)
+    Y = sine_shapes(len(coords), np.asarray(depths, dtype=float) / L, index=index)
     q = np.array([result[f"q_string.ds.{c}"] for c in coords])
     v = np.array(list(result.evaluate([f"f_string.ds.{c}" for c in coords]).values()))
     return Y.T @ q, Y.T @ v
 
 
-def spin_speeds(result, eqs, L):
+def spin_speeds(result, eqs, L, index="corrected"):
     """Absolute spin rate at the top and at the bit: ``θ̇`` and ``θ̇ + ψ̇(L)``."""
     coords = _psi_coords(eqs)
     names = ["f_string.ds.theta"] + [f"f_string.ds.{c}" for c in coords]
     vals = result.evaluate(names)
     top = vals["f_string.ds.theta"]
-    Y = sine_shapes(len(coords), np.array([1.0]))[:, 0]
+    Y = sine_shapes(len(coords), np.array([1.0]), index=index)[:, 0]
     bit = top + sum(Y[i] * vals[f"f_string.ds.{c}"] for i, c in enumerate(coords))
     return top, bit
 

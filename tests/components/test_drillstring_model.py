@@ -148,3 +148,23 @@ def test_invalid_component_parameters_are_named():
         add_wall_contact(string, depths=[100.0, 5000.0])
     with pytest.raises(ParameterError, match="unknown model option"):
         build(n_modes=3)
+
+
+def test_the_papers_two_readings_are_named_options():
+    import sympy as sp
+    absolute = derive_equations(build(n_x=1, n_y=1, n_z=1, n_r=2, contact=False))
+    literal = derive_equations(build(n_x=1, n_y=1, n_z=1, n_r=2, contact=False,
+                                     bottom_damping_on="twist_rate"))
+    # Steady rotation at Omega with no twist rate: the absolute reading (the
+    # default, physics note 9) dissipates R_f Omega^2, the literal T_f = R_f psi_dot
+    # nothing, so it would carry no steady torque and leave no steady twist.
+    for eqs, expected in ((absolute, 65.0 * 25.0), (literal, 0.0)):
+        e, f = eqs.outputs["e_string.bottom_damping"], eqs.outputs["f_string.bottom_damping"]
+        spin = {v: (5.0 if v.name == "v_string.ds.theta" else 0.0) for v in eqs.velocities}
+        power = (e * f).xreplace(spin).xreplace({sp.Symbol("R_string.bottom_damping"): 65.0})
+        assert float(power) == pytest.approx(expected, rel=1e-12, abs=1e-12)
+    # The printed mode index sin((2n+1) pi s / 2) skips the fundamental.
+    paper = build(n_x=1, n_y=1, n_z=1, n_r=2, contact=False, mode_index="paper")
+    assert paper.string.energy.mode_index == "paper"
+    y = [float(paper.string.energy.twist(1.0).coeff(q)) for q in paper.string.energy.q[-2:]]
+    assert y == pytest.approx([-1.0, 1.0], abs=1e-12)     # sin(3 pi / 2), sin(5 pi / 2)
