@@ -12,7 +12,13 @@ the builtin exception that fits, so callers may catch either.
     ├── SimulationError (RuntimeError)     the integrator failed
     ├── CacheError                         a model-cache entry that cannot be used
     ├── ModelFileError (ValueError)        a malformed or unsafe model file
-    └── MissingDependencyError (ImportError) an optional dependency is not installed
+    ├── MissingDependencyError (ImportError) an optional dependency is not installed
+    ├── OperatingPointError (ValueError)   a stage cannot be solved at an operating point
+    │                                      (singular mass matrix, no equilibrium found)
+    ├── UnsupportedModelError (NotImplementedError) a model outside what an analysis or
+    │   │                                  an export handles (named, never approximated)
+    │   └── NoPortHamiltonianFormError     the graph has no port-Hamiltonian form
+    └── ExportError (OSError)              an export that cannot be built or written
 """
 
 __all__ = [
@@ -27,6 +33,10 @@ __all__ = [
     "CacheError",
     "ModelFileError",
     "MissingDependencyError",
+    "OperatingPointError",
+    "UnsupportedModelError",
+    "NoPortHamiltonianFormError",
+    "ExportError",
 ]
 
 
@@ -109,3 +119,29 @@ class ModelFileError(BondGraphError, ValueError):
 class MissingDependencyError(BondGraphError, ImportError):
     """An optional dependency needed for the requested feature is not installed;
     the message says what to install."""
+
+
+class OperatingPointError(BondGraphError, ValueError):
+    """A stage of the equations cannot be solved at the operating point given
+    (the mass matrix is singular there, Newton on an algebraic loop fails, or
+    no equilibrium is found); the message names the stage and the values."""
+
+
+class UnsupportedModelError(BondGraphError, NotImplementedError):
+    """The model has a feature (a stage of its equations, an element) that the
+    requested analysis or export does not handle; the message names it."""
+
+
+class NoPortHamiltonianFormError(UnsupportedModelError):
+    """The graph has no port-Hamiltonian form ``ẋ = (J − R)∇H + g u``
+    (derivative causality, state-modulated sources, nonlinear resistors, ...);
+    ``reasons`` lists every cause found, by element."""
+
+    def __init__(self, message, reasons=()):
+        self.reasons = list(reasons)
+        super().__init__(message)
+
+
+class ExportError(BondGraphError, OSError):
+    """An export (an FMU, a file) that cannot be built or written; nothing
+    partial is left at the destination."""
