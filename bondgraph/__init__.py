@@ -28,6 +28,7 @@ from .exceptions import (BondGraphError, CacheError, CausalityConflictError, Inv
                          UnresolvableError, ValidationError)
 from .graph import Bond, BondGraph
 from .simulate import SimulationResult, simulate
+from .analysis import equilibrium, linearize
 from .symbols import Input, inputs, t
 
 __version__ = "0.1.0"
@@ -36,7 +37,7 @@ __all__ = [
     "BondGraph", "Bond", "Port", "Element", "Se", "Sf", "MSe", "MSf", "R", "C", "I",
     "CField", "IField", "ICField", "TF", "GY", "MTF", "MGY", "MultiportTF", "Zero", "One",
     "assign_causality", "CausalityResult", "derive_equations", "StateEquations",
-    "Input", "inputs", "t", "simulate", "SimulationResult",
+    "Input", "inputs", "t", "simulate", "SimulationResult", "linearize", "equilibrium",
     "BondGraphError", "ValidationError", "InvalidPortError", "ParameterError",
     "CausalityConflictError", "UnresolvableError", "MissingSymbolError", "SimulationError",
     "CacheError",

@@ -18,29 +18,18 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from _common import output_dir  # noqa: E402
 
-from bondgraph import GY, BondGraph, I, One, R, Se, assign_causality, derive_equations  # noqa: E402
+from bondgraph import assign_causality, derive_equations  # noqa: E402
 from bondgraph.export.draw import draw  # noqa: E402
 from bondgraph.plotting import plot  # noqa: E402
 from bondgraph.results import to_csv  # noqa: E402
 from bondgraph.simulate import simulate  # noqa: E402
+from models.demo import dc_motor  # noqa: E402
 
 V, RA, LA, K, J, B = 12.0, 1.0, 0.5, 0.05, 0.01, 0.001
 
 
 def build():
-    bg = BondGraph("dc_motor")
-    bg.add(Se("V", V), One("i"), R("Ra", RA), I("La", LA), GY("k", K), One("w"),
-           I("J", J), R("b", B))
-    bg.connect("V", "i")
-    bg.connect("i", "Ra")
-    bg.connect("i", "La")
-    bg.connect("i", "k.p1")
-    bg.connect("k.p2", "w")
-    bg.connect("w", "J")
-    bg.connect("w", "b")
-    bg.output("omega", bg["J"].state / bg["J"].parameter)
-    bg.output("current", bg["La"].state / bg["La"].parameter)
-    return bg
+    return dc_motor(V=V, Ra=RA, La=LA, k=K, J=J, b=B)
 
 
 def main(argv=None):

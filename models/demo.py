@@ -12,9 +12,9 @@ conflict); :func:`linked` is a hierarchical model (two instances of one
 spring-mass sub-model).
 """
 
-from bondgraph import C, BondGraph, I, One, R, Se, Zero
+from bondgraph import GY, C, BondGraph, I, One, R, Se, Zero
 
-__all__ = ["msd", "conflict", "spring_mass", "linked"]
+__all__ = ["msd", "dc_motor", "conflict", "spring_mass", "linked"]
 
 
 def msd(m=1.0, k=4.0, b=0.5, F=1.0):
@@ -29,6 +29,36 @@ def msd(m=1.0, k=4.0, b=0.5, F=1.0):
     for name in ("mass", "spring", "damper"):
         bg.connect("v", name)
     bg.output("x", bg["spring"].state)
+    return bg
+
+
+def dc_motor(V=12.0, Ra=1.0, La=0.5, k=0.05, J=0.01, b=0.001):
+    """DC motor: an electrical and a mechanical 1-junction coupled by a gyrator::
+
+        Se:V ⇀ 1:i ⇀ GY:k ⇀ 1:w ⇀ I:J        (rotor inertia)
+                  ⇀ R:Ra        ⇀ R:b        (bearing friction)
+                  ⇀ I:La
+
+    States ``p_La`` (flux linkage) and ``p_J`` (angular momentum)::
+
+        dp_La/dt = V − Ra p_La/La − k p_J/J
+        dp_J/dt  = k p_La/La − b p_J/J
+
+    ``V=None`` makes the voltage the input ``V``. Outputs ``omega`` [rad/s]
+    and ``current`` [A].
+    """
+    bg = BondGraph("dc_motor")
+    bg.add(Se("V", V), One("i"), R("Ra", Ra), I("La", La), GY("k", k), One("w"),
+           I("J", J), R("b", b))
+    bg.connect("V", "i")
+    bg.connect("i", "Ra")
+    bg.connect("i", "La")
+    bg.connect("i", "k.p1")
+    bg.connect("k.p2", "w")
+    bg.connect("w", "J")
+    bg.connect("w", "b")
+    bg.output("omega", bg["J"].state / bg["J"].parameter)
+    bg.output("current", bg["La"].state / bg["La"].parameter)
     return bg
 
 
