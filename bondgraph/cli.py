@@ -6,6 +6,7 @@
     bondgraph check MODEL
     bondgraph equations MODEL [--format latex|python|c|json] [-o FILE]
     bondgraph draw MODEL -o FILE.svg|png|pdf [--expand]
+    bondgraph fmu MODEL -o FILE.fmu [--kind me|cs|both]
 
 ``CASE`` is a registered case study (``case1``, ``case2``, ``case3``), a
 ``module:function`` factory or a model file; ``MODEL`` is a model file
@@ -326,6 +327,21 @@ def _cmd_draw(args):
     return 0
 
 
+def _cmd_fmu(args):
+    from .export.fmu import export_fmu
+    if not args.output.endswith(".fmu"):
+        raise _UsageError(f"-o {args.output!r}: expected a file name ending in .fmu")
+    graph = resolve_model(args.model, parse_settings(args.set))
+    info = export_fmu(graph, args.output, kind=args.kind)
+    print(f"wrote {info.path} (FMI 2.0, {_KIND_TEXT[args.kind]}, {len(info.variables)} "
+          f"variables, built in {info.build_time:.2f} s)")
+    return 0
+
+
+_KIND_TEXT = {"me": "Model Exchange", "cs": "Co-Simulation",
+              "both": "Model Exchange and Co-Simulation"}
+
+
 # -- parser -----------------------------------------------------------------------------------
 def _parser():
     common = argparse.ArgumentParser(add_help=False)
@@ -385,6 +401,20 @@ def _parser():
                    default="auto", help="layout engine (default: dot if installed)")
     d.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
     d.set_defaults(func=_cmd_draw)
+
+    f = sub.add_parser("fmu", parents=[common], help="export an FMI 2.0 FMU",
+                       description="Export the model as an FMI 2.0 FMU for this platform, "
+                                   "built with the system C compiler: Model Exchange, "
+                                   "Co-Simulation (stepping with the library's compiled "
+                                   "RK45) or both. Parameters are tunable, with their "
+                                   "defaults as start values; outputs are the graph's "
+                                   "declared outputs and the stored energy H.")
+    f.add_argument("model", metavar="MODEL", help=model_help)
+    f.add_argument("-o", "--output", metavar="FILE", required=True, help="FILE.fmu")
+    f.add_argument("--kind", choices=["me", "cs", "both"], default="both",
+                   help="FMU interface(s) (default both)")
+    f.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
+    f.set_defaults(func=_cmd_fmu)
     return p
 
 

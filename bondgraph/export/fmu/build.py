@@ -1,0 +1,284 @@
+"""Build an FMI 2.0 FMU from state equations: generate C, compile it with the
+system C compiler, zip it with its ``modelDescription.xml``.
+
+The ``.fmu`` is written atomically (:func:`bondgraph.results.atomic_write`):
+a failed generation or compilation leaves nothing at the destination, and an
+existing file there is replaced only by a complete FMU.
+"""
+
+import io
+import os
+import platform
+import struct
+import subprocess
+import tempfile
+import time
+import uuid
+import zipfile
+from dataclasses import dataclass
+
+from ...exceptions import ExportError, MissingSymbolError, ParameterError
+from ...numeric.ccode import _block, _CPrinter, c_source, c_symbol_table
+from ...numeric.codegen import check_symbols, safe_identifier
+from ...numeric.integrators import INTEGRATOR_C
+from .description import Variable, model_description
+from .fmi2_c import fmi2_source
+
+__all__ = ["export_fmu", "FMUInfo", "KINDS", "platform_folder"]
+
+#: FMU kinds: Model Exchange, Co-Simulation, or one FMU with both interfaces.
+KINDS = ("me", "cs", "both")
+
+
+@dataclass(frozen=True)
+class FMUInfo:
+    """What :func:`export_fmu` built.
+
+    Attributes
+    ----------
+    path : str
+    kind : str
+    identifier : str
+        The FMU's model identifier (name of its shared library).
+    guid : str
+    variables : tuple of str
+        Names in value-reference order.
+    build_time : float
+        Seconds spent generating, compiling and zipping.
+    """
+    path: str
+    kind: str
+    identifier: str
+    guid: str
+    variables: tuple
+    build_time: float
+
+
+def platform_folder():
+    """The FMI 2.0 binaries folder of this platform (``linux64``, ``darwin64``, ``win64``)."""
+    bits = 8 * struct.calcsize("P")
+    system = platform.system()
+    name = {"Linux": "linux", "Darwin": "darwin", "Windows": "win"}.get(system)
+    if name is None:
+        raise ExportError(f"FMU export: platform {system!r} has no FMI 2.0 binaries folder; "
+                          f"expected Linux, Darwin or Windows")
+    return f"{name}{bits}"
+
+
+def _equations(model, options):
+    from ...equations import StateEquations, derive_equations
+    if isinstance(model, StateEquations):
+        return model
+    if hasattr(model, "flatten"):
+        return derive_equations(model)
+    raise ParameterError(f"export_fmu: cannot export {model!r}; expected a BondGraph or "
+                         f"StateEquations")
+
+
+def _outputs(eqs, outputs):
+    if outputs is None:
+        flat = getattr(eqs.causality, "graph", None)
+        names = [n for n in getattr(flat, "outputs", {}) if n in eqs.outputs]
+        return names + ["H"]
+    names = [outputs] if isinstance(outputs, str) else list(outputs)
+    from ...analysis.staged import unknown_output_message
+    for n in names:
+        if n != "H" and n not in eqs.outputs:
+            raise MissingSymbolError(unknown_output_message(eqs, n))
+    return names
+
+
+def _outputs_c(eqs, names):
+    """``bg_fmu_outputs``: the named outputs after the stages are solved."""
+    exprs = [eqs.energy if n == "H" else eqs.outputs[n] for n in names]
+    check_symbols(eqs, exprs, "the outputs")
+    nv = len(eqs.velocities)
+    lines = ["static int bg_fmu_outputs(double t, const double *x, const double *u, "
+             "const double *p, double *z, double *y)", "{",
+             "    (void)t; (void)x; (void)u; (void)p; (void)z; (void)y;"]
+    if nv:
+        lines += [f"    double v[{nv}];",
+                  "    const int rc = bg_velocities(t, x, u, p, z, v);",
+                  "    if (rc) return rc;"]
+    lines += _block(exprs, c_symbol_table(eqs), _CPrinter(), [f"y[{i}]" for i in range(len(exprs))],
+                    tag="o")
+    lines += ["    return BG_OK;", "}"]
+    return "\n".join(lines)
+
+
+def _check_destination(path):
+    path = os.fspath(path)
+    if not path.endswith(".fmu"):
+        raise ParameterError(f"export_fmu: path {path!r}; expected a file name ending in .fmu")
+    directory = os.path.dirname(os.path.abspath(path)) or "."
+    if os.path.isdir(path):
+        raise ExportError(f"cannot write the FMU to {path!r}: it is a directory")
+    probe = directory
+    while not os.path.exists(probe):
+        parent = os.path.dirname(probe)
+        if parent == probe:
+            break
+        probe = parent
+    if not os.path.isdir(probe):
+        raise ExportError(f"cannot write the FMU to {path!r}: {probe!r} is not a directory")
+    if not os.access(probe, os.W_OK | os.X_OK):
+        raise ExportError(f"cannot write the FMU to {path!r}: the directory {probe!r} is not "
+                          f"writable")
+    if os.path.exists(path) and not os.access(path, os.W_OK):
+        raise ExportError(f"cannot write the FMU to {path!r}: the file exists and is not "
+                          f"writable")
+    return path
+
+
+def export_fmu(model, path, kind="both", outputs=None, params=None, x0=None, units=None,
+               description=None, cc=None, cflags=("-O2", "-std=c99", "-fPIC", "-shared"),
+               stop_time=None):
+    """Export a model as an FMI 2.0 FMU for this platform.
+
+    Parameters
+    ----------
+    model : BondGraph or StateEquations
+    path : str or os.PathLike
+        Destination ``*.fmu``; written atomically.
+    kind : {"me", "cs", "both"}
+        Model Exchange, Co-Simulation (stepping with the library's compiled
+        RK45 loop), or one FMU offering both (default).
+    outputs : sequence of str, optional
+        Output variables: names in ``eqs.outputs`` or ``"H"``. Default: the
+        graph's declared outputs and the stored energy ``H``.
+    params : dict, optional
+        Parameter start values overriding the defaults (every parameter
+        needs one: the FMU's parameters are tunable with these starts).
+    x0 : dict, optional
+        State start values by name (default 0).
+    units : dict, optional
+        ``{variable name: unit string}`` for the description (states,
+        inputs, parameters, outputs; a derivative gets ``unit/s`` unless
+        given).
+    description : str, optional
+    cc : str, optional
+        C compiler (default :func:`bondgraph.numeric.compiled.find_compiler`).
+    stop_time : float, optional
+        ``DefaultExperiment`` stop time.
+
+    Returns
+    -------
+    FMUInfo
+
+    Raises
+    ------
+    ExportError
+        The destination cannot be written, or the C code does not compile
+        (nothing is left at ``path``).
+    """
+    start = time.perf_counter()
+    if kind not in KINDS:
+        raise ParameterError(f"export_fmu: kind={kind!r}; expected one of {list(KINDS)}")
+    path = _check_destination(path)
+    eqs = _equations(model, {})
+    from ...analysis.staged import check_supported
+    check_supported(eqs, "FMU export")
+    out_names = _outputs(eqs, outputs)
+    units = dict(units or {})
+    # Parameter start values.
+    values = {s.name: v for s, v in eqs.defaults.items()}
+    for k, v in (params or {}).items():
+        key = getattr(k, "name", k)
+        if key not in eqs.parameter_names:
+            raise MissingSymbolError(f"export_fmu: '{eqs.name}' has no parameter '{key}'; its "
+                                     f"parameters are {list(eqs.parameter_names)}")
+        values[key] = float(v)
+    missing = [n for n in eqs.parameter_names if n not in values]
+    if missing:
+        raise MissingSymbolError(f"export_fmu: '{eqs.name}': no value for parameter(s) "
+                                 f"{missing}; give them in params={{name: value}}")
+    x_start = [0.0] * len(eqs.states)
+    for k, v in (x0 or {}).items():
+        if k not in eqs.state_names:
+            raise MissingSymbolError(f"export_fmu: '{eqs.name}' has no state '{k}'; its states "
+                                     f"are {list(eqs.state_names)}")
+        x_start[eqs.state_names.index(k)] = float(v)
+    p_values = [float(values[n]) for n in eqs.parameter_names]
+
+    identifier = safe_identifier(eqs.name)
+    model_c = c_source(eqs, prefix="bg", jacobian=False)
+    outputs_c = _outputs_c(eqs, out_names)
+    digest = uuid.uuid5(uuid.NAMESPACE_URL, "bondgraph:" + identifier + ":" + model_c
+                        + outputs_c + repr((p_values, x_start, kind)))
+    guid = "{" + str(digest) + "}"
+    source = (model_c + INTEGRATOR_C
+              + fmi2_source(guid, kind, p_values, x_start, outputs_c, len(out_names)))
+
+    variables, vr = [], 0
+    for i, s in enumerate(eqs.state_names):
+        variables.append(Variable(s, vr, "local", initial="exact", start=x_start[i],
+                                  unit=units.get(s), description="state"))
+        vr += 1
+    for s in eqs.state_names:
+        u = units.get(f"der({s})") or (f"{units[s]}/s" if s in units else None)
+        variables.append(Variable(f"der({s})", vr, "local", derivative=s, unit=u))
+        vr += 1
+    for s in eqs.input_names:
+        variables.append(Variable(s, vr, "input", start=0.0, unit=units.get(s),
+                                  description="input"))
+        vr += 1
+    for s, value in zip(eqs.parameter_names, p_values):
+        variables.append(Variable(s, vr, "parameter", variability="tunable", initial="exact",
+                                  start=value, unit=units.get(s), description="parameter"))
+        vr += 1
+    for s in out_names:
+        variables.append(Variable(s, vr, "output", initial="calculated", unit=units.get(s),
+                                  description="stored energy" if s == "H" else "output"))
+        vr += 1
+    names = [v.name for v in variables]
+    dup = sorted({n for n in names if names.count(n) > 1})
+    if dup:
+        raise ParameterError(f"export_fmu: '{eqs.name}': variable names {dup} occur twice "
+                             f"(an output named like a state or parameter); choose other "
+                             f"outputs")
+    from ... import __version__
+    experiment = {"startTime": 0.0, "tolerance": 1e-6}
+    if stop_time is not None:
+        experiment["stopTime"] = float(stop_time)
+    xml = model_description(eqs.name, identifier, guid, variables, kind,
+                            tool=f"bondgraph {__version__}",
+                            description=description or f"bond-graph model '{eqs.name}'",
+                            source_file=f"{identifier}.c", default_experiment=experiment)
+
+    folder = platform_folder()
+    ext = {"linux": ".so", "darwin": ".dylib", "win": ".dll"}[folder.rstrip("0123456789")]
+    with tempfile.TemporaryDirectory(prefix="bondgraph-fmu-") as tmp:
+        src = os.path.join(tmp, f"{identifier}.c")
+        lib = os.path.join(tmp, identifier + ext)
+        with open(src, "w") as fh:
+            fh.write(source)
+        _compile(src, lib, cc, cflags)
+        buf = io.BytesIO()
+        with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as zf:
+            zf.writestr("modelDescription.xml", xml)
+            zf.write(lib, f"binaries/{folder}/{identifier}{ext}")
+            zf.writestr(f"sources/{identifier}.c", source)
+    from ...results import atomic_write
+    try:
+        with atomic_write(path, "wb") as fh:
+            fh.write(buf.getvalue())
+    except OSError as exc:
+        raise ExportError(f"cannot write the FMU to {path!r}: {exc}") from exc
+    return FMUInfo(path=path, kind=kind, identifier=identifier, guid=guid,
+                   variables=tuple(names), build_time=time.perf_counter() - start)
+
+
+def _compile(src, lib, cc, cflags):
+    from ...numeric.compiled import find_compiler
+    cc = cc or find_compiler()
+    if cc is None:
+        raise ExportError("FMU export needs a C compiler; none found (looked for "
+                          "$BONDGRAPH_CC, $CC, cc, gcc, clang). Install one (e.g. gcc)")
+    try:
+        proc = subprocess.run([cc, *cflags, "-fvisibility=hidden", "-o", lib, src, "-lm"],
+                              capture_output=True, text=True)
+    except OSError as exc:
+        raise ExportError(f"FMU export: running the C compiler {cc!r} failed: {exc}") from exc
+    if proc.returncode != 0:
+        raise ExportError(f"FMU export: compiling the generated C code failed ({cc}); no FMU "
+                          f"was written:\n{proc.stderr[-4000:]}")

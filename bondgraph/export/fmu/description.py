@@ -1,0 +1,116 @@
+"""``modelDescription.xml`` of an FMI 2.0 FMU (Model Exchange, Co-Simulation
+or both), from the state equations.
+
+Variables, in value-reference order (the same order as in the C source,
+:mod:`bondgraph.export.fmu.fmi2_c`)::
+
+    states          causality="local"     variability="continuous"  initial="exact"
+    der(state)      causality="local"     variability="continuous"  derivative=<state index>
+    inputs          causality="input"     variability="continuous"  start 0
+    parameters      causality="parameter" variability="tunable"     initial="exact"
+    outputs         causality="output"    variability="continuous"  initial="calculated"
+
+``ModelStructure`` lists the outputs, the derivatives and, as initial
+unknowns, both (the states are known: their start values are exact).
+"""
+
+import datetime
+import xml.etree.ElementTree as ET
+
+__all__ = ["Variable", "model_description"]
+
+
+class Variable:
+    """One scalar variable of the description."""
+
+    __slots__ = ("name", "vr", "causality", "variability", "initial", "start", "derivative",
+                 "unit", "description")
+
+    def __init__(self, name, vr, causality, variability="continuous", initial=None,
+                 start=None, derivative=None, unit=None, description=None):
+        self.name, self.vr, self.causality = name, vr, causality
+        self.variability, self.initial, self.start = variability, initial, start
+        self.derivative, self.unit, self.description = derivative, unit, description
+
+
+def _fmt(value):
+    return repr(float(value))
+
+
+def model_description(model_name, identifier, guid, variables, kinds, tool, description="",
+                      source_file=None, default_experiment=None):
+    """The XML text.
+
+    Parameters
+    ----------
+    model_name, identifier, guid : str
+    variables : list of Variable
+        In value-reference order (their 1-based position is their index).
+    kinds : {"me", "cs", "both"}
+    tool : str
+        ``generationTool``.
+    source_file : str, optional
+        Name of the C file shipped under ``sources/``.
+    default_experiment : dict, optional
+        ``startTime``, ``stopTime``, ``tolerance``.
+    """
+    now = datetime.datetime.now(datetime.timezone.utc).replace(microsecond=0)
+    root = ET.Element("fmiModelDescription", {
+        "fmiVersion": "2.0", "modelName": model_name, "guid": guid,
+        "description": description, "generationTool": tool,
+        "generationDateAndTime": now.strftime("%Y-%m-%dT%H:%M:%SZ"),
+        "variableNamingConvention": "flat", "numberOfEventIndicators": "0"})
+    for kind, tag, extra in (("me", "ModelExchange", {"completedIntegratorStepNotNeeded": "true"}),
+                             ("cs", "CoSimulation",
+                              {"canHandleVariableCommunicationStepSize": "true"})):
+        if kinds in (kind, "both"):
+            el = ET.SubElement(root, tag, {"modelIdentifier": identifier, **extra})
+            if source_file:
+                files = ET.SubElement(el, "SourceFiles")
+                ET.SubElement(files, "File", {"name": source_file})
+    units = sorted({v.unit for v in variables if v.unit})
+    if units:
+        defs = ET.SubElement(root, "UnitDefinitions")
+        for u in units:
+            ET.SubElement(defs, "Unit", {"name": u})
+    if default_experiment:
+        ET.SubElement(root, "DefaultExperiment",
+                      {k: _fmt(v) for k, v in default_experiment.items()})
+    mv = ET.SubElement(root, "ModelVariables")
+    index = {}
+    for i, v in enumerate(variables, start=1):
+        index[v.name] = i
+        attrs = {"name": v.name, "valueReference": str(v.vr), "causality": v.causality,
+                 "variability": v.variability}
+        if v.description:
+            attrs["description"] = v.description
+        if v.initial:
+            attrs["initial"] = v.initial
+        sv = ET.SubElement(mv, "ScalarVariable", attrs)
+        real = {}
+        if v.start is not None:
+            real["start"] = _fmt(v.start)
+        if v.derivative is not None:
+            real["derivative"] = str(index[v.derivative])
+        if v.unit:
+            real["unit"] = v.unit
+        ET.SubElement(sv, "Real", real)
+    ms = ET.SubElement(root, "ModelStructure")
+    outputs = [index[v.name] for v in variables if v.causality == "output"]
+    derivs = [index[v.name] for v in variables if v.derivative is not None]
+    if outputs:
+        el = ET.SubElement(ms, "Outputs")
+        for i in outputs:
+            ET.SubElement(el, "Unknown", {"index": str(i)})
+    if derivs:
+        el = ET.SubElement(ms, "Derivatives")
+        for i in derivs:
+            ET.SubElement(el, "Unknown", {"index": str(i)})
+    initial = sorted(outputs + derivs)
+    if initial:
+        el = ET.SubElement(ms, "InitialUnknowns")
+        for i in initial:
+            ET.SubElement(el, "Unknown", {"index": str(i)})
+    ET.indent(root, space="  ")
+    return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") \
+        + "\n"

@@ -1,0 +1,138 @@
+"""FMI 2.0 FMUs run by FMPy agree with the library's own simulation."""
+
+import os
+import zipfile
+
+import numpy as np
+import pytest
+
+from bondgraph import derive_equations, simulate
+from bondgraph.exceptions import ExportError
+from bondgraph.export.fmu import export_fmu
+from models.demo import dc_motor, msd
+
+fmpy = pytest.importorskip("fmpy")
+from fmpy.validation import validate_fmu  # noqa: E402
+
+TIGHT = 1e-10
+
+
+def run_fmu(path, kind, t_end, names, start_values=None, dt=None):
+    dt = dt or t_end / 50
+    r = fmpy.simulate_fmu(path, fmi_type=kind, stop_time=t_end, output_interval=dt,
+                          relative_tolerance=TIGHT, output=list(names),
+                          start_values=start_values or {})
+    return r
+
+
+def assert_agree(res, r, names, rel=1e-6):
+    for n in names:
+        ref = res[n]
+        scale = max(np.max(np.abs(ref)), 1e-300)
+        err = np.max(np.abs(r[n] - ref)) / scale
+        assert err < rel, f"{n}: relative difference {err:.2e}"
+
+
+@pytest.fixture(scope="module")
+def msd_fmu(tmp_path_factory):
+    eqs = derive_equations(msd())
+    path = str(tmp_path_factory.mktemp("fmu") / "msd.fmu")
+    export_fmu(eqs, path, kind="both")
+    return eqs, path
+
+
+def test_fmu_layout_and_validation(msd_fmu):
+    eqs, path = msd_fmu
+    assert validate_fmu(path) == []
+    with zipfile.ZipFile(path) as zf:
+        names = zf.namelist()
+        xml = zf.read("modelDescription.xml").decode()
+    assert "modelDescription.xml" in names and "sources/msd.c" in names
+    assert any(n.startswith("binaries/") and n.endswith("/msd.so") for n in names)
+    md = fmpy.read_model_description(path)
+    by_name = {v.name: v for v in md.modelVariables}
+    assert by_name["C_spring"].causality == "parameter"
+    assert by_name["C_spring"].variability == "tunable"
+    assert float(by_name["C_spring"].start) == 0.25
+    assert by_name["der(q_spring)"].derivative is by_name["q_spring"]
+    assert by_name["x"].causality == "output" and by_name["H"].causality == "output"
+    assert md.modelExchange is not None and md.coSimulation is not None
+    assert 'variableNamingConvention="flat"' in xml
+
+
+@pytest.mark.parametrize("kind", ["CoSimulation", "ModelExchange"])
+def test_msd_matches_native_and_parameters_act(msd_fmu, kind):
+    eqs, path = msd_fmu
+    names = ["p_mass", "q_spring", "x", "H"]
+    for params in ({}, {"C_spring": 0.5, "R_damper": 1.3}):
+        r = run_fmu(path, kind, 5.0, names, start_values=params)
+        res = simulate(eqs, (0.0, 5.0), t_eval=r["time"], params=params, rtol=TIGHT,
+                       atol=1e-12)
+        assert_agree(res, r, names)
+    # The parameters change the result (static deflection F c).
+    assert abs(r["q_spring"][-1] - 0.5) < 0.05
+
+
+def test_dc_motor_matches_native(tmp_path):
+    eqs = derive_equations(dc_motor())
+    path = str(tmp_path / "motor.fmu")
+    export_fmu(eqs, path, kind="both", units={"omega": "rad/s", "current": "A"})
+    assert validate_fmu(path) == []
+    names = ["p_La", "p_J", "omega", "current"]
+    for kind in ("CoSimulation", "ModelExchange"):
+        for params in ({}, {"e_V": 6.0}):
+            r = run_fmu(path, kind, 2.0, names, start_values=params)
+            res = simulate(eqs, (0.0, 2.0), t_eval=r["time"], params=params, rtol=TIGHT,
+                           atol=1e-12)
+            assert_agree(res, r, names)
+    # Halving the voltage halves the speed (the motor is linear).
+    r12 = run_fmu(path, "CoSimulation", 2.0, ["omega"])
+    r6 = run_fmu(path, "CoSimulation", 2.0, ["omega"], start_values={"e_V": 6.0})
+    np.testing.assert_allclose(r6["omega"][1:], 0.5 * r12["omega"][1:], rtol=1e-6)
+
+
+def test_case1_matches_native(tmp_path):
+    from models.drillstring import load
+    case, eqs, num = load(cache_root=str(tmp_path / "cache"))
+    path = str(tmp_path / "case1.fmu")
+    info = export_fmu(eqs, path, kind="both")
+    assert validate_fmu(path) == []
+    t_end = 0.1
+    names = list(eqs.state_names)
+    for kind in ("CoSimulation", "ModelExchange"):
+        for params in ({}, {"R_string.bottom_damping": 200.0}):
+            r = run_fmu(path, kind, t_end, names + ["H"], start_values=params, dt=0.01)
+            res = simulate(num, (0.0, t_end), t_eval=r["time"], params=params,
+                           rtol=TIGHT, atol=1e-12)
+            moving = [n for n in names if np.max(np.abs(res[n])) > 1e-12]
+            assert len(moving) > 10
+            assert_agree(res, r, moving)
+            still = [n for n in names if n not in moving]
+            assert np.max(np.abs([r[n] for n in still])) < 1e-9 if still else True
+    assert info.build_time > 0
+
+
+def test_unwritable_path_and_failed_build_leave_nothing(tmp_path):
+    eqs = derive_equations(msd())
+    blocker = tmp_path / "file.txt"
+    blocker.write_text("not a directory")
+    with pytest.raises(ExportError, match="is not a directory"):
+        export_fmu(eqs, str(blocker / "msd.fmu"))
+    target = tmp_path / "msd.fmu"
+    target.write_bytes(b"previous")
+    with pytest.raises(ExportError, match="compiling the generated C code failed"):
+        export_fmu(eqs, str(target), cc="false")
+    assert target.read_bytes() == b"previous"
+    assert sorted(os.listdir(tmp_path)) == ["file.txt", "msd.fmu"]
+
+
+def test_cli_writes_a_valid_fmu(cli, tmp_path):
+    out = tmp_path / "msd_me.fmu"
+    proc = cli("fmu", "models.demo:msd", "-o", str(out), "--kind", "me")
+    assert proc.returncode == 0, proc.stderr
+    assert "Model Exchange" in proc.stdout
+    assert validate_fmu(str(out)) == []
+    md = fmpy.read_model_description(str(out))
+    assert md.modelExchange is not None and md.coSimulation is None
+    bad = cli("fmu", "models.demo:msd", "-o", str(tmp_path / "x.txt"))
+    assert bad.returncode == 2 and "ending in .fmu" in bad.stderr
