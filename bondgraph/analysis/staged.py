@@ -99,8 +99,7 @@ class _Function:
             fn = "max" if func is sympy.Max else "min"
             lines.append(f"    m_{k} = {fn}({', '.join(printer.doprint(a) for a in args)})")
         if exprs:
-            temps, reduced = sympy.cse(exprs, symbols=sympy.numbered_symbols("_c", cls=sympy.Dummy),
-                                       optimizations=None, order="none")
+            temps, reduced = fast_cse(exprs)
             for i, (s, _) in enumerate(temps):
                 printer.names[s] = f"c_{i}"
             lines += [f"    {printer.names[s]} = {printer.doprint(e)}" for s, e in temps]
@@ -122,6 +121,23 @@ class _Function:
 
     def __call__(self, t, x, u, p, z, v):
         return self._fn(t, x, u, p, z, v)
+
+
+def fast_cse(exprs):
+    """Common subexpressions of ``exprs``: ``(replacements, reduced)``.
+
+    SymPy's ``cse`` first searches the whole forest for rewrites of negated
+    powers and products (``opt_cse``) even with ``optimizations=None``; on the
+    drill string's derivatives that search was three quarters of the time and
+    found nothing the printer needs. This runs the tree elimination alone
+    (falling back to ``cse`` if SymPy's internals move).
+    """
+    symbols = sympy.numbered_symbols("_c", cls=sympy.Dummy)
+    try:
+        from sympy.simplify.cse_main import tree_cse
+    except ImportError:           # pragma: no cover - SymPy internals moved
+        return sympy.cse(exprs, symbols=symbols, optimizations=None, order="none")
+    return tree_cse(list(exprs), symbols, opt_subs={}, order="none")
 
 
 def _table(eqs):
