@@ -7,6 +7,7 @@ the staged equations (:mod:`bondgraph.analysis.staged`).
 
 from .linearize import (BodeData, Linearization, Modes, OperatingPoint, equilibrium, linearize,
                         modes)
+from .port_hamiltonian import PortHamiltonian, port_hamiltonian
 
 __all__ = ["linearize", "Linearization", "equilibrium", "OperatingPoint", "modes", "Modes",
-           "BodeData"]
+           "BodeData", "port_hamiltonian", "PortHamiltonian"]

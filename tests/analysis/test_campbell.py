@@ -39,10 +39,11 @@ def test_zero_speed_gives_the_continuous_frequencies():
     for group, expected in (("lateral", np.repeat(lateral, 2)), ("axial", axial),
                             ("torsion", torsion)):
         wn, zeta = cd.group(group)
-        got = np.sort(wn[0][~np.isnan(wn[0])])
+        # The string's own modes (the top's springs ring at 4e4 rad/s and above).
+        string = ~np.isnan(wn[0]) & (wn[0] < 1e3)
         # The top is clamped by 1e13 N/m springs: the rest is (ω/ω_s)² ~ 1e-7.
-        np.testing.assert_allclose(got, np.sort(expected), rtol=1e-6)
-        np.testing.assert_allclose(zeta[0][~np.isnan(zeta[0])], 0.0, atol=1e-9)
+        np.testing.assert_allclose(np.sort(wn[0][string]), np.sort(expected), rtol=1e-6)
+        np.testing.assert_allclose(zeta[0][string], 0.0, atol=1e-9)
     assert cd.twist[0] == pytest.approx(0.0, abs=1e-12)
 
 
