@@ -309,9 +309,9 @@ def _vector(values, names, model, what):
 
 
 def _chol_solve(L, b):
-    from scipy.linalg import solve_triangular
-    y = solve_triangular(L, b, lower=True)
-    return solve_triangular(L.T, y, lower=False)
+    # numpy's solves: scipy's solve_triangular cost milliseconds a call on
+    # these small systems (thread start-up of the BLAS it calls).
+    return np.linalg.solve(L.T, np.linalg.solve(L, b))
 
 
 def unknown_output_message(eqs, name):
