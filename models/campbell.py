@@ -197,13 +197,13 @@ class CampbellDiagram:
     def plot(self, path=None, title="Campbell diagram", max_frequency=None):
         """Frequencies (top) and damping ratios (bottom) against speed, by group,
         with the lines ω = Ω and ω = 2Ω; saved atomically to ``path`` if given."""
-        import matplotlib
-        if path is not None:
-            matplotlib.use("Agg", force=False)
-        import matplotlib.pyplot as plt
-        fig, (a1, a2) = plt.subplots(2, 1, sharex=True, figsize=(8, 7))
-        colors = {"lateral": "tab:blue", "axial": "tab:green", "torsion": "tab:red",
-                  "support": "tab:gray", "drive": "tab:purple", "rigid": "tab:orange"}
+        # A Figure without pyplot: no backend is chosen or changed.
+        from matplotlib.figure import Figure
+        fig = Figure(figsize=(9.5, 7), layout="constrained")
+        a1, a2 = fig.subplots(2, 1, sharex=True)
+        # Lateral last: its modes sit on ω ≈ Ω with the rigid ones and must stay visible.
+        colors = {"rigid": "tab:orange", "support": "tab:gray", "drive": "tab:purple",
+                  "axial": "tab:green", "torsion": "tab:red", "lateral": "tab:blue"}
         for g, c in colors.items():
             wn, zeta = self.group(g)
             if np.all(np.isnan(wn)):
@@ -217,16 +217,17 @@ class CampbellDiagram:
             a1.set_ylim(0, max_frequency)
         a1.set_ylabel("natural frequency ω_n [rad/s]")
         a2.set_ylabel("damping ratio ζ")
+        # Linear near zero, where the lateral modes' small negative ratios are.
+        a2.set_yscale("symlog", linthresh=1e-2)
         a2.axhline(0.0, color="k", lw=0.8)
         a2.set_xlabel("rotary speed Ω [rad/s]")
         a1.set_title(title)
-        a1.legend(loc="upper left", fontsize=8, ncol=2)
+        a1.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
         for a in (a1, a2):
             a.grid(True, alpha=0.3)
         if path is not None:
             from bondgraph.plotting import save_figure
             save_figure(fig, path)
-            plt.close(fig)
         return fig
 
 

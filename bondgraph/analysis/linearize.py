@@ -338,11 +338,10 @@ class BodeData:
 
     def plot(self, path=None, title=None):
         """Magnitude and phase against frequency (matplotlib); saved to ``path`` if given."""
-        import matplotlib
-        if path is not None:
-            matplotlib.use("Agg", force=False)
-        import matplotlib.pyplot as plt
-        fig, (a1, a2) = plt.subplots(2, 1, sharex=True, figsize=(7, 6))
+        # A Figure without pyplot: no backend is chosen or changed.
+        from matplotlib.figure import Figure
+        fig = Figure(figsize=(7, 6))
+        a1, a2 = fig.subplots(2, 1, sharex=True)
         a1.semilogx(self.omega, self.magnitude_db)
         a1.set_ylabel("magnitude [dB]")
         a2.semilogx(self.omega, self.phase_deg)
@@ -354,7 +353,6 @@ class BodeData:
         if path is not None:
             from ..plotting import save_figure
             save_figure(fig, path)
-            plt.close(fig)
         return fig
 
 

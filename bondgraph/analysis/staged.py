@@ -26,14 +26,13 @@ linearised wrongly.
 """
 
 import dataclasses
-import math
 
 import numpy as np
 import sympy
 
 from ..exceptions import (MissingSymbolError, OperatingPointError, ParameterError,
                           UnsupportedModelError)
-from ..numeric.codegen import _Printer, check_symbols
+from ..numeric.codegen import check_symbols
 from .forward import DerivativeFunction
 
 __all__ = ["StagedModel", "staged_model", "KNOWN_FIELDS"]
