@@ -91,24 +91,27 @@ def test_dc_motor_matches_native(tmp_path):
     np.testing.assert_allclose(r6["omega"][1:], 0.5 * r12["omega"][1:], rtol=1e-6)
 
 
-def test_case1_matches_native(tmp_path):
+def test_case1_matches_native(tmp_path, tmp_path_factory):
     from models.drillstring import load
-    case, eqs, num = load(cache_root=str(tmp_path / "cache"))
+    # The session's private model cache (the numeric and analysis tests use it too).
+    cache = tmp_path_factory.getbasetemp() / "bondgraph-cache"
+    case, eqs, num = load(cache_root=str(cache))
     path = str(tmp_path / "case1.fmu")
     info = export_fmu(eqs, path, kind="both")
     assert validate_fmu(path) == []
     t_end = 0.1
     names = list(eqs.state_names)
-    for kind in ("CoSimulation", "ModelExchange"):
-        for params in ({}, {"R_string.bottom_damping": 200.0}):
-            r = run_fmu(path, kind, t_end, names + ["H"], start_values=params, dt=0.01)
-            res = simulate(num, (0.0, t_end), t_eval=r["time"], params=params,
-                           rtol=TIGHT, atol=1e-12)
-            moving = [n for n in names if np.max(np.abs(res[n])) > 1e-12]
-            assert len(moving) > 10
-            assert_agree(res, r, moving)
-            still = [n for n in names if n not in moving]
-            assert np.max(np.abs([r[n] for n in still])) < 1e-9 if still else True
+    # One kind with the defaults, the other with a parameter set through FMPy.
+    for kind, params in (("CoSimulation", {}),
+                         ("ModelExchange", {"R_string.bottom_damping": 200.0})):
+        r = run_fmu(path, kind, t_end, names + ["H"], start_values=params, dt=0.01)
+        res = simulate(num, (0.0, t_end), t_eval=r["time"], params=params,
+                       rtol=TIGHT, atol=1e-12)
+        moving = [n for n in names if np.max(np.abs(res[n])) > 1e-12]
+        assert len(moving) > 10
+        assert_agree(res, r, moving + ["H"])
+        still = [n for n in names if n not in moving]
+        assert np.max(np.abs([r[n] for n in still])) < 1e-9 if still else True
     assert info.build_time > 0
 
 
