@@ -83,14 +83,16 @@ def _point(model, x0, u0, params, outputs, param_inputs=()):
         x0 = x0.x
     p = sm.parameter_vector(params)
     x = sm.vector(x0, eqs.state_names, "state")
-    u0 = dict(zip(eqs.input_names, u0)) if u0 is not None and not isinstance(u0, dict) \
-        and len(np.atleast_1d(u0)) == len(eqs.input_names) else u0
-    given = dict(u0 or {}) if isinstance(u0, dict) or u0 is None else u0
-    if isinstance(given, dict):
+    if u0 is None:
+        u0 = {}
+    elif not isinstance(u0, dict) and len(np.atleast_1d(u0)) == len(eqs.input_names):
+        u0 = dict(zip(eqs.input_names, np.atleast_1d(u0)))     # the model's inputs only
+    if isinstance(u0, dict):
         # Parameter-inputs default to the parameter's value.
+        u0 = dict(u0)
         for n, i in zip(sm.param_inputs, sm._param_index):
-            given.setdefault(n, p[i])
-    u = sm.vector(given, sm.input_names, "input")
+            u0.setdefault(n, p[i])
+    u = sm.vector(u0, sm.input_names, "input")
     return eqs, sm, x, u, p
 
 

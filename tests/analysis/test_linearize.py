@@ -179,3 +179,31 @@ def test_case1_against_finite_differences_of_the_compiled_rhs():
     # The contact laws are switched on at this point: their stiffness shows in A.
     k = names.index("p_string.ds.qx1")
     assert abs(lin.A[k, names.index("q_string.ds.qx1")]) > 1e3
+
+
+def test_nonlinear_algebraic_loop_by_the_implicit_function_theorem():
+    # Se:e → 1{R1, R2: e = f³ + f} → 0{C:c}: 2 (f³ + f) = e − q/c, q̇ = f, so
+    # df/dq = −1/(2 c (3f² + 1)) and df/de = 1/(2 (3f² + 1)).
+    from scipy.optimize import brentq
+
+    from bondgraph import C, One, R, Zero
+    c, e0, q0 = 0.5, 2.0, 0.3
+    law = lambda f: f**3 + f  # noqa: E731
+    bg = BondGraph("nl")
+    bg.add(Se("src", Input("e")), One("j"), R("R1", law=law), R("R2", law=law), Zero("z"),
+           C("cap", c))
+    for a, b in (("src", "j"), ("j", "R1"), ("j", "R2"), ("j", "z"), ("z", "cap")):
+        bg.connect(a, b)
+    eqs = derive_equations(bg)
+    assert eqs.algebraic
+    lin = linearize(eqs, x0={"q_cap": q0}, u0={"e": e0}, outputs=["q_cap", "f_R1"])
+    f0 = brentq(lambda f: 2 * law(f) - (e0 - q0 / c), -10, 10, xtol=1e-15)
+    slope = 2 * (3 * f0**2 + 1)
+    np.testing.assert_allclose(lin.dx0, [f0], rtol=1e-12)
+    np.testing.assert_allclose(lin.A, [[-1 / (c * slope)]], rtol=1e-12)
+    np.testing.assert_allclose(lin.B, [[1 / slope]], rtol=1e-12)
+    np.testing.assert_allclose(lin.C, [[1.0], [-1 / (c * slope)]], rtol=1e-12)
+    np.testing.assert_allclose(lin.D, [[0.0], [1 / slope]], rtol=1e-12)
+    # Trim: the input that holds the charge at q0 at rest is e = q0/c.
+    op = equilibrium(eqs, x0={"q_cap": q0}, u0={"e": 1.0}, hold=["q_cap"], free_inputs=["e"])
+    assert op.u[0] == pytest.approx(q0 / c, rel=1e-12)

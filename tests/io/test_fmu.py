@@ -139,3 +139,25 @@ def test_cli_writes_a_valid_fmu(cli, tmp_path):
     assert md.modelExchange is not None and md.coSimulation is None
     bad = cli("fmu", "models.demo:msd", "-o", str(tmp_path / "x.txt"))
     assert bad.returncode == 2 and "ending in .fmu" in bad.stderr
+
+
+def test_algebraic_loop_model_with_an_input(tmp_path):
+    # The nonlinear loop (tests/core/test_errors.py): Newton on the algebraic
+    # unknowns inside the FMU, warm-started from the previous call.
+    from bondgraph import C, BondGraph, Input, One, R, Se, Zero
+    law = lambda f: f**3 + f  # noqa: E731
+    bg = BondGraph("nl")
+    bg.add(Se("src", Input("e")), One("j"), R("R1", law=law), R("R2", law=law), Zero("z"),
+           C("cap", 0.5))
+    for a, b in (("src", "j"), ("j", "R1"), ("j", "R2"), ("j", "z"), ("z", "cap")):
+        bg.connect(a, b)
+    eqs = derive_equations(bg)
+    assert eqs.algebraic
+    path = str(tmp_path / "nl.fmu")
+    export_fmu(eqs, path, kind="both", outputs=["f_R1", "H"])
+    assert validate_fmu(path) == []
+    for kind in ("CoSimulation", "ModelExchange"):
+        r = run_fmu(path, kind, 3.0, ["q_cap", "f_R1"], start_values={"e": 2.0})
+        res = simulate(eqs, (0.0, 3.0), t_eval=r["time"], inputs={"e": 2.0}, rtol=TIGHT,
+                       atol=1e-12)
+        assert_agree(res, r, ["q_cap", "f_R1"])

@@ -65,7 +65,7 @@ def platform_folder():
     return f"{name}{bits}"
 
 
-def _equations(model, options):
+def _equations(model):
     from ...equations import StateEquations, derive_equations
     if isinstance(model, StateEquations):
         return model
@@ -175,7 +175,7 @@ def export_fmu(model, path, kind="both", outputs=None, params=None, x0=None, uni
     if kind not in KINDS:
         raise ParameterError(f"export_fmu: kind={kind!r}; expected one of {list(KINDS)}")
     path = _check_destination(path)
-    eqs = _equations(model, {})
+    eqs = _equations(model)
     from ...analysis.staged import check_supported
     check_supported(eqs, "FMU export")
     out_names = _outputs(eqs, outputs)

@@ -190,7 +190,7 @@ BG_EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2Stri
 {
     (void)resources; (void)visible;
     if (!functions || !functions->allocateMemory || !functions->freeMemory) return NULL;
-    if (type != @TYPE_OK@) {
+    if (@TYPE_REFUSED@) {
         if (functions->logger)
             functions->logger(functions->componentEnvironment, name ? name : "?", fmi2Error,
                               "logStatusError", "this FMU does not support %s",
@@ -574,14 +574,13 @@ def fmi2_source(guid, kinds, p_defaults, x_start, outputs_c, n_outputs, atol_fac
     atol_factor : float
         Co-Simulation: absolute tolerance = ``atol_factor`` × relative tolerance.
     """
-    type_ok = {"me": "fmi2ModelExchange", "cs": "fmi2CoSimulation"}.get(kinds)
-    # Both kinds: any type is accepted (the test below is then always false).
-    type_check = type_ok if type_ok else "type"
+    refused = {"me": "type != fmi2ModelExchange", "cs": "type != fmi2CoSimulation",
+               "both": "0"}[kinds]
     text = (_TEMPLATE.replace("@NY@", str(int(n_outputs)))
             .replace("@GUID@", guid)
             .replace("@P_DEFAULTS@", _doubles(p_defaults))
             .replace("@X_START@", _doubles(x_start))
             .replace("@OUTPUTS@", outputs_c)
-            .replace("@TYPE_OK@", type_check)
+            .replace("@TYPE_REFUSED@", refused)
             .replace("@ATOL_FACTOR@", repr(float(atol_factor))))
     return FMI2_DECLARATIONS + text
