@@ -28,10 +28,20 @@ from .exceptions import (BondGraphError, CacheError, CausalityConflictError, Inv
                          UnresolvableError, ValidationError)
 from .graph import Bond, BondGraph
 from .simulate import SimulationResult, simulate
-from .analysis import equilibrium, linearize
 from .symbols import Input, inputs, t
 
 __version__ = "0.1.0"
+
+#: Imported on first use (PEP 562): the analysis package costs ~30 ms of import
+#: time that a simulation-only start need not pay.
+_LAZY = {"linearize": "analysis", "equilibrium": "analysis"}
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        import importlib
+        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    raise AttributeError(f"module 'bondgraph' has no attribute {name!r}")
 
 __all__ = [
     "BondGraph", "Bond", "Port", "Element", "Se", "Sf", "MSe", "MSf", "R", "C", "I",
