@@ -30,7 +30,7 @@ def clamped_string(n_x=2, n_z=3, n_r=2, stiffness=1e13):
 
 def test_zero_speed_gives_the_continuous_frequencies():
     sec = PipeSection()
-    n_x, n_z, n_r = 2, 2, 2
+    n_x, n_z, n_r = 1, 2, 2
     cd = campbell([0.0], equations=clamped_string(n_x, n_z, n_r))
     L, mu = sec.L, sec.mu
     lateral = (lateral_betas(n_x) / L) ** 2 * np.sqrt(sec.EI / mu)

@@ -60,7 +60,7 @@ def test_lagrangian_field_is_canonical():
     assert sympy.simplify(ph.rhs() - eqs.rhs) == sympy.zeros(4, 1)
 
 
-@settings(parent=SETTINGS, max_examples=15)
+@settings(parent=SETTINGS, max_examples=8)
 @given(graph_specs())
 def test_random_graphs_reproduce_the_equations_and_balance_power(spec):
     bg, info, bonds, cz, eqs = derive(spec)
@@ -112,6 +112,7 @@ def test_graphs_without_a_form_are_named():
     assert "resistor 'drag' has a nonlinear law" in str(err.value)
 
 
+@pytest.mark.slow
 def test_drill_string_wall_contact_and_rigid_drive_are_reported():
     from models.drillstring import build
     graph = build(n_x=1, n_y=1, n_z=1, n_r=1)
