@@ -43,7 +43,10 @@ __all__ = ["StagedModel", "staged_model", "KNOWN_FIELDS"]
 KNOWN_FIELDS = frozenset({
     "name", "time", "states", "inputs", "parameters", "defaults", "rhs", "velocities",
     "mass_matrix", "momenta", "algebraic", "residuals", "energy", "outputs", "causality",
-    "bond_values"})
+    "bond_values",
+    # {u: u̇}: both are ordinary inputs; linearised as independent inputs (B has a
+    # column for u̇), and an FMU takes u̇ as an input variable of its own.
+    "input_derivatives"})
 
 
 def check_supported(eqs, what):

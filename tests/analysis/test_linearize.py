@@ -207,3 +207,30 @@ def test_nonlinear_algebraic_loop_by_the_implicit_function_theorem():
     # Trim: the input that holds the charge at q0 at rest is e = q0/c.
     op = equilibrium(eqs, x0={"q_cap": q0}, u0={"e": 1.0}, hold=["q_cap"], free_inputs=["e"])
     assert op.u[0] == pytest.approx(q0 / c, rel=1e-12)
+
+
+def test_nonlinear_storage_in_derivative_causality_and_a_derivative_input():
+    # Sf:v (derivative input a) → 1{I: f = p + p³, R, C}: p solves p + p³ = v and
+    # the inertia's effort is a/(1 + 3p²); dp/dv = 1/(1 + 3p²).
+    from scipy.optimize import brentq
+
+    from bondgraph import C, One, R, Sf
+    g = BondGraph("nldep")
+    g.add(Sf("v", Input("v", derivative="a")), One("j"), I_law("mass"), R("b", 0.3),
+          C("k", 0.5))
+    for a, b in (("v", "j"), ("j", "mass"), ("j", "b"), ("j", "k")):
+        g.connect(a, b)
+    eqs = derive_equations(g)
+    lin = linearize(eqs, x0=[0.2], u0={"v": 0.6, "a": 0.5}, outputs=["e_mass"])
+    p = brentq(lambda s: s + s**3 - 0.6, 0, 1, xtol=1e-15)
+    s = 1 + 3 * p**2
+    assert lin.input_names == ("a", "v")
+    np.testing.assert_allclose(lin.A, [[0.0]])
+    np.testing.assert_allclose(lin.B, [[0.0, 1.0]])          # q̇_k = v
+    np.testing.assert_allclose(lin.y0, [0.5 / s], rtol=1e-12)
+    np.testing.assert_allclose(lin.D, [[1 / s, -0.5 * 6 * p / s**3]], rtol=1e-10)
+
+
+def I_law(name):
+    from bondgraph import I
+    return I(name, law=lambda p: p + p**3)

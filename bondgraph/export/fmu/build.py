@@ -218,9 +218,11 @@ def export_fmu(model, path, kind="both", outputs=None, params=None, x0=None, uni
         u = units.get(f"der({s})") or (f"{units[s]}/s" if s in units else None)
         variables.append(Variable(f"der({s})", vr, "local", derivative=s, unit=u))
         vr += 1
+    carried = {d.name: u.name for u, d in getattr(eqs, "input_derivatives", {}).items()}
     for s in eqs.input_names:
+        desc = f"time derivative of the input '{carried[s]}'" if s in carried else "input"
         variables.append(Variable(s, vr, "input", start=0.0, unit=units.get(s),
-                                  description="input"))
+                                  description=desc))
         vr += 1
     for s, value in zip(eqs.parameter_names, p_values):
         variables.append(Variable(s, vr, "parameter", variability="tunable", initial="exact",
