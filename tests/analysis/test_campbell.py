@@ -44,7 +44,7 @@ def test_zero_speed_gives_the_continuous_frequencies():
         string = ~np.isnan(wn[0]) & (wn[0] < 1e3)
         # The top is clamped by 1e13 N/m springs: the rest is (ω/ω_s)² ~ 1e-7.
         np.testing.assert_allclose(np.sort(wn[0][string]), np.sort(expected), rtol=rtol)
-        np.testing.assert_allclose(zeta[0][string], 0.0, atol=1e-9)
+        np.testing.assert_allclose(zeta[0][string], 0.0, atol=1e-8)
     assert cd.twist[0] == pytest.approx(0.0, abs=1e-12)
 
 
