@@ -119,11 +119,14 @@ def plot_histogram(result, metric, level=None, bins=None, path=None, title=None,
     the fraction above it (and its 95 % interval) in the legend."""
     from matplotlib.figure import Figure
     v = _metric(result, metric)[np.asarray(result.ok)]
+    # Infinite values (a bit that never turned: severity inf) are counted, not
+    # binned; they still count as above any level.
+    finite = v[np.isfinite(v)]
     labels = labels or {}
     fig = Figure(figsize=(7.0, 4.2))
     ax = fig.subplots()
-    if v.size:
-        ax.hist(v, bins=bins or max(10, min(60, int(np.sqrt(v.size)) + 1)),
+    if finite.size:
+        ax.hist(finite, bins=bins or max(10, min(60, int(np.sqrt(finite.size)) + 1)),
                 color="tab:blue", alpha=0.8)
     if level is not None:
         p, lo, hi = exceedance(result, metric, level)
@@ -134,7 +137,8 @@ def plot_histogram(result, metric, level=None, bins=None, path=None, title=None,
     ax.set_ylabel("points")
     n_failed = result.n_failed
     ax.set_title(title or f"{metric}: {v.size} points" +
-                 (f" ({n_failed} failed)" if n_failed else ""))
+                 (f" ({n_failed} failed)" if n_failed else "") +
+                 (f", {v.size - finite.size} infinite" if finite.size < v.size else ""))
     fig.tight_layout()
     if path is not None:
         save_figure(fig, path)
