@@ -20,8 +20,11 @@ import os as _os
 _os.environ.setdefault("SYMPY_CACHE_SIZE", "100000")
 
 from .causality import CausalityResult, assign_causality
-from .elements import (GY, MGY, MTF, TF, C, CField, Element, I, ICField, IField, MSe, MSf,
-                       MultiportTF, One, Port, R, RField, Se, Sf, StickSlip, Zero)
+from .elements import (GY, MGY, MTF, PID, TF, Block, C, CField, Constant, Derivative,
+                       EffortSensor, Element, ExpressionBlock, FirstOrder, FlowSensor, Gain, I,
+                       ICField, IField, Integrator, Lookup, MSe, MSf, MultiportTF, One, Port, R,
+                       RField, Saturation, SecondOrder, Se, Sf, Signal, StickSlip, Sum,
+                       TransferFunction, Zero)
 from .equations import StateEquations, derive_equations
 from .exceptions import (BondGraphError, CacheError, CausalityConflictError, InvalidPortError,
                          MissingSymbolError, ParameterError, SimulationError,
@@ -46,7 +49,9 @@ def __getattr__(name):
 
 __all__ = [
     "BondGraph", "Bond", "Port", "Element", "Se", "Sf", "MSe", "MSf", "R", "RField", "StickSlip",
-    "C", "I", "CField", "IField", "ICField", "TF", "GY", "MTF", "MGY", "MultiportTF", "Zero", "One",
+    "C", "I", "CField", "Signal", "Block", "Gain", "Sum", "Integrator", "TransferFunction",
+    "FirstOrder", "SecondOrder", "Derivative", "Saturation", "Lookup", "PID", "ExpressionBlock",
+    "Constant", "EffortSensor", "FlowSensor", "IField", "ICField", "TF", "GY", "MTF", "MGY", "MultiportTF", "Zero", "One",
     "assign_causality", "CausalityResult", "derive_equations", "StateEquations",
     "Input", "inputs", "t", "Delayed", "simulate", "SimulationResult", "linearize",
     "equilibrium",

@@ -312,6 +312,28 @@ class _Assigner:
                                tuple(derivative), tuple(states), loops,
                                _setter=dict(enumerate(self.setter)))
 
+    def _signal_edges(self, g, el, outs, ins, owner):
+        """Signals in the causal graph: a block's outputs depend on the inputs it
+        feeds through; a sensor's output on the variable it reads; an element's
+        power outputs on the signals that modulate it."""
+        feed = el.feedthrough() if hasattr(el, "feedthrough") else None
+        for o in el.signal_outputs:
+            node = ("sig", el.name, o)
+            owner[node] = el
+            g.add_node(node)
+            if feed is not None:
+                for i in feed.get(o, ()):
+                    g.add_edge(("sig-in", el.name, i), node)
+            else:                           # a sensor reads what comes into its port
+                for i, _ in ins:
+                    g.add_edge(i, node)
+        if feed is None:
+            for i in el.signal_inputs:
+                for o, _ in outs:
+                    g.add_edge(("sig-in", el.name, i), o)
+        for i in el.signal_inputs:
+            owner[("sig-in", el.name, i)] = el
+
     def loops(self, elements, effort_out, derivative):
         """Zero-order cycles of the causal signal graph between bond variables."""
         g = nx.DiGraph()
@@ -331,9 +353,10 @@ class _Assigner:
                 ins.append((v(port, "f" if eo[p] else "e"), p))
             for o, _ in outs:
                 owner[o] = el
+            self._signal_edges(g, el, outs, ins, owner)
             if isinstance(rule, Preferred) or (isinstance(rule, Fixed)
                                                and not isinstance(el, MultiportTF)):
-                continue  # outputs depend on states or time only
+                continue  # outputs depend on states or time (or signals) only
             if isinstance(rule, ExactlyOne):
                 strong = next(p for p in ports if eo[p] == rule.value)
                 for o, p in outs:
@@ -365,6 +388,9 @@ class _Assigner:
                     for i, q in ins:
                         if i[1] == o[1] and q != p:
                             g.add_edge(i, o)
+        for lk in getattr(self.flat, "links", ()):
+            # A link makes the input's value the output's.
+            g.add_edge(("sig",) + tuple(lk.source), ("sig-in",) + tuple(lk.target))
         loops = []
         order = {name: i for i, name in enumerate(self.flat.elements)}
         for comp in nx.strongly_connected_components(g):

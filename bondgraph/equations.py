@@ -73,6 +73,7 @@ from .causality import assign_causality
 from .delay import Delayed
 from .elements.fields import ICField
 from .elements.friction import StickSlip
+from .elements.signals import Block, Signal
 from .elements.storage import _Storage
 from .exceptions import BondGraphError, ParameterError, UnresolvableError
 from .symbols import Input, t as TIME
@@ -316,9 +317,31 @@ class _Deriver:
                                      f"'{el.name}' and before)")
             assigned[var] = expr
 
+        # Signals: every output is a variable resolved with the bond variables;
+        # an input is the variable of the output linked to it.
+        self.sig = {(name, o): sympy.Dummy(f"s_{name}.{o}")
+                    for name, el in self.elements.items() for o in el.signal_outputs}
+        fed = {tuple(lk.target): self.sig[tuple(lk.source)]
+               for lk in getattr(self.flat, "links", ())}
+        base = 2 * len(self.e)
+        self.var_order.update({v: base + i for i, v in enumerate(self.sig.values())})
+        self._sig_owner = {v: name for (name, _), v in self.sig.items()}
+        self._sig_sub = {}
         for el in self.elements.values():
             pv = self.pv(el)
             eo = self.cz.effort_out[el.name]
+            ins = {p: fed[(el.name, p)] for p in el.signal_inputs}
+            if ins:
+                self._sig_sub[el.name] = {Signal(p): v for p, v in ins.items()}
+            if isinstance(el, Block):
+                outs, block_rates = el.signal_laws(ins)
+                for o, expr in outs.items():
+                    put(self.sig[(el.name, o)], sympy.sympify(expr), el)
+                rates.extend(block_rates)
+                continue
+            if hasattr(el, "sensed"):
+                for o, expr in el.sensed(pv).items():
+                    put(self.sig[(el.name, o)], expr, el)
             if el.name in derivative:
                 self._dependent(el, pv, eo, put, dependents)
                 continue
@@ -336,9 +359,9 @@ class _Deriver:
             laws = el.laws(pv, eo)
             if isinstance(laws, tuple):          # storage: (outputs, rates)
                 laws, el_rates = laws
-                rates.extend(el_rates)
+                rates.extend(_signals(el_rates, ins))
                 energy_terms.append(el.energy)
-            for law in laws:
+            for law in _signals(laws, ins):
                 (kind, pname), expr = law[0], law[1]
                 k, sign = self.bond_of[el._ports[pname]]
                 var = self.e[k] if kind == "e" else self.f[k]
@@ -353,6 +376,9 @@ class _Deriver:
         if missing:
             raise BondGraphError(f"internal error: bond variables left unassigned on "
                                  f"bonds {missing}")
+        unset = [f"{n}.{o}" for (n, o), v in self.sig.items() if v not in assigned]
+        if unset:
+            raise BondGraphError(f"internal error: signal outputs {unset} have no value")
         values, z, residuals = self._resolve(assigned, implicit)
 
         rates = [(s, _sub(expr, values)) for s, expr in rates]
@@ -374,6 +400,16 @@ class _Deriver:
                 velocities.extend(el.v)
                 blocks.append(M)
                 momenta.extend(b)
+        absorbed_D = set(Ds_absorbed)
+        for state, expr in rates:
+            if expr.free_symbols & absorbed_D:
+                names = [d.name for d, D, _ in absorbed if D in expr.free_symbols]
+                raise UnresolvableError(
+                    f"the rate of {state} depends on the effort of {names}, an inertia in "
+                    f"derivative causality that joins an IC-field's mass matrix: that effort "
+                    f"needs the field's accelerations. Put a compliance between them (a "
+                    f"coupling spring) or sense another variable (a motor's own torque)",
+                    names)
         rates = [(s, _sub(expr, Ds_absorbed)) for s, expr in rates]
         rates = sorted(rates + field_rates, key=lambda r: self.order[r[0]])
 
@@ -395,6 +431,10 @@ class _Deriver:
 
         all_D = set(Ds_absorbed) | set(D_values)
         outputs = self._outputs(values, D_values, set(Ds_absorbed))
+        for (name, o), var in self.sig.items():
+            value = _sub(values[var], D_values)
+            if not value.free_symbols & set(Ds_absorbed):
+                outputs[f"s_{name}.{o}"] = value
         outputs = {k: self._delay_sub(v) for k, v in outputs.items()}
         switching = self._switching(switching, values, D_values, Ds_absorbed, rhs, mass, mom,
                                     res)
@@ -484,7 +524,10 @@ class _Deriver:
         for el, tau, flow_var in found:
             flow = _sub(_sub(_sub(flow_var, values), D_values), Ds_absorbed)
             flow = self._delay_sub(flow)
-            slip, static, band = (self._delay_sub(e) for e in el.switching_law(flow))
+            sub = self._sig_sub.get(el.name, {})
+            slip, static, band = (self._delay_sub(_sub(_sub(e.xreplace(sub), values),
+                                                       D_values))
+                                  for e in el.switching_law(flow))
             for label, m in (("mass matrix", mass), ("momenta", mom),
                              ("algebraic residuals", res)):
                 if m is not None and any(e.has(tau) for e in m):
@@ -606,8 +649,10 @@ class _Deriver:
         values.update({var: local[var] for var in nodes})
 
     def _loop_elements(self, nodes):
-        bonds = {self.e.index(v) if v in self.e else self.f.index(v) for v in nodes}
-        names = []
+        owners = getattr(self, "_sig_owner", {})
+        bonds = {self.e.index(v) if v in self.e else self.f.index(v) for v in nodes
+                 if v not in owners}
+        names = list(dict.fromkeys(owners[v] for v in nodes if v in owners))
         for k in sorted(bonds):
             b = self.flat.bonds[k]
             for p in (b.tail, b.head):
@@ -848,6 +893,22 @@ def _check_input_names(inputs, model):
                 f"derivative ({', '.join(repr(d) if d else 'none' for d in decl)}); "
                 f"declare it the same way everywhere")
         seen[u.name] = u
+
+
+def _signals(laws, ins):
+    """Element laws with their Signal placeholders replaced by the variables of
+    the outputs linked to them."""
+    if not ins:
+        return laws
+    sub = {Signal(p): v for p, v in ins.items()}
+    out = []
+    for law in laws:
+        law = list(law)
+        for i in range(1, len(law)):
+            if isinstance(law[i], sympy.Basic):
+                law[i] = law[i].xreplace(sub)
+        out.append(tuple(law))
+    return out
 
 
 def _solve_linear(A, b, message, names):

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 from .elements.base import Element, Port, check_name
 from .exceptions import InvalidPortError, ValidationError
 
-__all__ = ["BondGraph", "Bond", "FlatGraph"]
+__all__ = ["BondGraph", "Bond", "Link", "FlatGraph"]
 
 
 @dataclass(frozen=True)
@@ -38,6 +38,31 @@ class Bond:
 
     def __str__(self):
         return f"{self.tail} → {self.head}"
+
+
+@dataclass(frozen=True)
+class SignalEnd:
+    """A signal port of an element: ``element.port`` (an input or an output)."""
+    element: Element
+    port: str
+
+    def __str__(self):
+        return f"{self.element.name}.{self.port}"
+
+
+@dataclass(frozen=True)
+class Link:
+    """A signal link from an output ``source`` to an input ``target`` (each a
+    :class:`SignalEnd`, or in a flat graph ``(element name, port)``)."""
+    source: object
+    target: object
+
+    def __str__(self):
+        return f"{_end_str(self.source)} -> {_end_str(self.target)}"
+
+
+def _end_str(end):
+    return f"{end[0]}.{end[1]}" if isinstance(end, tuple) else str(end)
 
 
 @dataclass(frozen=True)
@@ -71,6 +96,8 @@ class FlatGraph:
     origin: dict
     #: the graph's declared outputs
     outputs: dict
+    #: signal links, ``Link((source element, port), (target element, port))``
+    links: tuple = ()
 
 
 class BondGraph:
@@ -89,6 +116,7 @@ class BondGraph:
         self._bonds = []
         self._exposed = {}
         self._outputs = {}
+        self._links = []
         self._version = 0
         self._flat = None
 
@@ -128,6 +156,9 @@ class BondGraph:
             el = self._elements.pop(name)
             self._bonds = [b for b in self._bonds
                            if not (_owner(b.tail) is el or _owner(b.head) is el)]
+            self._links = [lk for lk in self._links
+                           if not any(getattr(e, "element", None) is el
+                                      for e in (lk.source, lk.target))]
         elif name in self._submodels:
             # Keep `version` increasing: it sums the sub-models' versions (see
             # `version`), so the removed one's share stays in our own count.
@@ -135,6 +166,9 @@ class BondGraph:
             self._bonds = [b for b in self._bonds
                            if not any(isinstance(p, _SubPort) and p.instance == name
                                       for p in (b.tail, b.head))]
+            self._links = [lk for lk in self._links
+                           if not any(isinstance(e, _SubPort) and e.instance == name
+                                      for e in (lk.source, lk.target))]
         else:
             raise InvalidPortError(f"'{self.name}' has no element or sub-model '{name}'")
         self._touch()
@@ -150,6 +184,51 @@ class BondGraph:
         self._bonds.append(bond)
         self._touch()
         return bond
+
+    def link(self, source, target):
+        """Link the signal output ``source`` to the signal input ``target``
+        (strings ``"element.port"`` or ``"instance.port"`` for a sub-model's
+        exposed signal port; an element with one output may be named alone).
+        Problems are reported by :meth:`validate`, with every other one."""
+        lk = Link(self._resolve_signal(source, "output"), self._resolve_signal(target, "input"))
+        self._links.append(lk)
+        self._touch()
+        return lk
+
+    def unlink(self, link):
+        """Remove a link returned by :meth:`link`."""
+        try:
+            self._links.remove(link)
+        except ValueError:
+            raise InvalidPortError(f"link {link} is not in '{self.name}'") from None
+        self._touch()
+
+    def _resolve_signal(self, spec, direction):
+        if isinstance(spec, Element):
+            spec = spec.name
+        if not isinstance(spec, str):
+            return _Unresolved(repr(spec), f"{spec!r} is not a signal port; expected "
+                                           f"'element.port'")
+        head, _, tail = spec.partition(".")
+        if head in self._elements:
+            el = self._elements[head]
+            ports = el.signal_outputs if direction == "output" else el.signal_inputs
+            if not tail and len(ports) == 1:
+                tail = ports[0]
+            if tail in ports:
+                return SignalEnd(el, tail)
+            return _Unresolved(spec, f"'{head}' ({el.kind}) has no signal {direction} "
+                                     f"'{tail}'; its signal {direction}s are "
+                                     f"{list(ports) or 'none'}")
+        if head in self._submodels:
+            sub = self._submodels[head]
+            if tail in sub._exposed:
+                return _SubPort(head, tail)
+            return _Unresolved(spec, f"sub-model '{head}' exposes no port '{tail}'; it "
+                                     f"exposes {sorted(sub._exposed) or 'none'}")
+        known = sorted(self._elements) + sorted(self._submodels)
+        return _Unresolved(spec, f"unknown element '{head}' in '{spec}'; "
+                                 f"'{self.name}' has {known or 'no elements'}")
 
     def disconnect(self, bond):
         """Remove a bond returned by :meth:`connect`."""
@@ -240,6 +319,11 @@ class BondGraph:
         return tuple(self._bonds)
 
     @property
+    def links(self):
+        """The top-level signal links (a tuple)."""
+        return tuple(self._links)
+
+    @property
     def exposed(self):
         """Exposed port names and the internal ports they stand for."""
         return dict(self._exposed)
@@ -302,17 +386,18 @@ class BondGraph:
 
     def _flatten_collect(self):
         """The flat snapshot of the bonds that resolve, and the problems found."""
-        elements, bonds, origin, problems = {}, [], {}, []
-        _flatten_into(self, "", {}, elements, bonds, origin, problems)
+        elements, bonds, origin, problems, links = {}, [], {}, [], []
+        _flatten_into(self, "", {}, elements, bonds, origin, problems, links=links)
         return FlatGraph(self.name, elements, tuple(bonds), self.version, origin,
-                         dict(self._outputs)), problems
+                         dict(self._outputs), tuple(links)), problems
 
 
 def _owner(port):
     return port.element if isinstance(port, Port) else None
 
 
-def _flatten_into(graph, prefix, mapping, elements, bonds, origin, problems, stack=()):
+def _flatten_into(graph, prefix, mapping, elements, bonds, origin, problems, stack=(),
+                  links=None):
     """Copy graph's elements (renamed with prefix) into `elements`; returns a
     function mapping the graph's own port objects/specs to flat ports."""
     if graph in stack:
@@ -335,7 +420,7 @@ def _flatten_into(graph, prefix, mapping, elements, bonds, origin, problems, sta
     sub_ports = {}
     for inst, sub in graph._submodels.items():
         sub_ports[inst] = _flatten_into(sub, f"{prefix}{inst}.", renames, elements, bonds,
-                                        origin, problems, stack)
+                                        origin, problems, stack, links)
 
     def flat_port(p):
         if isinstance(p, _Unresolved):
@@ -355,6 +440,30 @@ def _flatten_into(graph, prefix, mapping, elements, bonds, origin, problems, sta
         if t is not None and h is not None:
             bonds.append(Bond(t, h))
 
+    def flat_signal(end, link):
+        if isinstance(end, _Unresolved):
+            problems.append(f"in '{graph.name}': link {link} end '{end.spec}': {end.problem}")
+            return None
+        if isinstance(end, _SubPort):
+            resolver = sub_ports.get(end.instance, {})
+            target = resolver.get(end.name) if isinstance(resolver, dict) else None
+            if target is None:
+                problems.append(f"in '{graph.name}': '{end}' is not an exposed port")
+                return None
+            got = target()
+            if not isinstance(got, tuple):
+                problems.append(f"in '{graph.name}': '{end}' is a power port; a link needs a "
+                                f"signal port")
+                return None
+            return got
+        return (local[end.element.name].name, end.port)
+
+    if links is not None:
+        for lk in graph._links:
+            src, dst = flat_signal(lk.source, lk), flat_signal(lk.target, lk)
+            if src is not None and dst is not None:
+                links.append(Link(src, dst))
+
     exposed = {}
     for name, spec in graph._exposed.items():
         head, _, rest = spec.partition(".")
@@ -365,6 +474,9 @@ def _flatten_into(graph, prefix, mapping, elements, bonds, origin, problems, sta
             elif rest in el._ports or (not rest and len(el.port_names) == 1):
                 port = el._ports[rest] if rest else el._ports[el.port_names[0]]
                 exposed[name] = (lambda port=port: port)
+            elif rest in el.signal_inputs or rest in el.signal_outputs:
+                # A signal port: resolved to (flat element name, port).
+                exposed[name] = (lambda el=el, rest=rest: (el.name, rest))
             else:
                 problems.append(f"in '{graph.name}': exposed port '{name}' names '{spec}', "
                                 f"which is not a port of '{head}'")
@@ -377,7 +489,7 @@ def _flatten_into(graph, prefix, mapping, elements, bonds, origin, problems, sta
 
 
 def _structural_problems(flat):
-    problems = []
+    problems = _signal_problems(flat)
     count = {}
     for b in flat.bonds:
         for p in (b.tail, b.head):
@@ -396,4 +508,30 @@ def _structural_problems(flat):
             elif n > 1:
                 problems.append(f"port '{p}' ({el.kind}) is bonded {n} times; "
                                 f"expected exactly one bond")
+    return problems
+
+
+def _signal_problems(flat):
+    """Every signal input linked exactly once, from an output."""
+    problems, count = [], {}
+    els = flat.elements
+    for lk in flat.links:
+        (se, sp), (te, tp) = lk.source, lk.target
+        if sp not in els[se].signal_outputs:
+            problems.append(f"link {lk}: '{se}.{sp}' is not a signal output (its outputs are "
+                            f"{list(els[se].signal_outputs) or 'none'})")
+        if tp not in els[te].signal_inputs:
+            problems.append(f"link {lk}: '{te}.{tp}' is not a signal input (its inputs are "
+                            f"{list(els[te].signal_inputs) or 'none'})")
+            continue
+        count[(te, tp)] = count.get((te, tp), 0) + 1
+    for name, el in els.items():
+        for p in el.signal_inputs:
+            n = count.get((name, p), 0)
+            if n == 0:
+                problems.append(f"signal input '{name}.{p}' ({el.kind}) is not linked; "
+                                f"expected a link from a signal output")
+            elif n > 1:
+                problems.append(f"signal input '{name}.{p}' ({el.kind}) is linked {n} "
+                                f"times; expected exactly one link")
     return problems

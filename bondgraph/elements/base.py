@@ -179,6 +179,16 @@ class Element:
         """The element's state symbols (empty for elements without storage)."""
         return ()
 
+    #: Signal outputs (blocks and sensors have them; see elements.signals).
+    signal_outputs = ()
+
+    @property
+    def signal_inputs(self):
+        """Signal inputs: the names of the :class:`~bondgraph.elements.signals.Signal`
+        placeholders in the element's expressions (a modulated source's)."""
+        from .signals import signal_inputs_of
+        return signal_inputs_of(self)
+
     def _param(self, value, symbol_name, what, **checks):
         from ..symbols import as_parameter
         expr, defaults = as_parameter(value, symbol_name, self.name, what, **checks)

@@ -1,0 +1,491 @@
+"""Signals: blocks, sensors and signal-modulated elements, as in 20-sim's mix of
+block diagrams and bond graphs.
+
+A *signal* carries a value in one direction, from a block's output port to
+the input ports it is linked to (:meth:`bondgraph.BondGraph.link`); it carries
+no power. Three kinds of element touch signals:
+
+* **blocks** (:class:`Block` and the library below): signal inputs, signal
+  outputs, and states of their own (an integrator's, a filter's). Their
+  outputs are expressions of their inputs, states, parameters and time;
+* **sensors** (:class:`EffortSensor`, 20-sim's ``De``; :class:`FlowSensor`,
+  ``Df``): one power port that takes no power (a ``De`` on a 0-junction
+  draws no flow, a ``Df`` on a 1-junction sets no effort) and one signal
+  output, the effort or flow there;
+* **modulated elements**: any element whose expressions contain a
+  :class:`Signal` placeholder, ``MSe("motor", Signal("u"))``, gets a signal
+  input of that name. Modulated sources, MTF, MGY and resistors take signals
+  this way.
+
+Every number given to a block is a named parameter (``K_<block>``, ...) that a
+parameter study changes without a rebuild. Blocks' states are ordinary states
+of the state equations; signals are resolved with the bond variables, so an
+algebraic loop through signals is found, reported by name (causality report)
+and solved like any other (:mod:`bondgraph.equations`).
+
+Each block's law, in its own input symbols ``u`` and states ``x``::
+
+    Gain           y = K u
+    Sum            y = sum_i sign_i u_i
+    Integrator     x' = K u, y = x
+    TransferFunction  y = N(s)/D(s) u, controllable canonical form, deg N <= deg D
+    FirstOrder     T x' = K u - x, y = x                       (K / (T s + 1))
+    SecondOrder    low-, band- or high-pass with w_n and zeta
+    Derivative     y = (u - x)/T, x' = (u - x)/T               (s / (T s + 1))
+    Saturation     y = min(max(u, lo), hi)
+    Lookup         y = piecewise-linear interpolation of a table
+    PID            u_c = K_p e + x + K_d (derivative of the filtered e),
+                   y = sat(u_c), x' = K_i e + (y - u_c)/T_t   (back-calculation)
+    ExpressionBlock  any outputs (and state rates) given as SymPy expressions
+"""
+
+import sympy
+
+from ..exceptions import ParameterError
+from .base import Element, Fixed, check_name
+
+__all__ = ["Signal", "Block", "Gain", "Sum", "Integrator", "TransferFunction", "FirstOrder",
+           "SecondOrder", "Derivative", "Saturation", "Lookup", "PID", "ExpressionBlock",
+           "Constant", "EffortSensor", "FlowSensor", "signal_inputs_of"]
+
+
+class Signal(sympy.Symbol):
+    """The value of an element's signal input ``name``, inside its expressions:
+    ``MSe("motor", Signal("torque"))``. A symbol class of its own, so it never
+    equals a parameter of the same name."""
+
+
+def signal_inputs_of(element):
+    """The names of the :class:`Signal` placeholders in an element's expressions."""
+    names = set()
+    for e in element.expressions():
+        if isinstance(e, sympy.Basic):
+            names |= {s.name for s in e.atoms(Signal)}
+    return tuple(sorted(names))
+
+
+class Block(Element):
+    """Base class of signal blocks (no power ports).
+
+    Subclasses set ``inputs`` and ``outputs`` (tuples of port names), their
+    state symbols, and implement :meth:`signal_laws`; ``feedthrough`` says which
+    outputs depend on which inputs directly (not through a state), for the
+    detection of algebraic loops.
+    """
+    kind = "block"
+    port_names = ()
+    inputs = ("in",)
+    outputs = ("out",)
+
+    def __init__(self, name):
+        super().__init__(name)
+        self._u = {p: Signal(f"{p}") for p in self.inputs}
+
+    @property
+    def signal_inputs(self):
+        return tuple(self.inputs)
+
+    @property
+    def signal_outputs(self):
+        return tuple(self.outputs)
+
+    def causal_rule(self):
+        return Fixed({})
+
+    def _state(self, tag=""):
+        return sympy.Symbol(f"x_{self.name}{tag}")
+
+    def signal_laws(self, u):
+        """``(outputs, rates)``: ``{output: expression}`` and ``[(state, rate)]``,
+        with ``u`` mapping each input port to the expression of its signal."""
+        raise NotImplementedError
+
+    def feedthrough(self):
+        """``{output: inputs it depends on without a state in between}``."""
+        return {o: tuple(self.inputs) for o in self.outputs}
+
+    def expressions(self):
+        outs, rates = self.signal_laws(self._u)
+        return list(outs.values()) + [r for _, r in rates]
+
+
+class Constant(Block):
+    """``y = value`` (a named parameter ``c_<name>``, or an expression of time)."""
+    kind = "constant"
+    inputs = ()
+
+    def __init__(self, name, value=0.0):
+        super().__init__(name)
+        self.value = self._param(value, f"c_{name}", "value")
+
+    def signal_laws(self, u):
+        return {"out": self.value}, []
+
+    def feedthrough(self):
+        return {"out": ()}
+
+
+class Gain(Block):
+    """``y = K u`` (parameter ``K_<name>``)."""
+    kind = "gain"
+
+    def __init__(self, name, K=1.0):
+        super().__init__(name)
+        self.K = self._param(K, f"K_{name}", "K")
+
+    def signal_laws(self, u):
+        return {"out": self.K * u["in"]}, []
+
+
+class Sum(Block):
+    """``y = sum_i sign_i u_i`` over inputs ``in1``, ``in2``, ...; ``signs`` is a
+    string such as ``"+-"`` (the set-point minus the measurement)."""
+    kind = "sum"
+
+    def __init__(self, name, signs="+-"):
+        if not signs or set(signs) - {"+", "-"}:
+            raise ParameterError(f"block '{name}' (sum): signs={signs!r}; expected a string "
+                                 f"of '+' and '-', one per input")
+        self.signs = tuple(1 if c == "+" else -1 for c in signs)
+        self.inputs = tuple(f"in{i + 1}" for i in range(len(signs)))
+        super().__init__(name)
+
+    def signal_laws(self, u):
+        return {"out": sympy.Add(*[s * u[p] for s, p in zip(self.signs, self.inputs)])}, []
+
+
+class Integrator(Block):
+    """``x' = K u``, ``y = x`` (state ``x_<name>``, parameter ``K_<name>``)."""
+    kind = "integrator"
+
+    def __init__(self, name, K=1.0):
+        super().__init__(name)
+        self.K = self._param(K, f"K_{name}", "K")
+        self.x = self._state()
+
+    def state_symbols(self):
+        return (self.x,)
+
+    def signal_laws(self, u):
+        return {"out": self.x}, [(self.x, self.K * u["in"])]
+
+    def feedthrough(self):
+        return {"out": ()}
+
+
+def _coefficients(values, name, what):
+    if not isinstance(values, (list, tuple)) or not values:
+        raise ParameterError(f"block '{name}': {what}={values!r}; expected a non-empty list "
+                             f"of coefficients, highest power of s first")
+    return list(values)
+
+
+class TransferFunction(Block):
+    """``Y(s) = N(s)/D(s) U(s)`` in controllable canonical form.
+
+    ``numerator`` and ``denominator`` are coefficient lists, highest power of
+    ``s`` first (as in scipy.signal), each a number (a named parameter
+    ``n<i>_<name>``, ``d<i>_<name>``) or an expression; ``deg N <= deg D`` and
+    the leading denominator coefficient non-zero. States ``x_<name>1..``.
+    """
+    kind = "tf"
+
+    def __init__(self, name, numerator, denominator):
+        super().__init__(name)
+        num = _coefficients(numerator, name, "numerator")
+        den = _coefficients(denominator, name, "denominator")
+        if len(num) > len(den):
+            raise ParameterError(f"block '{name}' (tf): the numerator has degree "
+                                 f"{len(num) - 1} > the denominator's {len(den) - 1}; "
+                                 f"expected a proper transfer function")
+        n = len(den) - 1
+        self.num = [self._param(c, f"n{n - len(num) + 1 + i}_{name}", "numerator")
+                    for i, c in enumerate(num)]
+        self.den = [self._param(c, f"d{i}_{name}", "denominator") for i, c in enumerate(den)]
+        if isinstance(den[0], (int, float)) and den[0] == 0:
+            raise ParameterError(f"block '{name}' (tf): the leading denominator coefficient "
+                                 f"is 0; expected a transfer function of degree {n}")
+        self.order = n
+        self.x = tuple(self._state(str(i + 1)) for i in range(n))
+
+    def state_symbols(self):
+        return self.x
+
+    def signal_laws(self, u):
+        n, a0 = self.order, self.den[0]
+        a = [c / a0 for c in self.den[1:]]                 # s^n + a1 s^(n-1) + ... + an
+        b = [sympy.S.Zero] * (n + 1 - len(self.num)) + [c / a0 for c in self.num]
+        if n == 0:
+            return {"out": b[0] * u["in"]}, []
+        # x1' = x2, ..., xn' = -an x1 - ... - a1 xn + u;  y = sum (b_k - b0 a_k) x + b0 u.
+        x = self.x
+        rates = [(x[i], x[i + 1]) for i in range(n - 1)]
+        rates.append((x[-1], u["in"] - sympy.Add(*[a[n - 1 - i] * x[i] for i in range(n)])))
+        y = b[0] * u["in"] + sympy.Add(*[(b[n - i] - b[0] * a[n - 1 - i]) * x[i]
+                                         for i in range(n)])
+        return {"out": y}, rates
+
+    def feedthrough(self):
+        direct = not (self.order and len(self.num) <= self.order)
+        return {"out": ("in",) if direct else ()}
+
+
+class FirstOrder(TransferFunction):
+    """``K / (T s + 1)`` (a first-order low-pass filter); ``T > 0`` [s]."""
+    kind = "first-order"
+
+    def __init__(self, name, T, K=1.0):
+        _positive(name, "T", T)
+        super().__init__(name, [K], [T, 1.0])
+
+
+class SecondOrder(TransferFunction):
+    """Second-order filter with natural frequency ``omega`` [rad/s] and damping
+    ``zeta``: ``kind="lowpass"`` ``w^2/(s^2 + 2 zeta w s + w^2)``, ``"bandpass"``
+    ``2 zeta w s/(...)`` (unit gain at ``w``), ``"highpass"`` ``s^2/(...)``; times
+    ``K``."""
+    kind = "second-order"
+
+    def __init__(self, name, omega, zeta=0.7071067811865476, filter="lowpass", K=1.0):
+        _positive(name, "omega", omega)
+        _positive(name, "zeta", zeta)
+        w, z = float(omega), float(zeta)
+        num = {"lowpass": [K * w * w], "bandpass": [K * 2 * z * w, 0.0],
+               "highpass": [K, 0.0, 0.0]}
+        if filter not in num:
+            raise ParameterError(f"block '{name}' (second-order): filter={filter!r}; "
+                                 f"expected 'lowpass', 'bandpass' or 'highpass'")
+        self.omega, self.zeta, self.filter = w, z, filter
+        super().__init__(name, num[filter], [1.0, 2 * z * w, w * w])
+
+
+class Derivative(Block):
+    """A delay-free derivative of a filtered signal, ``s / (T s + 1)``:
+    ``y = (u - x)/T``, ``x' = (u - x)/T`` (the derivative of ``u`` low-passed at
+    ``1/T``); ``T > 0`` [s] (parameter ``T_<name>``)."""
+    kind = "derivative"
+
+    def __init__(self, name, T, K=1.0):
+        super().__init__(name)
+        _positive(name, "T", T)
+        self.T = self._param(T, f"T_{name}", "T", positive=True)
+        self.K = self._param(K, f"K_{name}", "K")
+        self.x = self._state()
+
+    def state_symbols(self):
+        return (self.x,)
+
+    def signal_laws(self, u):
+        d = (u["in"] - self.x) / self.T
+        return {"out": self.K * d}, [(self.x, d)]
+
+
+class Saturation(Block):
+    """``y = min(max(u, lo), hi)`` (parameters ``lo_<name>``, ``hi_<name>``)."""
+    kind = "saturation"
+
+    def __init__(self, name, lo, hi):
+        super().__init__(name)
+        if isinstance(lo, (int, float)) and isinstance(hi, (int, float)) and not lo < hi:
+            raise ParameterError(f"block '{name}' (saturation): lo={lo!r}, hi={hi!r}; "
+                                 f"expected lo < hi")
+        self.lo = self._param(lo, f"lo_{name}", "lo")
+        self.hi = self._param(hi, f"hi_{name}", "hi")
+
+    def signal_laws(self, u):
+        return {"out": sympy.Min(sympy.Max(u["in"], self.lo), self.hi)}, []
+
+
+class Lookup(Block):
+    """Piecewise-linear interpolation of a table ``(x_k, y_k)``, constant outside
+    (as :func:`numpy.interp`); ``x`` strictly increasing."""
+    kind = "lookup"
+
+    def __init__(self, name, x, y):
+        super().__init__(name)
+        x, y = [float(v) for v in x], [float(v) for v in y]
+        if len(x) < 2 or len(x) != len(y):
+            raise ParameterError(f"block '{name}' (lookup): {len(x)} x and {len(y)} y values; "
+                                 f"expected two equal-length tables of at least 2 points")
+        if any(b <= a for a, b in zip(x, x[1:])):
+            raise ParameterError(f"block '{name}' (lookup): x={x!r}; expected strictly "
+                                 f"increasing values")
+        self.table = (tuple(x), tuple(y))
+
+    def signal_laws(self, u):
+        x, y = self.table
+        v = u["in"]
+        pieces = [(sympy.Float(y[0]), v <= x[0])]
+        for (a, b), (fa, fb) in zip(zip(x, x[1:]), zip(y, y[1:])):
+            slope = (fb - fa) / (b - a)
+            pieces.append((sympy.Float(fa) + sympy.Float(slope) * (v - a), v <= b))
+        pieces.append((sympy.Float(y[-1]), True))
+        return {"out": sympy.Piecewise(*pieces)}, []
+
+
+class PID(Block):
+    """PID controller on the error ``e`` (input ``in``) with output limits and
+    anti-windup by back-calculation (Åström & Hägglund 2006, § 3.5)::
+
+        u_c = K_p e + x + K_d D,   D = (e - x_d)/T_f,  x_d' = D      (filtered derivative)
+        y   = min(max(u_c, lo), hi)
+        x'  = K_i e + (y - u_c) / T_t                                 (integral state)
+
+    Parameters ``Kp_<name>``, ``Ki_<name>``, ``Kd_<name>``, ``Tf_<name>``,
+    ``Tt_<name>``, ``lo_<name>``, ``hi_<name>``. ``K_d = 0`` leaves out the
+    derivative (and its state); without limits there is no windup to undo.
+    """
+    kind = "pid"
+
+    def __init__(self, name, K_p, K_i=0.0, K_d=0.0, T_f=None, lo=None, hi=None, T_t=None):
+        super().__init__(name)
+        for what, v in (("K_p", K_p), ("K_i", K_i), ("K_d", K_d)):
+            if isinstance(v, (int, float)) and not isinstance(v, bool) and v < 0:
+                raise ParameterError(f"block '{name}' (PID): {what}={v!r}; expected a gain "
+                                     f">= 0")
+        self.Kp = self._param(K_p, f"Kp_{name}", "K_p")
+        self.Ki = self._param(K_i, f"Ki_{name}", "K_i")
+        self.x = self._state()
+        self.derivative = not (isinstance(K_d, (int, float)) and K_d == 0)
+        if self.derivative:
+            if T_f is None:
+                raise ParameterError(f"block '{name}' (PID): K_d given without T_f; expected "
+                                     f"the derivative filter's time constant T_f > 0")
+            _positive(name, "T_f", T_f)
+            self.Kd = self._param(K_d, f"Kd_{name}", "K_d")
+            self.Tf = self._param(T_f, f"Tf_{name}", "T_f", positive=True)
+            self.xd = self._state("_d")
+        self.limited = lo is not None or hi is not None
+        if self.limited:
+            lo = -float("inf") if lo is None else lo
+            hi = float("inf") if hi is None else hi
+            if isinstance(lo, (int, float)) and isinstance(hi, (int, float)) and not lo < hi:
+                raise ParameterError(f"block '{name}' (PID): lo={lo!r}, hi={hi!r}; expected "
+                                     f"lo < hi")
+            self.lo = sympy.S.NegativeInfinity if lo == -float("inf") \
+                else self._param(lo, f"lo_{name}", "lo")
+            self.hi = sympy.S.Infinity if hi == float("inf") \
+                else self._param(hi, f"hi_{name}", "hi")
+            if T_t is None:
+                T_t = 1.0
+            _positive(name, "T_t", T_t)
+            self.Tt = self._param(T_t, f"Tt_{name}", "T_t", positive=True)
+
+    def state_symbols(self):
+        return (self.x, self.xd) if self.derivative else (self.x,)
+
+    def signal_laws(self, u):
+        e = u["in"]
+        uc = self.Kp * e + self.x
+        rates = []
+        if self.derivative:
+            D = (e - self.xd) / self.Tf
+            uc = uc + self.Kd * D
+            rates.append((self.xd, D))
+        if self.limited:
+            y = sympy.Min(sympy.Max(uc, self.lo), self.hi)
+            rates.insert(0, (self.x, self.Ki * e + (y - uc) / self.Tt))
+        else:
+            y = uc
+            rates.insert(0, (self.x, self.Ki * e))
+        return {"out": y}, rates
+
+
+class ExpressionBlock(Block):
+    """A user's block: outputs (and state rates) as SymPy expressions in the
+    symbols of its inputs (``Signal(name)`` or plain ``Symbol(name)``), its states
+    and parameters.
+
+    Parameters
+    ----------
+    name : str
+    inputs : sequence of str
+    outputs : dict
+        ``{output name: expression}``.
+    states : dict, optional
+        ``{state name: rate expression}``; a state named ``s`` is the symbol
+        ``x_<name>.s`` in the equations and may be written ``Symbol("s")`` in the
+        expressions.
+    feedthrough : dict, optional
+        Which outputs depend directly on which inputs (default: every output on
+        every input it mentions).
+    """
+    kind = "expression"
+
+    def __init__(self, name, inputs, outputs, states=None, feedthrough=None):
+        self.inputs = tuple(check_name(p, f"input of '{name}'") for p in inputs)
+        if not outputs:
+            raise ParameterError(f"block '{name}' (expression): no outputs; expected "
+                                 f"{{name: expression}}")
+        self.outputs = tuple(check_name(p, f"output of '{name}'") for p in outputs)
+        super().__init__(name)
+        plain = {sympy.Symbol(p): self._u[p] for p in self.inputs}
+        states = dict(states or {})
+        self.x = {s: sympy.Symbol(f"x_{name}.{check_name(s, 'state')}") for s in states}
+        plain.update({sympy.Symbol(s): x for s, x in self.x.items()})
+        self._outs = {o: sympy.sympify(e).xreplace(plain) for o, e in outputs.items()}
+        self._rates = [(self.x[s], sympy.sympify(r).xreplace(plain)) for s, r in states.items()]
+        if feedthrough is None:
+            feedthrough = {o: tuple(p for p in self.inputs if e.has(self._u[p]))
+                           for o, e in self._outs.items()}
+        self._feed = {o: tuple(v) for o, v in feedthrough.items()}
+
+    def state_symbols(self):
+        return tuple(self.x.values())
+
+    def signal_laws(self, u):
+        sub = {self._u[p]: u[p] for p in self.inputs}
+        return ({o: e.xreplace(sub) for o, e in self._outs.items()},
+                [(s, r.xreplace(sub)) for s, r in self._rates])
+
+    def feedthrough(self):
+        return dict(self._feed)
+
+
+class _Sensor(Element):
+    port_names = ("p",)
+    inputs = ()
+    outputs = ("out",)
+
+    @property
+    def signal_inputs(self):
+        return ()
+
+    @property
+    def signal_outputs(self):
+        return ("out",)
+
+
+class EffortSensor(_Sensor):
+    """20-sim's ``De``: reads the effort at its port and draws no flow (put it on a
+    0-junction). Signal output ``out``."""
+    kind = "De"
+
+    def causal_rule(self):
+        return Fixed({"p": False})
+
+    def laws(self, pv, effort_out):
+        return [(("f", "p"), sympy.S.Zero)]
+
+    def sensed(self, pv):
+        return {"out": pv["p"].e}
+
+
+class FlowSensor(_Sensor):
+    """20-sim's ``Df``: reads the (inward) flow at its port and sets no effort (put
+    it on a 1-junction). Signal output ``out``."""
+    kind = "Df"
+
+    def causal_rule(self):
+        return Fixed({"p": True})
+
+    def laws(self, pv, effort_out):
+        return [(("e", "p"), sympy.S.Zero)]
+
+    def sensed(self, pv):
+        return {"out": pv["p"].f}
+
+
+def _positive(name, what, value):
+    if isinstance(value, (int, float)) and not isinstance(value, bool) and not value > 0:
+        raise ParameterError(f"block '{name}': {what}={value!r}; expected a number > 0")
