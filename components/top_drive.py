@@ -37,7 +37,7 @@ from bondgraph import C, I, R, TF, BondGraph, One, Sf, Zero
 from bondgraph.exceptions import ParameterError
 from bondgraph.symbols import Input, t
 
-__all__ = ["TopDrive", "characteristic_impedance"]
+__all__ = ["TopDrive", "ControlledTopDrive", "characteristic_impedance"]
 
 
 def characteristic_impedance(section):
@@ -141,3 +141,71 @@ def _check_number(name, pname, value, positive):
             or not math.isfinite(value) or (positive and value <= 0) or value < 0:
         want = "a positive number" if positive else "a number >= 0"
         raise ParameterError(f"top drive '{name}': {pname}={value!r}; expected {want}")
+
+
+class ControlledTopDrive(BondGraph):
+    """A top drive whose motor torque is set by a controller built from signal
+    blocks (:mod:`components.controllers`), exposing the port ``shaft``::
+
+        MSe:motor(T_m) ──⇀ 1_speed {I: I_td, R: R_d, Df: tach, [I: K_d]} ──⇀ TF: 1/k_g ──⇀ shaft
+                 ▲                                          │ omega
+                 └──────────── controller blocks ◀──────────┘
+
+    The motor torque ``T_m`` is the signal ``motor.torque`` (the controller's
+    output, also read by SoftTorque as the measured drive torque); the
+    tachometer ``tach`` reads the drive speed. With ``coupling=None`` the drive
+    is geared rigidly to the pipe (the drive's inertias join the string's
+    ``theta`` entry of ``M(q)``); a stiffness gives a torsional spring.
+
+    Parameters
+    ----------
+    name : str
+    controller : StiffPI, SoftTorque or ImpedanceMatching
+    setpoint : number
+        Drive speed set-point [rad/s] (a parameter ``c_setpoint``).
+    I_td, k_g, R_d, coupling
+        As for :class:`TopDrive`.
+    """
+
+    def __init__(self, name="drive", controller=None, setpoint=5.0, I_td=90.0, k_g=1.0,
+                 R_d=0.0, coupling=None):
+        super().__init__(name)
+        from bondgraph import FlowSensor, MSe, Signal
+        from .controllers import StiffPI
+        for pname, value, positive in (("I_td", I_td, True), ("k_g", k_g, True),
+                                       ("R_d", R_d, False), ("setpoint", setpoint, False)):
+            _check_number(name, pname, value, positive)
+        controller = StiffPI(K=2769.0, K_i=5.0 * I_td) if controller is None else controller
+        if not hasattr(controller, "build"):
+            raise ParameterError(f"top drive '{name}': controller={controller!r}; expected "
+                                 f"a controller of components.controllers (StiffPI, "
+                                 f"SoftTorque, ImpedanceMatching)")
+        self.controller = controller
+        self.gains = dict(controller.gains(), I_td=float(I_td), k_g=float(k_g),
+                          R_d=float(R_d), controller=controller.name)
+        self.add(MSe("motor", Signal("torque")), One("speed"), I("inertia", I_td),
+                 R("damping", R_d), FlowSensor("tach"), TF("gear", 1.0 / k_g))
+        self.connect("motor", "speed")
+        self.connect("speed", "inertia")
+        self.connect("speed", "damping")
+        self.connect("speed", "tach")
+        K_d = controller.derivative_inertia()
+        if K_d > 0:
+            # -K_d dw/dt on the measured speed is an inertia K_d on the drive.
+            self.add(I("derivative", K_d))
+            self.connect("speed", "derivative")
+        self.connect("speed", "gear.p1")
+        controller.build(self, float(setpoint))
+        if coupling is None:
+            self.expose("shaft", "gear.p2")
+        else:
+            _check_number(name, "coupling", coupling, True)
+            self.add(Zero("coupling"), C("spring", 1.0 / coupling), One("shaft_speed"))
+            self.connect("gear.p2", "coupling")
+            self.connect("coupling", "spring")
+            self.connect("coupling", "shaft_speed")
+            self.expose("shaft", "shaft_speed")
+        self.setpoint_function = None
+
+    def inputs(self):
+        return {}

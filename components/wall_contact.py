@@ -122,7 +122,7 @@ def contact_forces(X, Y, clearance, stiffness, shape="radial"):
         fx = -k * sympy.Max(0, X - lc) ** 1.5 + k * sympy.Max(0, -X - lc) ** 1.5
         fy = -k * sympy.Max(0, Y - lc) ** 1.5 + k * sympy.Max(0, -Y - lc) ** 1.5
         return fx, fy
-    r = sympy.sqrt(X ** 2 + Y ** 2 + sympy.Float(1e-300))
+    r = _radius(X, Y)
     normal = k * sympy.Max(0, r - lc) ** 1.5
     return -normal / r * X, -normal / r * Y
 
@@ -137,7 +137,7 @@ def wall_friction(name, X, Y, clearance, stiffness, radius, friction, regularisa
     >= 0``. The coefficient and the regularisation speed are the parameters
     ``mu_wall`` and ``veps_wall``, shared by every station.
     """
-    r = sympy.sqrt(X ** 2 + Y ** 2 + sympy.Float(1e-300))
+    r = _radius(X, Y)
     normal = sympy.Float(stiffness) * sympy.Max(0, r - sympy.Float(clearance)) ** 1.5
     r_o, mu, v_eps = radius, friction, regularisation
     mu_s, veps = sympy.Symbol("mu_wall"), sympy.Symbol("veps_wall")
@@ -151,6 +151,15 @@ def wall_friction(name, X, Y, clearance, stiffness, radius, friction, regularisa
     field.defaults[mu_s] = float(mu)
     field.defaults[veps] = float(v_eps)
     return field
+
+
+def _radius(X, Y):
+    # Regularised by (1e-12 m)^2 so that the radial direction X/r and its
+    # derivatives stay finite at the centred string (linearisation, Newton):
+    # with 1e-300 the 1/r^3 of a derivative overflows and 0*inf poisons the
+    # Jacobian; the shift of r, 5e-25 m at a 0.1 m clearance, is far below
+    # double precision of any contact depth.
+    return sympy.sqrt(X ** 2 + Y ** 2 + sympy.Float(1e-24))
 
 
 def _per_station(what, value, n):

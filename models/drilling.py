@@ -48,7 +48,8 @@ from components.damping import add_fluid_damping, add_modal_damping
 from components.drillstring import DrillString, Mud, PipeSection, StringLayout
 from components.drillstring.equilibrium import (axial_loads, check_buckling,
                                                 frequencies_by_direction)
-from components.top_drive import TopDrive, characteristic_impedance
+from components.controllers import CONTROLLERS, tune
+from components.top_drive import ControlledTopDrive
 from components.top_support import add_top_support
 from components.wall_contact import add_wall_contact
 
@@ -92,14 +93,14 @@ DEFAULTS = dict(
     bha_mass=500.0, bha_inertia=6.0, imbalance=0.0,
     torsional_fluid_damping=0.0, lateral_fluid_damping=0.0,
     damping_ratios=(0.01, 0.01, 0.1, (0.1, 0.2)),
-    n_x=4, n_y=4, n_z=4, n_r=2, I_td=90.0, K_factor=1.0,
+    n_x=4, n_y=4, n_z=4, n_r=2, I_td=90.0, K_factor=1.0, controller="pi",
     rock_stiffness=1e8, rock_damping=1e6, band=1e-3, t_end=60.0,
 )
 
 #: Options that are parameters of the built model: option -> (parameter, conversion).
 TUNABLE = {
-    "rpm": ("f_drive.setpoint", lambda v: float(v) * 2 * math.pi / 60),
-    "omega": ("f_drive.setpoint", float),
+    "rpm": ("c_drive.setpoint", lambda v: float(v) * 2 * math.pi / 60),
+    "omega": ("c_drive.setpoint", float),
     "wob": ("W_ob", float),
     "contact_friction": ("mu_wall", float),
     "mu_static": ("mu_s_bit", float),
@@ -120,6 +121,9 @@ def _options(options):
     o = {**DEFAULTS, **options}
     if o["bit"] not in BIT_LAWS:
         raise ParameterError(f"drilling: bit={o['bit']!r}; expected one of {list(BIT_LAWS)}")
+    if isinstance(o["controller"], str) and o["controller"] not in CONTROLLERS:
+        raise ParameterError(f"drilling: controller={o['controller']!r}; expected one of "
+                             f"{list(CONTROLLERS)} or a controller object")
     for name in ("rpm", "wob", "mud_density", "contact_friction", "bha_mass", "bha_inertia",
                  "imbalance", "torsional_fluid_damping", "lateral_fluid_damping"):
         v = o[name]
@@ -244,8 +248,14 @@ def build(**options):
     model.buckling = check_buckling(string.energy, loads, stabilisers=depths[1:1 + len(
         o["stabilisers"])])
     omega = o["omega"] if o["omega"] is not None else o["rpm"] * 2 * math.pi / 60
-    K = 10.0 * characteristic_impedance(layout) * o["K_factor"]
-    drive = TopDrive("drive", setpoint=float(omega), K=K, I_td=o["I_td"])
+    controller = o["controller"]
+    if isinstance(controller, str):
+        overrides = {}
+        if controller in ("pi", "softtorque") and o["K_factor"] != 1.0:
+            from components.controllers import characteristic_impedance
+            overrides["K"] = 10.0 * characteristic_impedance(layout) * o["K_factor"]
+        controller = tune(controller, layout, I_td=o["I_td"], **overrides)
+    drive = ControlledTopDrive("drive", controller, setpoint=float(omega), I_td=o["I_td"])
     model.add(drive, name="drive")
     model.connect("drive.shaft", "string.theta")
     # Outputs: the bit centre line's lateral position.
@@ -353,7 +363,7 @@ def parameters(case, **options):
         if name in o and o[name] is not None:
             out[param] = conv(o[name])
     omega = o.get("omega")
-    out["f_drive.setpoint"] = float(omega) if omega is not None else \
+    out["c_drive.setpoint"] = float(omega) if omega is not None else \
         float(o["rpm"]) * 2 * math.pi / 60
     return out
 
@@ -507,7 +517,7 @@ def run(out_dir="out/drilling", t_end=None, backend="auto", **options):
         case="drilling",
         options={k: (list(v) if isinstance(v, tuple) else v) for k, v in o.items()
                  if not callable(v)},
-        controller=dict(name="pi", gains=gains),
+        controller=dict(name=gains.pop("controller"), gains=gains),
         layout=case.layout.describe(),
         equilibrium=eq,
         frequencies=freqs,
@@ -535,7 +545,7 @@ def run(out_dir="out/drilling", t_end=None, backend="auto", **options):
     axes[0].set_ylabel("spin rate [rad/s]")
     axes[0].legend(loc="upper right", fontsize=8)
     axes[0].set_title(f"Drilling: {o['bit'].replace('_', '-')} bit, "
-                      f"{info['params']['f_drive.setpoint'] * 60 / (2 * math.pi):.0f} rpm, "
+                      f"{info['params']['c_drive.setpoint'] * 60 / (2 * math.pi):.0f} rpm, "
                       f"WOB {o['wob'] / 1e3:.0f} kN; severity {stats['stick_slip_severity']:.2f}")
     axes[1].plot(t, torque / 1e3)
     axes[1].set_ylabel("torque on bit [kN m]")

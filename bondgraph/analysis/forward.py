@@ -113,6 +113,10 @@ class DerivativeFunction:
                 switch_names[m] = printer.names[m]
             for _, j, d in P.entries[("e", "a")]:
                 a = direct[j]
+                if d.has(sympy.DiracDelta):
+                    # The derivative of a step (a contact's Heaviside switch) away
+                    # from its switching point.
+                    d = d.replace(sympy.DiracDelta, lambda *args: sympy.S.Zero)
                 if d.is_number:
                     code = repr(float(d))
                 else:
