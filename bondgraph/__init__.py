@@ -19,6 +19,7 @@ import os as _os
 # sympy; a SYMPY_CACHE_SIZE set by the user always wins.
 _os.environ.setdefault("SYMPY_CACHE_SIZE", "100000")
 
+from .cached import CachedBuild, cached_build
 from .causality import CausalityResult, assign_causality
 from .elements import (GY, MGY, MTF, TF, C, CField, Element, I, ICField, IField, MSe, MSf,
                        MultiportTF, One, Port, R, Se, Sf, Zero)
@@ -36,7 +37,7 @@ __all__ = [
     "BondGraph", "Bond", "Port", "Element", "Se", "Sf", "MSe", "MSf", "R", "C", "I",
     "CField", "IField", "ICField", "TF", "GY", "MTF", "MGY", "MultiportTF", "Zero", "One",
     "assign_causality", "CausalityResult", "derive_equations", "StateEquations",
-    "Input", "inputs", "t", "simulate", "SimulationResult",
+    "Input", "inputs", "t", "simulate", "SimulationResult", "cached_build", "CachedBuild",
     "BondGraphError", "ValidationError", "InvalidPortError", "ParameterError",
     "CausalityConflictError", "UnresolvableError", "MissingSymbolError", "SimulationError",
     "CacheError",

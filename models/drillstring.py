@@ -10,25 +10,22 @@ and the benchmarks::
 and :func:`simulate_case`, which builds, derives, makes the numeric model and
 integrates from rest (physics note 13).
 
-:func:`load` is the cached path: the state equations are pickled in the model
-cache (:func:`bondgraph.numeric.cache.cached_model`) under a key of the build
-options, the library version and a SHA-256 of the source files they are
-derived by (the components, the core's derivation and this module), so that
-editing the library invalidates them; the compiled library is cached by the
-compiled backend under a key derived from the same key. A warm start runs
+:func:`load` is the cached path, through the core's
+:func:`bondgraph.cached.cached_build`: the key holds the build options
+and the source of the components, this module and the core; a warm start runs
 neither :func:`string_energy`, :func:`derive_equations`, code generation nor
 the compiler. What post-processing needs from the graph (the section, the
 centre-line position of the bit, the drive's gains and inputs) is stored with
-the equations in a :class:`CaseModel`.
+the equations as the build's payload, a :class:`CaseModel`.
 """
 
-import hashlib
+import math
 import time
-from pathlib import Path
 
 import numpy as np
 
 from bondgraph import BondGraph, derive_equations
+from bondgraph.cached import default_backend
 from bondgraph.exceptions import ParameterError
 from components.damping import add_bottom_damping, add_modal_damping
 from components.drillstring import DrillString, PipeSection
@@ -109,38 +106,15 @@ def derive(model):
 
 
 # -- the cached path -------------------------------------------------------------------
-_ROOT = Path(__file__).resolve().parent.parent
-#: Source files the equations are derived by (relative to the project root);
-#: their SHA-256 is part of the cache key, so editing any invalidates it.
-SOURCE_FILES = ("components/**/*.py", "bondgraph/equations.py", "bondgraph/causality.py",
-                "bondgraph/graph.py", "bondgraph/symbols.py", "bondgraph/elements/*.py",
-                "models/drillstring.py")
-_SOURCE_HASH = None
+#: What the equations are built by besides this module and the core (hashed
+#: into the cache key, so editing any of it invalidates the cached builds).
+SOURCES = ("components",)
 
 
 def source_hash():
-    """SHA-256 (hex, 16 digits) of :data:`SOURCE_FILES`, by path and content."""
-    global _SOURCE_HASH
-    if _SOURCE_HASH is None:
-        h = hashlib.sha256()
-        files = sorted({f for pattern in SOURCE_FILES for f in _ROOT.glob(pattern)
-                        if f.is_file()})
-        for f in files:
-            h.update(str(f.relative_to(_ROOT)).encode() + b"\0")
-            h.update(f.read_bytes() + b"\0")
-        _SOURCE_HASH = h.hexdigest()[:16]
-    return _SOURCE_HASH
-
-
-def default_backend():
-    """``"compiled"`` when a C compiler is found, else ``"numpy"``.
-
-    The compiled backend agrees with numpy to 1e-12 (tests), needs no package
-    beyond the standard library, and is 10-1000x faster per simulated second;
-    without a compiler nothing is lost but speed, and no warning is given.
-    """
-    from bondgraph.numeric.compiled import find_compiler
-    return "compiled" if find_compiler() is not None else "numpy"
+    """SHA-256 (hex, 16 digits) of the sources the cached equations depend on."""
+    from bondgraph.cached import source_hash as core_hash
+    return core_hash(SOURCES + (__name__,))
 
 
 def _resolve_backend(backend):
@@ -262,49 +236,27 @@ def load(backend="auto", use_cache=True, cache_root=None, jacobian="fd1", **opti
         else built on demand. ``load.last`` holds ``from_cache`` (equations),
         ``library_from_cache`` and the seconds spent per stage.
     """
-    from bondgraph import __version__
-    from bondgraph.numeric import numeric_model
-    from bondgraph.numeric.cache import cached_model, digest
+    from bondgraph.cached import cached_build
     unknown = set(options) - set(DEFAULTS)
     if unknown:
         raise ParameterError(f"unknown model option(s) {sorted(unknown)}; expected some of "
                              f"{sorted(DEFAULTS)}")
     o = {**DEFAULTS, **options}
-    backend = _resolve_backend(backend)
-    times = {}
-    t0 = time.perf_counter()
-    key_parts = ("models.drillstring", 1, __version__, source_hash(), _key_options(o))
-
-    def build_payload():
-        t = time.perf_counter()
-        graph = build(**o)
-        times["graph"] = time.perf_counter() - t
-        t = time.perf_counter()
-        eqs = derive_equations(graph)
-        times["derive"] = time.perf_counter() - t
-        return dict(equations=eqs, case=CaseModel.from_graph(graph, o))
-
-    payload = cached_model(key_parts, build_payload, root=cache_root, use_cache=use_cache)
-    hit = cached_model.last_hit
-    eqs, case = payload["equations"], payload["case"]
-    if hit and case.drive is not None and callable(o["setpoint"]) \
+    got = cached_build(build, o, name=f"{__name__}.build", sources=SOURCES + (__name__,),
+                       backend=_resolve_backend(backend),
+                       payload=lambda graph: CaseModel.from_graph(graph, o),
+                       key_options=_key_options(o), use_cache=use_cache,
+                       cache_root=cache_root, numeric_options=dict(jacobian=jacobian)
+                       if _resolve_backend(backend) == "compiled" else None)
+    case, eqs = got.payload, got.equations
+    if got.from_cache and case.drive is not None and callable(o["setpoint"]) \
             and not hasattr(o["setpoint"], "free_symbols"):
         case.drive.setpoint_function = o["setpoint"]
     case.options = dict(o)
-    times["equations"] = time.perf_counter() - t0
-    t1 = time.perf_counter()
-    kw = {}
-    if backend == "compiled":
-        kw = dict(use_cache=use_cache, cache_root=cache_root, jacobian=jacobian)
-        if use_cache:
-            kw["structure_key"] = digest("models.drillstring", key_parts)
-    num = numeric_model(eqs, backend=backend, **kw) if backend is not False else None
-    times["numeric"] = time.perf_counter() - t1
-    build_info = getattr(num, "build", None)
-    load.last = dict(from_cache=hit, backend=getattr(num, "backend", backend),
-                     library_from_cache=getattr(build_info, "from_cache", None),
-                     seconds=times, total=time.perf_counter() - t0)
-    return case, eqs, num
+    load.last = dict(from_cache=got.from_cache, backend=got.backend,
+                     library_from_cache=got.library_from_cache, seconds=dict(got.seconds),
+                     total=got.total)
+    return case, eqs, got.numeric
 
 
 load.last = {}

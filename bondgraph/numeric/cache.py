@@ -8,21 +8,20 @@ else ``$XDG_CACHE_HOME/bondgraph``, else ``~/.cache/bondgraph``)::
     compiled/<key>/model-<sha>.so     shared library (named by its hash, so that
                                       a rebuilt library is never confused with a
                                       stale one already loaded by this process)
-    compiled/<key>/meta.json          key, versions, flags, SHA-256 of both files
+    compiled/<key>/meta.json          key, versions, flags, HMAC of both files
     equations/<key>.pickle            pickled StateEquations (or any result)
-    equations/<key>.json              its SHA-256 and key
+    equations/<key>.json              its HMAC and key
 
 Keys are SHA-256 digests of the model's structure (:func:`equations_key`: the
 srepr of every compiled expression, written in code names so that dummy
 symbols do not change it), the build options, the library version and the
 compiler and its flags. An entry is used only if its metadata parses, names the
-same key, and every file's SHA-256 matches: a truncated or edited file is
-rebuilt, never loaded. Every file is written to a temporary name in its final
-directory and moved into place with :func:`os.replace`, metadata last, so a
-reader sees a complete entry or none.
-
-Pickles are loaded only from this cache, which the user owns; do not point
-``BONDGRAPH_CACHE_DIR`` at a directory others can write.
+same key, and every file carries a valid HMAC-SHA256 tag under this user's
+secret key (:mod:`bondgraph.numeric.cache_trust`: what the cache trusts, and
+why a planted pickle or library is never loaded): a truncated, edited or
+foreign file is rebuilt, never loaded. Every file is written to a temporary
+name in its final directory and moved into place with :func:`os.replace`,
+metadata last, so a reader sees a complete entry or none.
 """
 
 import hashlib
@@ -31,26 +30,27 @@ import os
 import pickle
 import re
 import tempfile
-import warnings
 from pathlib import Path
 
 import sympy
 
 from ..exceptions import CacheError
+from .cache_trust import (CacheWarning, ensure_private_dir, read_trusted, sign,
+                          trusted_root, verify, warn_once)
 
 __all__ = ["cache_dir", "CacheWarning", "equations_key", "graph_key", "digest",
            "cached_model", "load_library_entry", "store_library_entry"]
 
 #: Version of the cache layout; bump to invalidate every entry.
-CACHE_FORMAT = 1
-
-
-class CacheWarning(UserWarning):
-    """The cache could not be read or written; the model was built without it."""
+#: 2: HMAC-SHA256 tags under the user's key instead of plain SHA-256.
+CACHE_FORMAT = 2
+_LIBRARY_NAME = re.compile(r"model-[0-9a-f]{16}\.so")
 
 
 def cache_dir():
-    """The cache root (created on first write, not here)."""
+    """The configured cache root (created, mode 0700, on first use, not here;
+    see :func:`~bondgraph.numeric.cache_trust.trusted_root` for what is done
+    when it is not private to the user)."""
     env = os.environ.get("BONDGRAPH_CACHE_DIR")
     if env:
         return Path(env).expanduser()
@@ -125,17 +125,20 @@ def graph_key(graph):
 
 
 # -- files ------------------------------------------------------------------------
-def _sha256_file(path):
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
+def _folder(root, *parts):
+    """``root/parts...``, each level created 0700 or checked private; raises
+    CacheError naming the folder that is not."""
+    path = trusted_root(root or cache_dir())
+    for part in parts:
+        path = path / part
+        problem = ensure_private_dir(path)
+        if problem is not None:
+            raise CacheError(f"the model cache folder {path} {problem}")
+    return path
 
 
 def _atomic_write(path, data):
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "wb") as fh:
@@ -151,33 +154,49 @@ def _atomic_write(path, data):
         raise
 
 
+def _read_meta(path):
+    data = read_trusted(path, max_bytes=1 << 20)
+    return None if data is None else json.loads(data)
+
+
 def load_library_entry(key, root=None):
     """``(library path, C source, meta)`` of a valid compiled entry, or None.
 
-    Raises nothing for a missing entry; a corrupt or stale one (bad JSON, other
-    key, missing file, SHA-256 mismatch) also gives None, so that it is rebuilt.
+    Raises nothing for a missing entry; a corrupt, stale or foreign one (bad
+    JSON, other key, missing file, a tag that does not verify, a folder or
+    file not private to the user) also gives None, so that it is rebuilt.
+    The library's bytes are verified here, before anything opens it.
     """
-    entry = Path(root or cache_dir()) / "compiled" / key
     try:
-        meta = json.loads((entry / "meta.json").read_text())
-        if meta.get("key") != key or meta.get("format") != CACHE_FORMAT:
+        entry = _folder(root, "compiled", key)
+        meta = _read_meta(entry / "meta.json")
+        if not isinstance(meta, dict) or meta.get("key") != key \
+                or meta.get("format") != CACHE_FORMAT:
+            return None
+        if not _LIBRARY_NAME.fullmatch(str(meta.get("library"))):
             return None
         lib = entry / meta["library"]
-        src = entry / "model.c"
-        if _sha256_file(lib) != meta["library_sha256"]:
+        library = read_trusted(lib)
+        source = read_trusted(entry / "model.c")
+        if library is None or source is None:
             return None
-        source = src.read_bytes()
-        if hashlib.sha256(source).hexdigest() != meta["source_sha256"]:
+        if not (verify(library, meta.get("library_hmac"))
+                and verify(source, meta.get("source_hmac"))):
+            warn_once(f"model cache entry {entry} fails its integrity check (truncated, "
+                      f"tampered with, or signed with another user's key); it is not "
+                      f"loaded, and is rebuilt")
             return None
         return lib, source.decode(), meta
-    except (OSError, ValueError, KeyError, TypeError, UnicodeDecodeError):
+    except (OSError, ValueError, KeyError, TypeError, UnicodeDecodeError, CacheError):
         return None
 
 
 def store_library_entry(key, source, built_library, info, root=None):
-    """Move a freshly built library into the cache; returns its cached path."""
-    entry = Path(root or cache_dir()) / "compiled" / key
-    entry.mkdir(parents=True, exist_ok=True)
+    """Move a freshly built library into the cache; returns its cached path.
+
+    Raises OSError (or CacheError) if the entry cannot be written.
+    """
+    entry = _folder(root, "compiled", key)
     data = Path(built_library).read_bytes()
     sha = hashlib.sha256(data).hexdigest()
     name = f"model-{sha[:16]}.so"
@@ -185,7 +204,7 @@ def store_library_entry(key, source, built_library, info, root=None):
     _atomic_write(entry / "model.c", src)
     _atomic_write(entry / name, data)
     meta = dict(info, key=key, format=CACHE_FORMAT, library=name, library_sha256=sha,
-                source_sha256=hashlib.sha256(src).hexdigest())
+                library_hmac=sign(data), source_hmac=sign(src))
     _atomic_write(entry / "meta.json", json.dumps(meta, indent=1, sort_keys=True).encode())
     for old in entry.glob("model-*.so"):
         if old.name != name:
@@ -226,15 +245,25 @@ def cached_model(key_parts, build_fn, root=None, use_cache=True):
         cached_model.last_hit = False
         return build_fn()
     key = digest("equations", CACHE_FORMAT, __version__, tuple(key_parts))
-    folder = Path(root or cache_dir()) / "equations"
+    try:
+        folder = _folder(root, "equations")
+    except (OSError, CacheError) as exc:
+        warn_once(f"cannot use the model cache ({exc}); set BONDGRAPH_CACHE_DIR to a "
+                  f"directory only you can write")
+        cached_model.last_hit = False
+        return build_fn()
     blob, meta_path = folder / f"{key}.pickle", folder / f"{key}.json"
     try:
-        meta = json.loads(meta_path.read_text())
-        data = blob.read_bytes()
-        if meta.get("key") == key and hashlib.sha256(data).hexdigest() == meta["sha256"]:
-            value = pickle.loads(data)
-            cached_model.last_hit = True
-            return value
+        meta = _read_meta(meta_path)
+        data = read_trusted(blob) if isinstance(meta, dict) else None
+        if data is not None and meta.get("key") == key:
+            if verify(data, meta.get("hmac")):
+                value = pickle.loads(data)
+                cached_model.last_hit = True
+                return value
+            warn_once(f"model cache entry {blob} fails its integrity check (truncated, "
+                      f"tampered with, or signed with another user's key); it is not "
+                      f"loaded, and is rebuilt")
     except (OSError, ValueError, KeyError, TypeError, pickle.UnpicklingError, EOFError,
             AttributeError, ImportError):
         pass  # missing or unusable: rebuilt below
@@ -243,17 +272,15 @@ def cached_model(key_parts, build_fn, root=None, use_cache=True):
     try:
         data = _dumps(value)
     except (pickle.PicklingError, TypeError, AttributeError) as exc:
-        warnings.warn(f"the result of {build_fn!r} cannot be pickled ({exc}); it is not "
-                      f"cached", CacheWarning, stacklevel=2)
+        warn_once(f"the result of {build_fn!r} cannot be pickled ({exc}); it is not cached")
         return value
     try:
         _atomic_write(blob, data)
-        _atomic_write(meta_path, json.dumps({"key": key, "sha256":
-                                             hashlib.sha256(data).hexdigest()}).encode())
+        _atomic_write(meta_path, json.dumps({"key": key, "format": CACHE_FORMAT,
+                                             "hmac": sign(data)}).encode())
     except OSError as exc:
-        warnings.warn(f"cannot write the model cache at {folder} ({exc}); set "
-                      f"BONDGRAPH_CACHE_DIR to a writable directory", CacheWarning,
-                      stacklevel=2)
+        warn_once(f"cannot write the model cache at {folder} ({exc}); set "
+                  f"BONDGRAPH_CACHE_DIR to a writable directory")
     return value
 
 

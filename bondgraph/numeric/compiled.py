@@ -18,6 +18,7 @@ Python (no numpy model of the right-hand side is built); models with algebraic
 unknowns, and the mass matrix, use the numpy model, built lazily on first use.
 """
 
+import atexit
 import ctypes
 import hashlib
 import os
@@ -31,7 +32,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from ..exceptions import BondGraphError, ParameterError, SimulationError
+from ..exceptions import BondGraphError, CacheError, ParameterError, SimulationError
 from . import cache as _cache
 from .ccode import c_source
 from .integrators import C_METHODS, INTEGRATOR_C, STATUS_MESSAGES, CSolution
@@ -150,15 +151,16 @@ def build_library(eqs, cflags=DEFAULT_CFLAGS, use_cache=True, cache_root=None,
                                          "cflags": list(cflags)}, cache_root)
                 return SimpleNamespace(path=path, source=source, from_cache=False,
                                        key=key, build_time=elapsed)
-            except OSError as exc:
-                warnings.warn(f"cannot write the model cache ({exc}); set "
-                              f"BONDGRAPH_CACHE_DIR to a writable directory",
-                              _cache.CacheWarning, stacklevel=3)
-        # Uncached: keep the library in a private directory for this process.
+            except (OSError, CacheError) as exc:
+                _cache.warn_once(f"cannot write the model cache ({exc}); set "
+                                 f"BONDGRAPH_CACHE_DIR to a writable directory")
+        # Uncached: a private copy, removed as soon as CompiledModel has opened it
+        # (the mapping outlives the file), or at exit if it never is.
         keep = Path(tempfile.mkdtemp(prefix="bondgraph-lib-")) / "model.so"
+        atexit.register(shutil.rmtree, keep.parent, True)
         shutil.copy(built, keep)
     return SimpleNamespace(path=keep, source=source, from_cache=False, key=key,
-                           build_time=elapsed)
+                           build_time=elapsed, temporary=True)
 
 
 _dbl, _vp = ctypes.c_double, ctypes.c_void_p
@@ -187,7 +189,11 @@ class CompiledModel(NumericModel):
         self.parameter_names = eqs.parameter_names
         self.build = build
         self._numpy = None
-        self._lib = lib = ctypes.CDLL(str(build.path))
+        try:
+            self._lib = lib = ctypes.CDLL(str(build.path))
+        finally:
+            if getattr(build, "temporary", False):
+                shutil.rmtree(Path(build.path).parent, ignore_errors=True)
         sig = [_dbl, _vp, _vp, _vp, _vp, _vp]
         for name in ("bg_rhs", "bg_jacobian"):
             fn = getattr(lib, name)

@@ -12,3 +12,4 @@ def _private_cache(tmp_path_factory, monkeypatch):
     model compiled by one test is reused by the next), never the user's."""
     root = tmp_path_factory.getbasetemp() / "bondgraph-cache"
     monkeypatch.setenv("BONDGRAPH_CACHE_DIR", str(root))
+    monkeypatch.setenv("BONDGRAPH_CACHE_KEY", str(tmp_path_factory.getbasetemp() / "cache.key"))

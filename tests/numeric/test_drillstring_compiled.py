@@ -2,6 +2,7 @@
 loop and the stiff path against solve_ivp, and the cached load path."""
 
 import json
+import os
 
 import numpy as np
 import pytest
@@ -126,7 +127,8 @@ def _count_builds(monkeypatch):
 def _forbid_derivation(monkeypatch):
     def fail(*a, **k):
         raise AssertionError("derive_equations was called on a warm start")
-    monkeypatch.setattr(ds, "derive_equations", fail)
+    import bondgraph.cached as cb
+    monkeypatch.setattr(cb, "derive_equations", fail)
     import components.drillstring.component as comp
     monkeypatch.setattr(comp, "string_energy", fail)
 
@@ -136,8 +138,10 @@ def test_second_load_is_served_from_the_cache(cache_root, monkeypatch, backend):
     calls = _count_builds(monkeypatch)
     case1, eqs1, num1 = ds.load(backend=backend, **SMALL)
     assert len(calls) == 1 and not ds.load.last["from_cache"]
+    key_file = os.environ["BONDGRAPH_CACHE_KEY"]
     monkeypatch.undo()
     monkeypatch.setenv("BONDGRAPH_CACHE_DIR", str(cache_root))
+    monkeypatch.setenv("BONDGRAPH_CACHE_KEY", key_file)
     calls = _count_builds(monkeypatch)
     _forbid_derivation(monkeypatch)
     if backend == "compiled":
@@ -178,7 +182,8 @@ def test_changed_mode_count_or_option_rebuilds(cache_root, monkeypatch):
 def test_library_source_change_invalidates(cache_root, monkeypatch):
     calls = _count_builds(monkeypatch)
     ds.load(backend=False, **TINY)
-    monkeypatch.setattr(ds, "_SOURCE_HASH", "edited-library")
+    import bondgraph.cached as cb
+    monkeypatch.setattr(cb, "source_hash", lambda sources=(): "edited-library")
     ds.load(backend=False, **TINY)
     assert len(calls) == 2
 
