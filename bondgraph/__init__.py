@@ -11,6 +11,11 @@ The pipeline, one module per stage::
 
 import os as _os
 
+from . import _interrupt
+
+# Ctrl-C while the command line imports NumPy and SymPy: one line, status 130.
+_interrupt.install()
+
 # SymPy memoises expression construction in an LRU cache of 1000 entries by
 # default. Graphs with hundreds of states overflow it, and the derivation then
 # grows faster than linearly (400-state chain, graph to numeric RHS: 0.42 s with

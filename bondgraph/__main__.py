@@ -1,5 +1,10 @@
+import os
 import sys
 
-from .cli import main
+try:
+    from .cli import main
+except KeyboardInterrupt:               # Ctrl-C while importing (see _interrupt)
+    sys.stderr.write("bondgraph: interrupted\n")
+    os._exit(130)
 
 sys.exit(main())

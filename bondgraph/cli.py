@@ -20,10 +20,13 @@ Exit status: 0 on success; 2 for bad arguments (one line on standard error);
 import argparse
 import importlib
 import json
+import math
 import os
+import signal
 import sys
 import traceback
 
+from . import _interrupt
 from .exceptions import BondGraphError, ModelFileError
 
 __all__ = ["main", "resolve_model", "parse_settings"]
@@ -157,7 +160,7 @@ def _cmd_run(args):
     t_end = settings.pop("t_end", None)
     kwargs = dict(settings)
     if t_end is not None:
-        kwargs["t_end"] = t_end
+        kwargs["t_end"] = _t_end(t_end)
     summary = _call(lambda **kw: module.run(out, **kw), kwargs, spec)
     formatter = getattr(module, "format_summary", None)
     if callable(formatter) and isinstance(summary, dict):
@@ -186,16 +189,23 @@ def _run_graph(spec, settings, out_dir):
     from .equations import derive_equations
     from .plotting import plot
     from .results import to_csv
-    t_end = float(settings.pop("t_end", 10.0))
-    points = int(settings.pop("points", 501))
+    import warnings
+    t_end = _t_end(settings.pop("t_end", 10.0))
+    points = settings.pop("points", 501)
+    if isinstance(points, bool) or not isinstance(points, int) \
+            or not 2 <= points <= MAX_POINTS:
+        raise _UsageError(f"--set points={points!r}: expected a whole number from 2 to "
+                          f"{MAX_POINTS}")
     method = settings.pop("method", "RK45")
-    if not t_end > 0 or points < 2:
-        raise _UsageError(f"--set t_end={t_end:g} points={points}: expected t_end > 0 "
-                          f"and points >= 2")
+    if method not in METHODS:
+        raise _UsageError(f"--set method={method!r}: expected one of {', '.join(METHODS)}")
     graph = resolve_model(spec)
     eqs = derive_equations(graph)
     params, x0, inputs = {}, {}, {}
     for name, value in settings.items():
+        if isinstance(value, bool) or not isinstance(value, (int, float)) \
+                or not math.isfinite(value):
+            raise _UsageError(f"--set {name}={value!r}: expected a finite number")
         if name in eqs.parameter_names:
             params[name] = value
         elif name in eqs.state_names:
@@ -209,16 +219,20 @@ def _run_graph(spec, settings, out_dir):
                 f"{list(eqs.input_names)}")
     zero_inputs = [n for n in eqs.input_names if n not in inputs]
     inputs.update({n: 0.0 for n in zero_inputs})
-    result = progress.simulate(eqs, (0.0, t_end), x0=x0 or None, inputs=inputs,
-                               params=params, method=method,
-                               t_eval=np.linspace(0.0, t_end, points))
+    with warnings.catch_warnings():
+        # Overflow warnings of a failing run: the SimulationError names the state.
+        warnings.simplefilter("ignore", RuntimeWarning)
+        result = progress.simulate(eqs, (0.0, t_end), x0=x0 or None, inputs=inputs,
+                                   params=params, method=method,
+                                   t_eval=np.linspace(0.0, t_end, points))
+        names = list(result.state_names) + ["H"]
+        final = result.evaluate(names)
+    _check_finite(final, result.t, graph.name)
     out = out_dir or os.path.join("out", graph.name)
     os.makedirs(out, exist_ok=True)
     csv_path = to_csv(result, os.path.join(out, "states.csv"), energy=True)
     png_path = os.path.join(out, "states.png")
-    names = list(result.state_names) + ["H"]
     plot(result, names, title=f"{graph.name}", path=png_path)
-    final = result.evaluate(names)
     print(f"model {graph.name}: {len(eqs.states)} states, simulated 0 .. {t_end:g} s "
           f"({result.nfev} rhs evaluations, {method})")
     if zero_inputs:
@@ -228,6 +242,34 @@ def _run_graph(spec, settings, out_dir):
     print(f"wrote {csv_path}")
     print(f"wrote {png_path}")
     return 0
+
+
+#: Largest number of output points ``run`` accepts (rows of states.csv).
+MAX_POINTS = 1_000_000
+#: Integration methods ``run`` accepts (those of scipy's solve_ivp).
+METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
+
+
+def _t_end(value):
+    if isinstance(value, bool) or not isinstance(value, (int, float)) \
+            or not math.isfinite(value) or value <= 0:
+        raise _UsageError(f"--set t_end={value!r}: expected a finite number of seconds > 0")
+    return float(value)
+
+
+def _check_finite(columns, t, name):
+    """SimulationError naming the first column (and time) that is not finite:
+    nothing is written then."""
+    import numpy as np
+
+    from .exceptions import SimulationError
+    for col, values in columns.items():
+        bad = np.flatnonzero(~np.isfinite(values))
+        if bad.size:
+            j = int(bad[0])
+            raise SimulationError(f"'{name}': {col} is {values[j]} at t = {t[j]:g}; nothing "
+                                  f"was written (the model left its finite range)",
+                                  t=float(t[j]), state=col)
 
 
 def _cmd_check(args):
@@ -389,24 +431,31 @@ def _parser():
 
 
 def main(argv=None):
-    """Run the command line; returns the exit status."""
-    parser = _parser()
-    args = parser.parse_args(argv)
-    debug = getattr(args, "debug", False)
-    prog = f"bondgraph {args.command}"
+    """Run the command line; returns the exit status (130 on Ctrl-C, with one
+    line on standard error, wherever it lands: see :mod:`bondgraph._interrupt`)."""
+    previous = _interrupt.raising()
+    prog = "bondgraph"
     try:
-        return args.func(args)
-    except _UsageError as exc:
-        print(f"{prog}: error: {exc}", file=sys.stderr)
-        return 2
-    except (BondGraphError, OSError) as exc:
-        if debug:
-            traceback.print_exc()
-        print(f"{prog}: error: {exc}", file=sys.stderr)
-        return 1
+        parser = _parser()
+        args = parser.parse_args(argv)
+        debug = getattr(args, "debug", False)
+        prog = f"bondgraph {args.command}"
+        try:
+            return args.func(args)
+        except _UsageError as exc:
+            print(f"{prog}: error: {exc}", file=sys.stderr)
+            return 2
+        except (BondGraphError, OSError) as exc:
+            if debug:
+                traceback.print_exc()
+            print(f"{prog}: error: {exc}", file=sys.stderr)
+            return 1
     except KeyboardInterrupt:
         print(f"{prog}: interrupted", file=sys.stderr)
         return 130
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGINT, previous)
 
 
 if __name__ == "__main__":

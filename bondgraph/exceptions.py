@@ -93,7 +93,16 @@ class MissingSymbolError(BondGraphError, KeyError):
 
 
 class SimulationError(BondGraphError, RuntimeError):
-    """The numerical integration failed; carries the solver's message."""
+    """The numerical integration failed; carries the solver's message.
+
+    ``status`` is the solver's status code (``-1`` step size too small, ``-4`` a
+    state left the finite range, ...), ``t`` the time reached and ``state`` the
+    state that left the finite range, each None when not known.
+    """
+
+    def __init__(self, message, status=None, t=None, state=None):
+        super().__init__(message)
+        self.status, self.t, self.state = status, t, state
 
 
 class CacheError(BondGraphError):

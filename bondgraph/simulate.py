@@ -143,29 +143,95 @@ def simulate(model, t_span, x0=None, inputs=None, params=None, method="RK45",
             options["jac"] = num.ode_function(u, p, jac=True)
         else:
             options["jac"] = lambda t, x: num.jacobian(t, x, u(t), p)
+    if method not in _SCIPY_METHODS and not isinstance(method, type):
+        raise ParameterError(f"method = {method!r}; expected one of {list(_SCIPY_METHODS)} "
+                             f"(or an OdeSolver class)")
+    watch = _Watch()
+    fun = watch.wrap(fun, len(y0))
     # Imported here: scipy.integrate costs 0.3 s, which a warm start on the C
     # integrator path need not pay.
     from scipy.integrate import solve_ivp
     try:
         sol = solve_ivp(fun, (t0, t1), y0, method=method, t_eval=t_eval, rtol=rtol,
                         atol=atol, **options)
-    except SimulationError:
-        raise
+    except SimulationError as exc:
+        if exc.t is not None:
+            raise
+        raise SimulationError(f"simulating '{num.equations.name}' failed at t = "
+                              f"{watch.t:g} (of {t1:g}): {exc}", t=watch.t) from None
     except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
-        raise SimulationError(f"simulating '{num.equations.name}' failed: {exc}") from exc
+        raise SimulationError(f"simulating '{num.equations.name}' failed at t = "
+                              f"{watch.t:g} (of {t1:g}): {exc}", t=watch.t) from exc
     sol.path = f"solve_ivp {method}"
+    sol.nonfinite = watch.bad
     return _result(sol, num, p, u, t0, t1, raise_on_failure)
 
 
+#: The methods of :func:`scipy.integrate.solve_ivp` (checked before importing it).
+_SCIPY_METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
+
+
+class _Watch:
+    """Wraps the right-hand side given to solve_ivp: keeps the time of the last
+    call (for messages) and the first state whose rate was not finite. It only
+    records: a trial stage that overflows is the step control's to reject."""
+
+    __slots__ = ("t", "bad")
+
+    def __init__(self):
+        self.t = float("nan")
+        self.bad = None
+
+    def wrap(self, fun, n):
+        zeros = np.zeros(n)
+
+        def watched(t, x):
+            self.t = t
+            out = fun(t, x)
+            # rate . 0 is 0 for finite rates and NaN otherwise, without overflow:
+            # 0.3 us a call, against 1.3 us for isfinite(rate).all().
+            if self.bad is None and np.dot(out, zeros) != 0.0:
+                self._note(t, x, out)
+            return out
+        return watched
+
+    def _note(self, t, x, out):
+        x, out = np.asarray(x, dtype=float), np.asarray(out, dtype=float)
+        bad = np.flatnonzero(~(np.isfinite(x) & np.isfinite(out)))
+        if bad.size:
+            self.bad = (int(bad[0]), float(t))
+
+
 def _result(sol, num, p, u, t0, t1, raise_on_failure):
-    if not sol.success and raise_on_failure:
-        reached = getattr(sol, "t_last", None)
-        if reached is None:
-            reached = sol.t[-1] if sol.t.size else t0
+    names = num.state_names
+    t = np.asarray(sol.t, dtype=float).reshape(-1)
+    y = np.asarray(sol.y, dtype=float).reshape(len(names), t.size)
+    success, message = bool(sol.success), str(sol.message)
+    status = int(getattr(sol, "status", 0 if success else -1))
+    reached = getattr(sol, "t_last", None)
+    if reached is None:
+        reached = float(t[-1]) if t.size else t0
+    state = None
+    finite = np.isfinite(y)
+    if not finite.all():
+        # The output itself holds a non-finite state: the first one, in time.
+        j = int(np.flatnonzero(~finite.all(axis=0))[0])
+        i = int(np.flatnonzero(~finite[:, j])[0])
+        state, success, status, reached = names[i], False, -4, float(t[j])
+        message = (f"state '{state}' left the finite range (it is {y[i, j]}) at "
+                   f"t = {t[j]:g}; the last finite output is at t = "
+                   f"{t[j - 1] if j else t0:g}")
+        t, y = t[:j], y[:, :j]
+    elif not success and sol.nonfinite is not None:
+        i, t_bad = sol.nonfinite
+        state = names[i]
+        message = (f"{message} State '{state}' left the finite range near t = {t_bad:g} "
+                   f"(its value or its rate was not finite there).")
+    if not success and raise_on_failure:
         raise SimulationError(f"simulating '{num.equations.name}' failed at t = {reached:g} "
-                              f"(of {t1:g}): {sol.message}")
-    return SimulationResult(t=sol.t, x=sol.y, state_names=num.state_names,
-                            success=bool(sol.success), message=str(sol.message),
+                              f"(of {t1:g}), solver status {status}: {message}",
+                              status=status, t=reached, state=state)
+    return SimulationResult(t=t, x=y, state_names=names, success=success, message=message,
                             nfev=int(sol.nfev), model=num, parameters=p, inputs=u,
                             solver=sol)
 

@@ -1,8 +1,6 @@
 """Shared post-processing of the drill-string cases: modal RMS tables, twist
-fields, speeds along the string, and atomic CSV/PNG writing."""
-
-import os
-import tempfile
+fields, speeds along the string, and CSV/PNG writing through the library's
+atomic writers."""
 
 import numpy as np
 
@@ -74,28 +72,15 @@ def lateral_tip(result, model, z=None):
     return np.broadcast_to(fx(*vals), result.t.shape), np.broadcast_to(fy(*vals), result.t.shape)
 
 
-def _atomic(path, write):
-    directory = os.path.dirname(os.path.abspath(path))
-    os.makedirs(directory, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=directory, prefix=".tmp-", suffix=os.path.splitext(path)[1])
-    os.close(fd)
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
 def write_csv(path, header, rows):
-    """Write a CSV table atomically (a temporary file, then a rename)."""
-    def write(tmp):
-        with open(tmp, "w", encoding="utf-8") as fh:
-            fh.write(",".join(header) + "\n")
-            for row in rows:
-                fh.write(",".join(_fmt(v) for v in row) + "\n")
-    _atomic(path, write)
+    """Write a CSV table with the library's atomic writer
+    (:func:`bondgraph.results.atomic_write`: complete or not at all, and the
+    permissions a new file gets under the umask)."""
+    from bondgraph.results import atomic_write
+    with atomic_write(path, "w") as fh:
+        fh.write(",".join(header) + "\n")
+        for row in rows:
+            fh.write(",".join(_fmt(v) for v in row) + "\n")
 
 
 def _fmt(v):
@@ -105,13 +90,13 @@ def _fmt(v):
 
 
 def save_figure(fig, path):
-    """Save a matplotlib figure atomically, then close it."""
+    """Save a matplotlib figure with the library's atomic writer
+    (:func:`bondgraph.plotting.save_figure`), then close it."""
     import matplotlib.pyplot as plt
 
-    def write(tmp):
-        fig.savefig(tmp, dpi=110, format=os.path.splitext(path)[1][1:] or "png")
+    from bondgraph.plotting import save_figure as save
     try:
-        _atomic(path, write)
+        save(fig, path, dpi=110)
     finally:
         plt.close(fig)
 

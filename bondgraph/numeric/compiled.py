@@ -431,13 +431,15 @@ class CompiledModel(NumericModel):
                 self._check(sol.rhs_code, sol.t_last)
             except SimulationError as exc:
                 raise SimulationError(f"simulating '{self.equations.name}' failed at "
-                                      f"t = {sol.t_last:g}: {exc}") from None
+                                      f"t = {sol.t_last:g}: {exc}", status=-2,
+                                      t=sol.t_last) from None
         message = STATUS_MESSAGES.get(status, f"status {status}")
+        nonfinite = (int(sol.bad_state), float(sol.t_bad)) if sol.bad_state >= 0 else None
         return SimpleNamespace(t=t, y=y, nfev=int(sol.nfev), njev=int(sol.njev),
                                nlu=int(sol.nlu), nsteps=int(sol.nsteps),
                                nrejected=int(sol.nrejected), status=int(status),
                                message=message, success=status >= 0, t_last=sol.t_last,
-                               path=f"C {method}")
+                               path=f"C {method}", nonfinite=nonfinite)
 
     # -- along trajectories -----------------------------------------------------------
     def evaluate(self, names, t, x, u_of_t, p):

@@ -46,7 +46,10 @@ class CSolution(ctypes.Structure):
                 ("nfev", ctypes.c_long), ("njev", ctypes.c_long), ("nlu", ctypes.c_long),
                 ("nsteps", ctypes.c_long), ("nrejected", ctypes.c_long),
                 ("status", ctypes.c_int), ("rhs_code", ctypes.c_int),
-                ("t_last", ctypes.c_double)]
+                ("t_last", ctypes.c_double),
+                # The first state (index, else -1) whose trial value or rate was
+                # not finite, and the time of that trial.
+                ("bad_state", ctypes.c_int), ("t_bad", ctypes.c_double)]
 
 
 #: C source appended to the generated right-hand side (prefix ``bg``).
@@ -58,6 +61,7 @@ typedef struct {
     double *t; double *y; long n; long cap;
     long nfev, njev, nlu, nsteps, nrejected;
     int status; int rhs_code; double t_last;
+    int bad_state; double t_bad;
 } bg_solution;
 
 typedef struct {
@@ -122,6 +126,15 @@ void bg_free_solution(bg_solution *s)
     s->t = NULL; s->y = NULL; s->n = s->cap = 0;
 }
 
+/* Record the first state whose trial value or rate is not finite. */
+static void bg_note_nonfinite(bg_solution *s, int n, double t, const double *y,
+                              const double *dy)
+{
+    if (s->bad_state >= 0) return;
+    for (int i = 0; i < n; ++i)
+        if (!isfinite(y[i]) || !isfinite(dy[i])) { s->bad_state = i; s->t_bad = t; return; }
+}
+
 static double bg_rms(int n, const double *a, const double *scale)
 {
     double s = 0.0;
@@ -162,12 +175,14 @@ int bg_integrate_rk45(double t0, double t1, const double *y0, const double *p,
     long ie = 0;
     sol->status = 0; sol->rhs_code = 0; sol->nsteps = sol->nrejected = 0;
     sol->njev = sol->nlu = 0;
+    sol->bad_state = -1; sol->t_bad = t0;
     for (int i = 0; i < n; ++i) y[i] = y0[i];
     double t = t0;
     sol->t_last = t0;
 #define BG_FAIL_RHS { sol->status = -2; sol->rhs_code = c.rc; sol->nfev = c.nfev; \
                       sol->t_last = t; return sol->status; }
     if (bg_f(&c, t, y, f)) BG_FAIL_RHS
+    bg_note_nonfinite(sol, n, t, y, f);
     double h_abs;
     if (first_step > 0.0) h_abs = first_step;
     else {
@@ -193,7 +208,7 @@ int bg_integrate_rk45(double t0, double t1, const double *y0, const double *p,
         int rejected = 0;
         double h, t_new, err_norm;
         for (;;) {
-            if (h_abs < min_step) {
+            if (!(h_abs >= min_step)) {         /* also a NaN step */
                 sol->status = -1; sol->nfev = c.nfev; sol->t_last = t; return -1;
             }
             h = h_abs;
@@ -223,6 +238,7 @@ int bg_integrate_rk45(double t0, double t1, const double *y0, const double *p,
                 scale[i] = atol[i] + fmax(fabs(y[i]), fabs(y_new[i])) * rtol;
             }
             err_norm = bg_rms(n, err, scale);
+            if (!isfinite(err_norm)) bg_note_nonfinite(sol, n, t + h, y_new, K[6]);
             if (err_norm < 1) {
                 double factor = err_norm == 0 ? 10.0 : fmin(10.0, 0.9 * pow(err_norm, -0.2));
                 if (rejected) factor = fmin(1.0, factor);
