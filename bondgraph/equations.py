@@ -45,6 +45,7 @@ from .causality import assign_causality
 from .elements.fields import ICField
 from .elements.storage import _Storage
 from .exceptions import BondGraphError, UnresolvableError
+from .names import check_equation_names
 from .symbols import Input, t as TIME
 
 __all__ = ["StateEquations", "derive_equations"]
@@ -298,7 +299,9 @@ class _Deriver:
         exprs = list(rhs) + (list(mass) if mass is not None else []) + \
             (list(mom) if mom is not None else []) + list(residuals) + [energy]
         free = set().union(*(sympy.sympify(x).free_symbols for x in exprs)) if exprs else set()
-        free |= set().union(*(sympy.sympify(x).free_symbols for x in self.flat_outputs()))
+        # Every output must be evaluable, so its parameters are the model's too (the
+        # effort of a speed source may use a resistance no state equation does).
+        free |= set().union(*(sympy.sympify(x).free_symbols for x in outputs.values()))
         leftover = [s for s in free if isinstance(s, sympy.Dummy) and s not in z]
         if leftover or (free & all_D):
             raise BondGraphError(f"internal error: unresolved variables {leftover} in the "
@@ -310,6 +313,8 @@ class _Deriver:
         if clash:
             raise BondGraphError(f"'{self.flat.name}': parameter names {sorted(clash)} are "
                                  f"also state names; rename the parameters")
+        check_equation_names(self.flat.name, states, inputs, params, self.port_outputs,
+                             self.flat.outputs, self.elements.values())
         defaults, wanted = {}, set(params)
         for el in self.elements.values():
             defaults.update({k: v for k, v in el.defaults.items() if k in wanted})
@@ -545,6 +550,7 @@ class _Deriver:
                     outputs[f"e_{tag}"] = e
                 if not f.free_symbols & absorbed:
                     outputs[f"f_{tag}"] = f
+        self.port_outputs = set(outputs)
         outputs.update(self.flat.outputs)
         return outputs
 

@@ -173,9 +173,19 @@ class BondGraph:
 
     def output(self, name, expression):
         """Declare a named output: an expression of states, inputs, parameters and
-        time, evaluated along simulated trajectories."""
-        import sympy
-        self._outputs[check_name(name, "output")] = sympy.sympify(expression)
+        time, evaluated along simulated trajectories.
+
+        The expression is a SymPy expression or text in the model-file syntax
+        (:func:`~bondgraph.symbols.as_expression`). Names that results already
+        use (``H``, ``t``, a state, a port's ``e_``/``f_``) are refused.
+        """
+        from .symbols import as_expression
+        check_name(name, "output")
+        if name in ("H", "t"):
+            raise ValidationError([f"output '{name}' would shadow "
+                                   f"{'the stored energy H' if name == 'H' else 'time'} in "
+                                   f"results; rename the output"])
+        self._outputs[name] = as_expression(expression, f"output '{name}'")
         self._touch()
 
     def _touch(self):

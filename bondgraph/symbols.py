@@ -16,7 +16,7 @@ import sympy
 
 from .exceptions import ParameterError
 
-__all__ = ["t", "Input", "inputs", "as_parameter"]
+__all__ = ["t", "Input", "inputs", "as_parameter", "as_expression"]
 
 #: Time.
 t = sympy.Symbol("t")
@@ -55,6 +55,8 @@ def as_parameter(value, symbol_name, element, what, positive=False, nonzero=Fals
             raise ParameterError(
                 f"element '{element}': parameter '{what}' given as the string {value!r}; "
                 f"expected a number, a SymPy expression or an identifier-like symbol name")
+        from .names import check_parameter_name
+        check_parameter_name(value, element, what)
         return sympy.Symbol(value), {}
     if isinstance(value, numbers.Real) and not isinstance(value, bool):
         return _number_parameter(float(value), symbol_name, element, what, positive, nonzero)
@@ -75,3 +77,28 @@ def _number_parameter(value, symbol_name, element, what, positive, nonzero):
             f"element '{element}': parameter '{what}' = 0; expected a non-zero number")
     sym = sympy.Symbol(symbol_name)
     return sym, {sym: float(value)}
+
+
+def as_expression(value, where):
+    """A user-given expression as a SymPy object.
+
+    SymPy objects are taken as they are and numbers become SymPy numbers; a
+    string is read by the model-file parser
+    (:func:`bondgraph.export.expr_parser.parse_expression`: never evaluated as
+    code, ``t`` is time, ``E`` and ``pi`` the constants), so that text means
+    the same in the Python API and in model files. ``where`` names the owner
+    in the ParameterError raised for anything else.
+    """
+    if isinstance(value, sympy.Basic):
+        return value
+    if isinstance(value, numbers.Real) and not isinstance(value, bool):
+        return sympy.sympify(value)
+    if isinstance(value, str):
+        from .exceptions import ModelFileError
+        from .export.expr_parser import parse_expression
+        try:
+            return parse_expression(value, where=where)
+        except ModelFileError as exc:
+            raise ParameterError(str(exc)) from None
+    raise ParameterError(f"{where}: got {value!r:.60} ({type(value).__name__}); expected a "
+                         f"SymPy expression, a number or an expression as text")

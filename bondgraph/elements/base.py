@@ -96,12 +96,17 @@ class Port:
 
 
 def check_name(name, what="element"):
-    """Return ``name`` if it is an identifier, else raise ParameterError."""
+    """Return ``name`` if it is an identifier in NFKC normal form, else raise
+    ParameterError."""
     if not isinstance(name, str) or not name.isidentifier():
         raise ParameterError(
             f"{what} name {name!r} is not valid; expected an identifier (letters, "
             f"digits and '_', not starting with a digit; '.' is reserved for "
             f"'element.port' and for sub-models)")
+    from ..names import normalisation_problem
+    problem = normalisation_problem(name)
+    if problem is not None:
+        raise ParameterError(f"{what} name {name!r} {problem}")
     return name
 
 

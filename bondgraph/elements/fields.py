@@ -29,6 +29,7 @@ Expressions are given as functions of the coordinate (and momentum) symbols,
 import sympy
 
 from ..exceptions import ParameterError
+from ..symbols import as_expression
 from .base import Element, Preferred, check_name
 
 __all__ = ["CField", "IField", "ICField"]
@@ -66,7 +67,8 @@ class _Field(Element):
             except Exception as exc:  # the user's function
                 raise ParameterError(f"element '{self.name}' ({self.kind}): calling {what} "
                                      f"on the coordinate symbols failed: {exc}") from exc
-        value = sympy.Matrix(value) if matrix else sympy.sympify(value)
+        where = f"element '{self.name}' ({self.kind}): {what}"
+        value = sympy.Matrix(_entries(value, where)) if matrix else as_expression(value, where)
         if self._given:
             value = value.xreplace(dict(zip(self._given, args[0])))
         return value
@@ -159,7 +161,8 @@ class ICField(_Field):
             self.form = "hamiltonian"
             self.hamiltonian = self._take(hamiltonian, (list(self.q), list(self.p)),
                                           "hamiltonian") if callable(hamiltonian) \
-                else self._rename_qp(sympy.sympify(hamiltonian))
+                else self._rename_qp(as_expression(hamiltonian,
+                                                   f"element '{name}' (IC-field): hamiltonian"))
             self.mass_matrix = None
             self.potential = None
             self.kinetic_gradient = None
@@ -180,7 +183,9 @@ class ICField(_Field):
             if kinetic_gradient is not None:
                 grad = kinetic_gradient(list(self.q), list(self.v)) \
                     if callable(kinetic_gradient) else kinetic_gradient
-                grad = tuple(sympy.sympify(g) for g in grad)
+                grad = tuple(as_expression(g, f"element '{name}' (IC-field): "
+                                              f"kinetic_gradient[{i}]")
+                             for i, g in enumerate(grad))
                 if len(grad) != n:
                     raise ParameterError(f"element '{name}' (IC-field): kinetic_gradient "
                                          f"has {len(grad)} entries; expected {n}")
@@ -209,3 +214,13 @@ class ICField(_Field):
         for c, vi in zip(self.coord_names, self.v):
             mapping[vi] = sympy.Symbol(f"v_{new_name}.{c}")
         return mapping
+
+
+def _entries(value, where):
+    """A matrix given as nested sequences, with every entry read by
+    :func:`~bondgraph.symbols.as_expression` (text is parsed, never evaluated)."""
+    if isinstance(value, (list, tuple)):
+        return [_entries(v, f"{where}[{i}]") for i, v in enumerate(value)]
+    if isinstance(value, sympy.MatrixBase):
+        return value
+    return as_expression(value, where)

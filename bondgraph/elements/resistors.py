@@ -17,6 +17,7 @@ equation that the numeric layer solves.
 import sympy
 
 from ..exceptions import ParameterError
+from ..symbols import as_expression
 from .base import Element, Free
 
 __all__ = ["R"]
@@ -43,10 +44,12 @@ class R(Element):
             self.r = None
             self._flow, self._effort = flow, effort
             # An expression is written in the flow f_<name> (the inverse in e_<name>).
-            self.effort_law = sympy.sympify(_call(law, flow, name, "law",
-                                                  sympy.Symbol(f"f_{name}")))
-            self.flow_law = (sympy.sympify(_call(inverse, effort, name, "inverse",
-                                                 sympy.Symbol(f"e_{name}")))
+            self.effort_law = as_expression(_call(law, flow, name, "law",
+                                                  sympy.Symbol(f"f_{name}")),
+                                            f"element '{name}' (R): law")
+            self.flow_law = (as_expression(_call(inverse, effort, name, "inverse",
+                                                 sympy.Symbol(f"e_{name}")),
+                                           f"element '{name}' (R): inverse")
                              if inverse is not None else None)
 
     def causal_rule(self):
@@ -72,6 +75,8 @@ class R(Element):
 
 
 def _call(fn, arg, name, what, named):
+    if isinstance(fn, str):
+        fn = as_expression(fn, f"element '{name}' (R): {what}")
     if isinstance(fn, sympy.Basic):
         return fn.xreplace({named: arg})
     if not callable(fn):

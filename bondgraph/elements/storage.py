@@ -20,6 +20,7 @@ the element (see :mod:`bondgraph.equations`).
 import sympy
 
 from ..exceptions import ParameterError
+from ..symbols import as_expression
 from .base import Element, Preferred
 
 __all__ = ["C", "I"]
@@ -45,15 +46,22 @@ class _Storage(Element):
         if value is not None:
             self.parameter = self._param(value, f"{self._symbol_prefix}_{name}",
                                          self._param_name, positive=True)
+            if self.state in getattr(self.parameter, "free_symbols", ()):
+                raise ParameterError(
+                    f"element '{name}' ({self.kind}): {self._param_name} given as "
+                    f"{self.parameter}, which is this element's own state {self.state}; "
+                    f"choose another parameter name")
             self.energy = self.state ** 2 / (2 * self.parameter)
             self.output = self.state / self.parameter
         else:
             self.parameter = None
             if energy is not None:
-                self.energy = sympy.sympify(_call(energy, self.state, self))
+                self.energy = as_expression(_call(energy, self.state, self),
+                                            f"element '{name}' ({self.kind}): energy")
                 self.output = sympy.diff(self.energy, self.state)
             else:
-                self.output = sympy.sympify(_call(law, self.state, self))
+                self.output = as_expression(_call(law, self.state, self),
+                                            f"element '{name}' ({self.kind}): law")
                 dummy = sympy.Dummy("s")
                 self.energy = sympy.integrate(self.output.xreplace({self.state: dummy}),
                                               (dummy, 0, self.state))
@@ -126,6 +134,8 @@ class I(_Storage):
 def _call(fn, arg, element):
     """The law as an expression of the state: ``fn`` is a function of the state
     symbol, or an expression already written in it (``q_<name>``/``p_<name>``)."""
+    if isinstance(fn, str):
+        fn = as_expression(fn, f"element '{element.name}' ({element.kind}): energy/law")
     if isinstance(fn, sympy.Basic):
         return fn
     if not callable(fn):

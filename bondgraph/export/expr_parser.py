@@ -17,9 +17,16 @@ into a SymPy object by calling SymPy's constructors directly (no ``eval``, no
 Anything else (attribute access on a non-name, subscripts, lambdas,
 comprehensions, keyword arguments, strings, comparisons, ...) is rejected
 with :class:`~bondgraph.exceptions.ModelFileError` naming where the
-expression came from. Sizes are bounded so a hostile file cannot exhaust
-memory: the text length, the number of syntax nodes, and the size of an
-exact power of numbers (``2**10**10`` is refused rather than computed).
+expression came from. What an expression can make the library compute is
+bounded, so that a hostile file cannot exhaust memory or time: the text
+length (:data:`MAX_LENGTH`), the syntax nodes per expression
+(:data:`MAX_NODES`) and per file (a shared :class:`Budget`), the nesting of
+calls (:data:`MAX_CALL_DEPTH`), the arguments of one ``Max``/``Min`` once
+nested ones are merged (:data:`MAX_MINMAX_ARGS`; SymPy compares them
+pairwise, and 48 nested ``Max`` took 16 s), the digits of an integer literal
+(:data:`MAX_INT_DIGITS`) and the size of any exact number computed
+(``2**10**10`` or a product of two 2500-digit integers are refused rather than
+computed).
 
 :func:`to_text` writes an expression in the same subset (floats with
 ``repr`` precision, so values survive a round trip exactly) and refuses,
@@ -44,7 +51,8 @@ from sympy.printing.str import StrPrinter
 from ..exceptions import ModelFileError
 from ..symbols import Input
 
-__all__ = ["parse_expression", "to_text", "FUNCTIONS", "CONSTANTS", "MAX_LENGTH"]
+__all__ = ["parse_expression", "to_text", "Budget", "FUNCTIONS", "CONSTANTS", "MAX_LENGTH",
+           "MAX_NODES", "MAX_FILE_NODES", "MAX_CALL_DEPTH", "MAX_MINMAX_ARGS", "MAX_INT_DIGITS"]
 
 #: Functions an expression may call, by the name written in the file.
 FUNCTIONS = {
@@ -62,9 +70,29 @@ CONSTANTS = {"pi": sympy.pi, "E": sympy.E}
 
 #: Longest expression text accepted, in characters.
 MAX_LENGTH = 20000
-_MAX_NODES = 5000
-#: Largest exact power of numbers computed, in bits of the result.
+#: Most syntax nodes in one expression.
+MAX_NODES = 5000
+_MAX_NODES = MAX_NODES
+#: Most syntax nodes in all the expressions of one model file.
+MAX_FILE_NODES = 200_000
+#: Deepest nesting of function calls.
+MAX_CALL_DEPTH = 12
+#: Most arguments of one Max or Min, counting those of Max (Min) calls nested
+#: directly in it, which SymPy merges into it.
+MAX_MINMAX_ARGS = 16
+#: Most digits of an integer literal.
+MAX_INT_DIGITS = 100
+#: Largest exact number computed, in bits of its numerator or denominator.
 _MAX_POWER_BITS = 4096
+_MAX_EXACT_BITS = _MAX_POWER_BITS
+
+
+class Budget:
+    """Syntax nodes left for the expressions of one model file."""
+
+    def __init__(self, nodes=MAX_FILE_NODES):
+        self.nodes = nodes
+        self.total = nodes
 
 # SymPy classes to_text may write: anything else cannot be read back.
 _WRITABLE_ATOMS = (sympy.Integer, sympy.Rational, sympy.Float)
@@ -72,7 +100,7 @@ _CLASS_NAMES = {getattr(f, "__name__", n): n for n, f in FUNCTIONS.items()
                 if n != "abs"}
 
 
-def parse_expression(text, inputs=(), where="expression"):
+def parse_expression(text, inputs=(), where="expression", budget=None):
     """Parse ``text`` into a SymPy expression, accepting only the safe subset.
 
     Parameters
@@ -84,6 +112,9 @@ def parse_expression(text, inputs=(), where="expression"):
     where : str
         Where the text comes from, for error messages
         (e.g. ``"element 'spring' (C), field 'energy'"``).
+    budget : Budget, optional
+        Shared by the expressions of one file: their syntax nodes are counted
+        against it.
 
     Raises
     ------
@@ -99,6 +130,12 @@ def parse_expression(text, inputs=(), where="expression"):
     if len(text) > MAX_LENGTH:
         raise ModelFileError(f"{where}: expression is {len(text)} characters long; "
                              f"at most {MAX_LENGTH} are accepted")
+    import unicodedata
+    if not text.isascii() and unicodedata.normalize("NFKC", text) != text:
+        odd = sorted({c for c in text if unicodedata.normalize("NFKC", c) != c})
+        raise ModelFileError(f"{where}: {text!r:.80} is not in Unicode NFKC normal form "
+                             f"({', '.join(f'U+{ord(c):04X} {c!r}' for c in odd[:5])}); "
+                             f"Python would read its names as others")
     try:
         tree = ast.parse(text.strip(), mode="eval")
     except (SyntaxError, ValueError, RecursionError, MemoryError) as exc:
@@ -108,6 +145,12 @@ def parse_expression(text, inputs=(), where="expression"):
     if count > _MAX_NODES:
         raise ModelFileError(f"{where}: expression has {count} syntax nodes; at most "
                              f"{_MAX_NODES} are accepted")
+    if budget is not None:
+        budget.nodes -= count
+        if budget.nodes < 0:
+            raise ModelFileError(f"{where}: the file's expressions have more than "
+                                 f"{budget.total} syntax nodes in all; at most that many "
+                                 f"are accepted")
     return _Builder(frozenset(inputs), where, text).build(tree.body)
 
 
@@ -116,6 +159,7 @@ class _Builder:
         self.inputs = inputs
         self.where = where
         self.text = text
+        self.depth = 0
 
     def fail(self, node, what):
         col = getattr(node, "col_offset", None)
@@ -158,6 +202,9 @@ class _Builder:
             if not math.isfinite(value):
                 self.fail(node, f"the number {value!r} is not finite")
             return sympy.Float(value)
+        if value.bit_length() > MAX_INT_DIGITS * 3.33:
+            digits = len(str(value)) if value.bit_length() < 10000 else "thousands of"
+            self.fail(node, f"an integer of {digits} digits (at most {MAX_INT_DIGITS})")
         return sympy.Integer(value)
 
     def _dotted(self, node):
@@ -185,20 +232,30 @@ class _Builder:
     def _binary(self, node):
         left, right = self._node(node.left), self._node(node.right)
         op = node.op
+        if isinstance(op, ast.Pow):
+            self._check_power(node, left, right)
+            return self._exact(node, left ** right)
+        if not isinstance(op, (ast.Add, ast.Sub, ast.Mult, ast.Div)):
+            self.fail(node, f"the operator {type(op).__name__}")
+        if left.is_Rational and right.is_Rational:
+            # Check the size before SymPy computes the exact result.
+            bits = max(_bits(left), _bits(right))
+            if (2 if isinstance(op, (ast.Mult, ast.Div)) else 1) * bits > _MAX_EXACT_BITS:
+                self.fail(node, "an exact number too large to compute")
         if isinstance(op, ast.Add):
             return left + right
         if isinstance(op, ast.Sub):
             return left - right
         if isinstance(op, ast.Mult):
-            return left * right
-        if isinstance(op, ast.Div):
-            if right == 0:
-                self.fail(node, "division by zero")
-            return left / right
-        if isinstance(op, ast.Pow):
-            self._check_power(node, left, right)
-            return left ** right
-        self.fail(node, f"the operator {type(op).__name__}")
+            return self._exact(node, left * right)
+        if right == 0:
+            self.fail(node, "division by zero")
+        return self._exact(node, left / right)
+
+    def _exact(self, node, value):
+        if value.is_Rational and _bits(value) > _MAX_EXACT_BITS:
+            self.fail(node, "an exact number too large to compute")
+        return value
 
     def _check_power(self, node, base, exponent):
         if base == 0 and exponent.is_number and exponent.is_negative:
@@ -227,8 +284,34 @@ class _Builder:
         if not lo <= len(node.args) <= hi:
             self.fail(node, f"{name!r} takes {lo if lo == hi else f'{lo} to {hi}'} "
                             f"argument{'s' if hi > 1 else ''}, {len(node.args)} given")
-        args = [self._node(a) for a in node.args]
+        if name in ("Max", "Min") and _merged_args(node, name) > MAX_MINMAX_ARGS:
+            self.fail(node, f"{name!r} with {_merged_args(node, name)} arguments once the "
+                            f"{name} calls nested in it are merged (at most "
+                            f"{MAX_MINMAX_ARGS})")
+        self.depth += 1
+        if self.depth > MAX_CALL_DEPTH:
+            self.fail(node, f"function calls nested more than {MAX_CALL_DEPTH} deep")
+        try:
+            args = [self._node(a) for a in node.args]
+        finally:
+            self.depth -= 1
         return FUNCTIONS[name](*args)
+
+
+def _bits(r):
+    return max(abs(int(r.p)).bit_length(), int(r.q).bit_length())
+
+
+def _merged_args(node, name):
+    """Arguments of a Max/Min call once directly nested calls of the same
+    function are merged into it (as SymPy does)."""
+    count = 0
+    for a in node.args:
+        if isinstance(a, ast.Call) and isinstance(a.func, ast.Name) and a.func.id == name:
+            count += _merged_args(a, name)
+        else:
+            count += 1
+    return count
 
 
 def _describe(node):
@@ -297,13 +380,16 @@ def _check_writable(expr, where):
 
 
 def _check_symbol_name(name, where):
+    import unicodedata
     parts = name.split(".")
     if not all(p.isidentifier() and not p.startswith("__") for p in parts) \
             or name in CONSTANTS or (name in FUNCTIONS and len(parts) == 1) \
-            or any(_is_keyword(p) for p in parts):
+            or any(_is_keyword(p) for p in parts) \
+            or unicodedata.normalize("NFKC", name) != name:
         raise ModelFileError(f"{where}: the symbol name {name!r} cannot be saved; expected "
-                             f"an identifier or dotted identifiers, not a keyword, a "
-                             f"function name or one of {sorted(CONSTANTS)}")
+                             f"an identifier or dotted identifiers in Unicode NFKC normal "
+                             f"form, not a keyword, a function name or one of "
+                             f"{sorted(CONSTANTS)}")
 
 
 def _is_keyword(word):

@@ -48,7 +48,9 @@ True
 """
 
 import json
+import math
 import os
+import stat
 
 import sympy
 
@@ -58,7 +60,8 @@ from ..elements.base import Port
 from ..exceptions import BondGraphError, ModelFileError
 from ..graph import BondGraph
 from ..symbols import Input
-from .expr_parser import parse_expression, to_text
+from ..names import meaning, normalisation_problem
+from .expr_parser import Budget, parse_expression, to_text
 
 __all__ = ["FORMAT", "VERSION", "save", "load", "dumps", "loads", "to_dict", "from_dict"]
 
@@ -375,17 +378,50 @@ def load(path):
     """
     path = os.fspath(path)
     try:
-        size = os.path.getsize(path)
-        if size > MAX_FILE_SIZE:
-            raise ModelFileError(f"model file '{path}' is {size} bytes; at most "
-                                 f"{MAX_FILE_SIZE} are read")
-        with open(path, encoding="utf-8") as fh:
-            text = fh.read()
+        text = _read_regular(path).decode("utf-8")
     except FileNotFoundError:
         raise ModelFileError(f"model file '{path}' does not exist") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise ModelFileError(f"model file '{path}' cannot be read: {exc}") from None
     return loads(text, source=path)
+
+
+def _read_regular(path):
+    """The bytes of a regular file of at most MAX_FILE_SIZE bytes. The file is
+    opened without blocking (a FIFO would wait for a writer) and checked on its
+    descriptor, and at most MAX_FILE_SIZE + 1 bytes are read (a device such as
+    /dev/zero never ends)."""
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            raise ModelFileError(f"model file '{path}' is not a regular file (a "
+                                 f"{_file_kind(st.st_mode)}); only regular files are read")
+        if st.st_size > MAX_FILE_SIZE:
+            raise ModelFileError(f"model file '{path}' is {st.st_size} bytes; at most "
+                                 f"{MAX_FILE_SIZE} are read")
+        chunks, total = [], 0
+        while total <= MAX_FILE_SIZE:
+            block = os.read(fd, min(1 << 20, MAX_FILE_SIZE + 1 - total))
+            if not block:
+                break
+            chunks.append(block)
+            total += len(block)
+        if total > MAX_FILE_SIZE:
+            raise ModelFileError(f"model file '{path}' is more than {MAX_FILE_SIZE} bytes; "
+                                 f"at most that many are read")
+        return b"".join(chunks)
+    finally:
+        os.close(fd)
+
+
+def _file_kind(mode):
+    for test, kind in ((stat.S_ISDIR, "directory"), (stat.S_ISFIFO, "FIFO"),
+                       (stat.S_ISCHR, "character device"), (stat.S_ISBLK, "block device"),
+                       (stat.S_ISSOCK, "socket")):
+        if test(mode):
+            return kind
+    return "special file"
 
 
 def loads(text, source="<string>"):
@@ -419,12 +455,12 @@ def from_dict(doc, source="<dict>"):
                              f"version {VERSION}")
     _check_keys(doc, _TOP_KEYS, {"name", "elements"}, where)
     try:
-        return _graph_from(doc, where, depth=0)
+        return _graph_from(doc, where, depth=0, budget=Budget())
     except RecursionError:
         raise ModelFileError(f"{where}: sub-models are nested too deeply") from None
 
 
-def _graph_from(doc, where, depth):
+def _graph_from(doc, where, depth, budget):
     if depth > 50:
         raise ModelFileError(f"{where}: sub-models are nested more than 50 deep")
     name = doc["name"]
@@ -432,12 +468,14 @@ def _graph_from(doc, where, depth):
         raise ModelFileError(f"{where}: 'name' is {name!r}; expected an identifier")
     here = f"{where}, model '{name}'"
     inputs = _string_list(doc.get("inputs", []), f"{here}: 'inputs'")
+    for n in inputs:
+        _check_symbol(n, f"{here}: 'inputs'", "an input")
     try:
         bg = BondGraph(name)
     except BondGraphError as exc:
         raise ModelFileError(f"{here}: {exc}") from None
     for i, entry in enumerate(_list(doc["elements"], f"{here}: 'elements'")):
-        bg.add(_element_from(entry, i, inputs, here))
+        bg.add(_element_from(entry, i, inputs, here, budget))
     for i, sub in enumerate(_list(doc.get("submodels", []), f"{here}: 'submodels'")):
         sw = f"{here}: submodels[{i}]"
         if not isinstance(sub, dict):
@@ -448,7 +486,7 @@ def _graph_from(doc, where, depth):
             raise ModelFileError(f"{sw}: 'model' must be an object; got "
                                  f"{_json_type(sub['model'])}")
         _check_keys(sub["model"], _GRAPH_KEYS, {"name", "elements"}, f"{sw}.model")
-        child = _graph_from(sub["model"], f"{sw}.model", depth + 1)
+        child = _graph_from(sub["model"], f"{sw}.model", depth + 1, budget)
         try:
             bg.add(child, name=sub["instance"])
         except BondGraphError as exc:
@@ -482,7 +520,7 @@ def _graph_from(doc, where, depth):
                                  f"{_json_type(out)}")
         _check_keys(out, {"name", "expression"}, {"name", "expression"}, ow)
         ow = f"{here}: output {out['name']!r}"
-        expr = parse_expression(out["expression"], inputs, ow)
+        expr = parse_expression(out["expression"], inputs, ow, budget)
         try:
             bg.output(out["name"], expr)
         except BondGraphError as exc:
@@ -493,10 +531,11 @@ def _graph_from(doc, where, depth):
 class _Fields:
     """An element entry's fields, read with errors that name the entry."""
 
-    def __init__(self, entry, where, inputs):
+    def __init__(self, entry, where, inputs, budget=None):
         self.entry = entry
         self.where = where
         self.inputs = inputs
+        self.budget = budget
 
     def has(self, key):
         return key in self.entry
@@ -513,13 +552,15 @@ class _Fields:
     def expr(self, key):
         if key not in self.entry:
             raise self.error("is missing", key)
-        return parse_expression(self.entry[key], self.inputs, f"{self.where}, field '{key}'")
+        return parse_expression(self.entry[key], self.inputs, f"{self.where}, field '{key}'",
+                                self.budget)
 
     def expr_list(self, key):
         value = self.entry[key]
         if not isinstance(value, list):
             raise self.error(f"expected a list of expressions; got {_json_type(value)}", key)
-        return [parse_expression(v, self.inputs, f"{self.where}, field '{key}[{i}]'")
+        return [parse_expression(v, self.inputs, f"{self.where}, field '{key}[{i}]'",
+                                 self.budget)
                 for i, v in enumerate(value)]
 
     def matrix(self, key):
@@ -529,7 +570,8 @@ class _Fields:
             raise self.error("expected a non-empty list of equal-length rows of expressions",
                              key)
         return sympy.Matrix([[parse_expression(v, self.inputs,
-                                               f"{self.where}, field '{key}[{i}][{j}]'")
+                                               f"{self.where}, field '{key}[{i}][{j}]'",
+                                               self.budget)
                               for j, v in enumerate(row)] for i, row in enumerate(rows)])
 
     def names(self, key):
@@ -538,7 +580,7 @@ class _Fields:
         return _string_list(self.entry[key], f"{self.where}, field '{key}'")
 
 
-def _element_from(entry, index, inputs, where):
+def _element_from(entry, index, inputs, where, budget=None):
     if not isinstance(entry, dict):
         raise ModelFileError(f"{where}: elements[{index}]: expected an object; got "
                              f"{_json_type(entry)}")
@@ -553,7 +595,7 @@ def _element_from(entry, index, inputs, where):
     ew = f"{where}: element '{name}' ({kind})"
     _, _, build, allowed = ELEMENT_TYPES[kind]
     _check_keys(entry, allowed | {"name", "type", "defaults"}, {"name", "type"}, ew)
-    fields = _Fields(entry, ew, inputs)
+    fields = _Fields(entry, ew, inputs, budget)
     try:
         el = build(name, fields)
     except ModelFileError:
@@ -566,15 +608,38 @@ def _element_from(entry, index, inputs, where):
     if not isinstance(defaults, dict):
         raise ModelFileError(f"{ew}, field 'defaults': expected an object "
                              f"{{parameter: number}}; got {_json_type(defaults)}")
-    el.defaults = {}
+    # Defaults the element made itself (a number written as text, "r": "0.5",
+    # is a parameter R_<name> with that default) are kept; the file's are added.
     for pname, value in defaults.items():
+        dw = f"{ew}, field 'defaults'"
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ModelFileError(f"{ew}, field 'defaults': '{pname}' is {value!r:.40}; "
-                                 f"expected a number")
-        if not all(p.isidentifier() for p in pname.split(".")):
+            raise ModelFileError(f"{dw}: '{pname}' is {value!r:.40}; expected a number")
+        if not isinstance(pname, str) or not all(p.isidentifier() for p in pname.split(".")):
             raise ModelFileError(f"{ew}, field 'defaults': {pname!r} is not a parameter name")
-        el.defaults[sympy.Symbol(pname)] = float(value)
+        _check_symbol(pname, dw, "a parameter")
+        try:
+            number = float(value)
+        except OverflowError:
+            number = float("inf")
+        if not math.isfinite(number):
+            text = repr(value) if isinstance(value, float) else f"an integer of " \
+                f"{len(str(abs(value)))} digits"
+            raise ModelFileError(f"{dw}: '{pname}' is {text}; expected a finite number of "
+                                 f"double precision")
+        el.defaults[sympy.Symbol(pname)] = number
     return el
+
+
+def _check_symbol(name, where, what):
+    """ModelFileError if ``name`` cannot be ``what`` (a parameter, an input): a
+    reserved name, or one that is not NFKC-normalised."""
+    taken = meaning(name) if "." not in name else None
+    if taken is not None:
+        raise ModelFileError(f"{where}: {name!r} cannot be {what}: it is reserved ({taken}); "
+                             f"rename it")
+    problem = normalisation_problem(name)
+    if problem is not None:
+        raise ModelFileError(f"{where}: {name!r} {problem}")
 
 
 def _check_keys(obj, allowed, required, where):
