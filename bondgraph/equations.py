@@ -97,6 +97,9 @@ class StateEquations:
     outputs: dict
     causality: object
     bond_values: tuple = field(repr=False, default=())
+    #: Parameter name -> ((element, what, "positive" or "nonzero"), ...): the
+    #: checks of the elements' constructors, made again on values given later.
+    constraints: dict = field(repr=False, default_factory=dict)
 
     @property
     def state_names(self):
@@ -315,14 +318,19 @@ class _Deriver:
                                  f"also state names; rename the parameters")
         check_equation_names(self.flat.name, states, inputs, params, self.port_outputs,
                              self.flat.outputs, self.elements.values())
-        defaults, wanted = {}, set(params)
+        defaults, wanted, constraints = {}, set(params), {}
         for el in self.elements.values():
             defaults.update({k: v for k, v in el.defaults.items() if k in wanted})
+            for sym, (what, rule) in getattr(el, "constraints", {}).items():
+                if sym in wanted:
+                    constraints.setdefault(sym.name, ())
+                    constraints[sym.name] += ((el.name, what, rule),)
         return StateEquations(
             name=self.flat.name, time=TIME, states=states, inputs=inputs, parameters=params,
             defaults=defaults, rhs=rhs, velocities=tuple(velocities), mass_matrix=mass,
             momenta=mom, algebraic=tuple(z), residuals=res, energy=energy,
-            outputs=outputs, causality=self.cz, bond_values=bond_values)
+            outputs=outputs, causality=self.cz, bond_values=bond_values,
+            constraints=constraints)
 
     def flat_outputs(self):
         return list(self.flat.outputs.values())

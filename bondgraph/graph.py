@@ -126,17 +126,21 @@ class BondGraph:
         """Remove an element or sub-model and every bond attached to it."""
         if name in self._elements:
             el = self._elements.pop(name)
-            self._bonds = [b for b in self._bonds
-                           if not (_owner(b.tail) is el or _owner(b.head) is el)]
+            gone = [b for b in self._bonds if _owner(b.tail) is el or _owner(b.head) is el]
         elif name in self._submodels:
             # Keep `version` increasing: it sums the sub-models' versions (see
             # `version`), so the removed one's share stays in our own count.
             self._version += self._submodels.pop(name).version
-            self._bonds = [b for b in self._bonds
-                           if not any(isinstance(p, _SubPort) and p.instance == name
-                                      for p in (b.tail, b.head))]
+            gone = [b for b in self._bonds
+                    if any(isinstance(p, _SubPort) and p.instance == name
+                           for p in (b.tail, b.head))]
         else:
             raise InvalidPortError(f"'{self.name}' has no element or sub-model '{name}'")
+        self._bonds = [b for b in self._bonds if b not in gone]
+        for b in gone:                 # the junction ports those bonds made
+            for p in (b.tail, b.head):
+                if isinstance(p, Port) and p.element.grows_ports:
+                    p.element._drop_port(p)
         self._touch()
 
     def connect(self, tail, head):
@@ -289,7 +293,9 @@ class BondGraph:
         # doubly bonded ports of the bonds that did resolve, so that one
         # validation pass lists every problem (not only the first kind found).
         flat, found = self._flatten_collect()
-        return found + _structural_problems(flat)
+        # A bond with an unresolved end made a junction port that has no flat
+        # bond: that is the unresolved end's problem, reported once.
+        return found + _structural_problems(flat, junction_ports=not found)
 
     def validate(self):
         """Raise :class:`ValidationError` listing every structural problem."""
@@ -386,7 +392,7 @@ def _flatten_into(graph, prefix, mapping, elements, bonds, origin, problems, sta
     return exposed
 
 
-def _structural_problems(flat):
+def _structural_problems(flat, junction_ports=True):
     problems = []
     count = {}
     for b in flat.bonds:
@@ -398,6 +404,10 @@ def _structural_problems(flat):
         if el.grows_ports:
             if not el._ports:
                 problems.append(f"junction '{el.name}' has no bonds")
+            for p in el._ports.values() if junction_ports else ():
+                if count.get(p, 0) != 1:
+                    problems.append(f"port '{p}' of junction '{el.name}' has "
+                                    f"{count.get(p, 0)} bonds; expected exactly one")
             continue
         for p in el._ports.values():
             n = count.get(p, 0)

@@ -129,6 +129,9 @@ class Element:
         self.name = check_name(name)
         #: Default numeric values of the parameter symbols this element created.
         self.defaults = {}
+        #: Parameter symbol -> (what it is, "positive" or "nonzero"): the checks
+        #: the constructor made, made again on values given at simulation time.
+        self.constraints = {}
         self._ports = {p: Port(self, p) for p in self.port_names}
 
     # -- ports ------------------------------------------------------------------
@@ -180,9 +183,13 @@ class Element:
         return ()
 
     def _param(self, value, symbol_name, what, **checks):
-        from ..symbols import as_parameter
+        from ..symbols import Input, as_parameter
         expr, defaults = as_parameter(value, symbol_name, self.name, what, **checks)
         self.defaults.update(defaults)
+        rule = "positive" if checks.get("positive") else \
+            "nonzero" if checks.get("nonzero") else None
+        if rule and type(expr) is sympy.Symbol and not isinstance(expr, Input):
+            self.constraints = {**getattr(self, "constraints", {}), expr: (what, rule)}
         return expr
 
     def symbol_renames(self, new_name):

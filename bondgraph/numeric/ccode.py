@@ -187,6 +187,9 @@ static int PREFIX_solve_algebraic(double t, const double *x, const double *u,
     for (int i = 0; i < m; ++i) z[i] = z_io ? z_io[i] : 0.0;
     for (int it = 0; it < 50; ++it) {
         PREFIX_residual(t, x, u, p, z, g, J);
+        /* No real root near z (a square root of a negative number, ...). */
+        for (int i = 0; i < m * m; ++i)
+            if (!isfinite(J[i]) || (i < m && !isfinite(g[i]))) return BG_NEWTON_FAILED;
         /* LU with partial pivoting, solving J dz = -g in place in g. */
         for (int i = 0; i < m; ++i) g[i] = -g[i];
         for (int c = 0; c < m; ++c) {

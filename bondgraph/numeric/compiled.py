@@ -234,10 +234,11 @@ class CompiledModel(NumericModel):
             raise SimulationError("the mass matrix is not positive definite at this state "
                                   "(the model left its physical range?)")
         if rc == 2:
+            from .model import algebraic_description
             raise SimulationError(
-                f"'{self.equations.name}': Newton on the algebraic loop "
-                f"({', '.join(map(str, self.equations.algebraic))}) did not converge at "
-                f"t={t}")
+                f"'{self.equations.name}': Newton on "
+                f"{algebraic_description(self.equations)} did not converge, or found no "
+                f"real solution, at t = {t:g}", t=t)
         raise SimulationError(f"'{self.equations.name}': the compiled right-hand side "
                               f"returned error code {rc} at t={t}")
 

@@ -13,7 +13,7 @@ import numpy as np
 from ..exceptions import MissingSymbolError, ParameterError, SimulationError
 from .codegen import python_source
 
-__all__ = ["NumericModel", "numeric_model", "BACKENDS"]
+__all__ = ["NumericModel", "numeric_model", "BACKENDS", "algebraic_description"]
 
 
 def _solve_spd(M, b):
@@ -46,6 +46,24 @@ def _vector_namespace():
               log10=np.log10, heaviside=lambda x: np.heaviside(x, 0.5), inf=np.inf,
               nan=np.nan, Max=np.maximum, Min=np.minimum, fabs=np.abs)
     return ns
+
+
+def algebraic_description(eqs):
+    """The algebraic unknowns of ``eqs`` for a message: the elements of the causal
+    loops they close, else the bonds they belong to."""
+    loops = getattr(eqs.causality, "loops", ())
+    if loops:
+        text = "; ".join("{" + ", ".join(loop) + "}" for loop in loops)
+        return f"the algebraic loop{'s' if len(loops) > 1 else ''} through {text}"
+    bonds = []
+    for z in eqs.algebraic:
+        kind, k = z.name[:1], z.name[1:]
+        if kind in "ef" and k.isdigit() and int(k) < len(eqs.bond_values):
+            tail, head = eqs.bond_values[int(k)][:2]
+            bonds.append(f"the {'effort' if kind == 'e' else 'flow'} on bond {tail} → {head}")
+        else:
+            bonds.append(str(z))
+    return "the implicit law (" + "; ".join(bonds) + ")"
 
 
 def output_function(eqs, names, cache):
@@ -128,20 +146,33 @@ class NumericModel:
         residual = self._ns["residual"]
         z = self._z_guess.copy()
         for _ in range(50):
-            g, J = residual(z, t, x, u, p)
+            try:
+                g, J = residual(z, t, x, u, p)
+            except (ValueError, ArithmeticError) as exc:     # math domain error, ...
+                raise self._no_root(z, t, str(exc)) from None
+            g, J = np.asarray(g, dtype=float), np.asarray(J, dtype=float)
+            if not (np.isfinite(g).all() and np.isfinite(J).all()):
+                raise self._no_root(z, t, "its residual is not finite there")
             try:
                 dz = np.linalg.solve(J, -g)
             except np.linalg.LinAlgError:
                 raise SimulationError(
-                    f"'{self.equations.name}': the Jacobian of the algebraic loop is singular "
-                    f"at t={t}") from None
+                    f"'{self.equations.name}': the Jacobian of "
+                    f"{algebraic_description(self.equations)} is singular at t = {t:g}",
+                    t=t) from None
             z = z + dz
             if np.all(np.abs(dz) <= 1e-12 * (1 + np.abs(z))):
                 self._z_guess = z
                 return z
-        raise SimulationError(f"'{self.equations.name}': Newton on the algebraic loop "
-                              f"({', '.join(map(str, self.equations.algebraic))}) did not "
-                              f"converge at t={t}")
+        raise SimulationError(f"'{self.equations.name}': Newton on "
+                              f"{algebraic_description(self.equations)} did not converge at "
+                              f"t = {t:g}", t=t)
+
+    def _no_root(self, z, t, why):
+        return SimulationError(f"'{self.equations.name}': "
+                               f"{algebraic_description(self.equations)} has no real "
+                               f"solution near z = {[float(v) for v in z]} at t = {t:g} "
+                               f"({why})", t=t)
 
     def velocities(self, t, x, u, p):
         """Solve ``M v = b`` at one state (empty if the model has no velocities)."""
@@ -185,6 +216,14 @@ class NumericModel:
             if not np.isfinite(out[i]):
                 raise ParameterError(f"'{eqs.name}': parameter '{n}' = {values[n]!r}; "
                                      f"expected a finite number")
+            # The element constructors' checks, for values given here too.
+            for element, what, rule in getattr(eqs, "constraints", {}).get(n, ()):
+                if (out[i] <= 0) if rule == "positive" else (out[i] == 0):
+                    wanted = "positive" if rule == "positive" else "non-zero"
+                    raise ParameterError(
+                        f"'{eqs.name}': parameter '{n}' = {values[n]!r} ({what} of element "
+                        f"'{element}'); expected a {wanted} number, as the element's "
+                        f"constructor does")
         return out
 
     def state_vector(self, x0=None):
