@@ -110,6 +110,8 @@ def simulate(model, t_span, x0=None, inputs=None, params=None, method="RK45",
         t0, t1 = (float(v) for v in t_span)
     except (TypeError, ValueError):
         raise ParameterError(f"t_span = {t_span!r}; expected (t0, t1)") from None
+    if not (np.isfinite(t0) and np.isfinite(t1)):
+        raise ParameterError(f"t_span = {t_span!r}; expected finite times t0 < t1")
     if not t1 > t0:
         raise ParameterError(f"t_span = {t_span!r}; expected t1 > t0")
     if solver not in ("auto", "scipy", "c"):
@@ -146,7 +148,7 @@ def simulate(model, t_span, x0=None, inputs=None, params=None, method="RK45",
     if method not in _SCIPY_METHODS and not isinstance(method, type):
         raise ParameterError(f"method = {method!r}; expected one of {list(_SCIPY_METHODS)} "
                              f"(or an OdeSolver class)")
-    watch = _Watch()
+    watch = _Watch(num.state_names)
     fun = watch.wrap(fun, len(y0))
     # Imported here: scipy.integrate costs 0.3 s, which a warm start on the C
     # integrator path need not pay.
@@ -155,15 +157,18 @@ def simulate(model, t_span, x0=None, inputs=None, params=None, method="RK45",
         sol = solve_ivp(fun, (t0, t1), y0, method=method, t_eval=t_eval, rtol=rtol,
                         atol=atol, **options)
     except SimulationError as exc:
-        if exc.t is not None:
-            raise
+        if exc.t is not None and exc.status is None:
+            raise                      # already says where (a loop without a root, ...)
         raise SimulationError(f"simulating '{num.equations.name}' failed at t = "
-                              f"{watch.t:g} (of {t1:g}): {exc}", t=watch.t) from None
+                              f"{watch.t:g} (of {t1:g}): {exc}", status=exc.status,
+                              t=watch.t, state=exc.state) from None
     except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
         raise SimulationError(f"simulating '{num.equations.name}' failed at t = "
                               f"{watch.t:g} (of {t1:g}): {exc}", t=watch.t) from exc
     sol.path = f"solve_ivp {method}"
     sol.nonfinite = watch.bad
+    if not sol.success:
+        sol.t_last = watch.t           # the outputs may stop well before (t_eval)
     return _result(sol, num, p, u, t0, t1, raise_on_failure)
 
 
@@ -173,25 +178,37 @@ _SCIPY_METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
 
 class _Watch:
     """Wraps the right-hand side given to solve_ivp: keeps the time of the last
-    call (for messages) and the first state whose rate was not finite. It only
-    records: a trial stage that overflows is the step control's to reject."""
+    call (for messages) and the first state whose rate was not finite.
 
-    __slots__ = ("t", "bad")
+    A non-finite trial stage is the step control's to reject, so it is only
+    recorded; but a time that is NaN (the step size became NaN, on which
+    scipy's step loop never ends) or :data:`STUCK` non-finite rates in a row
+    stop the run with a SimulationError naming the state."""
 
-    def __init__(self):
-        self.t = float("nan")
+    __slots__ = ("t", "bad", "streak", "names")
+    #: Consecutive non-finite rates after which the solver is taken to be stuck.
+    STUCK = 200
+
+    def __init__(self, names):
+        self.t = 0.0
         self.bad = None
+        self.streak = 0
+        self.names = names
 
     def wrap(self, fun, n):
         zeros = np.zeros(n)
 
         def watched(t, x):
+            if t != t:
+                raise self._stuck("the solver's step size became NaN")
             self.t = t
             out = fun(t, x)
             # rate . 0 is 0 for finite rates and NaN otherwise, without overflow:
             # 0.3 us a call, against 1.3 us for isfinite(rate).all().
-            if self.bad is None and np.dot(out, zeros) != 0.0:
+            if np.dot(out, zeros) != 0.0:
                 self._note(t, x, out)
+            elif self.streak:
+                self.streak = 0
             return out
         return watched
 
@@ -199,7 +216,19 @@ class _Watch:
         x, out = np.asarray(x, dtype=float), np.asarray(out, dtype=float)
         bad = np.flatnonzero(~(np.isfinite(x) & np.isfinite(out)))
         if bad.size:
-            self.bad = (int(bad[0]), float(t))
+            if self.bad is None:
+                self.bad = (int(bad[0]), float(t))
+            self.streak += 1
+            if self.streak >= self.STUCK:
+                raise self._stuck(f"{self.STUCK} evaluations in a row gave non-finite rates")
+
+    def _stuck(self, why):
+        i, t_bad = self.bad if self.bad is not None else (None, self.t)
+        state = self.names[i] if i is not None else None
+        named = f"state '{state}' left the finite range near t = {t_bad:g}" if state \
+            else "the rates are not finite"
+        return SimulationError(f"{named} and the solver cannot go on ({why}); last time "
+                               f"reached t = {self.t:g}", status=-4, t=self.t, state=state)
 
 
 def _result(sol, num, p, u, t0, t1, raise_on_failure):

@@ -262,6 +262,10 @@ def load(backend="auto", use_cache=True, cache_root=None, jacobian="fd1", **opti
 load.last = {}
 
 
+#: Most output points :func:`simulate_case` makes by itself (50 per simulated second).
+MAX_OUTPUT_POINTS = 1_000_000
+
+
 def simulate_case(t_end=20.0, method="RK45", rtol=1e-6, atol=1e-8, t_eval=None,
                   backend="auto", params=None, use_cache=True, solver="auto", jacobian="fd1",
                   **options):
@@ -273,6 +277,12 @@ def simulate_case(t_end=20.0, method="RK45", rtol=1e-6, atol=1e-8, t_eval=None,
     is the compiled backend when a C compiler is found, else numpy.
     """
     from bondgraph.simulate import simulate
+    if isinstance(t_end, bool) or not isinstance(t_end, (int, float)) \
+            or not math.isfinite(t_end) or t_end <= 0:
+        raise ParameterError(f"t_end = {t_end!r}; expected a finite time > 0 in seconds")
+    if t_eval is None and t_end * 50 > MAX_OUTPUT_POINTS:
+        raise ParameterError(f"t_end = {t_end:g} s gives {int(t_end * 50)} output points at "
+                             f"50 per second; at most {MAX_OUTPUT_POINTS}: give t_eval")
     t0 = time.perf_counter()
     model, eqs, num = load(backend=backend, use_cache=use_cache, jacobian=jacobian,
                            **options)

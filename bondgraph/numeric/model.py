@@ -239,11 +239,16 @@ class NumericModel:
                     raise MissingSymbolError(f"'{self.equations.name}' has no state '{key}'; "
                                              f"its states are {list(self.state_names)}")
                 out[self.state_names.index(key)] = float(v)
-            return out
-        out = np.asarray(x0, dtype=float).reshape(-1)
-        if out.shape != (n,):
-            raise ParameterError(f"'{self.equations.name}': x0 has {out.size} entries; "
-                                 f"expected {n} ({list(self.state_names)})")
+        else:
+            out = np.asarray(x0, dtype=float).reshape(-1)
+            if out.shape != (n,):
+                raise ParameterError(f"'{self.equations.name}': x0 has {out.size} entries; "
+                                     f"expected {n} ({list(self.state_names)})")
+        bad = np.flatnonzero(~np.isfinite(out))
+        if bad.size:
+            raise ParameterError(f"'{self.equations.name}': the initial value of state "
+                                 f"'{self.state_names[bad[0]]}' is {out[bad[0]]}; expected a "
+                                 f"finite number")
         return out
 
     def input_function(self, inputs=None):
@@ -260,6 +265,11 @@ class NumericModel:
                                      f"inputs={{name: value}}")
         consts = np.array([0.0 if callable(inputs[n]) else float(inputs[n])
                            for n in self.input_names])
+        bad = [n for n, c in zip(self.input_names, consts) if not np.isfinite(c)]
+        if bad:
+            raise ParameterError(f"'{self.equations.name}': input '{bad[0]}' = "
+                                 f"{inputs[bad[0]]!r}; expected a finite number or a function "
+                                 f"of time")
         funcs = [(i, inputs[n]) for i, n in enumerate(self.input_names) if callable(inputs[n])]
         if not funcs:
             return lambda t: consts
