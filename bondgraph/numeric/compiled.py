@@ -7,8 +7,9 @@ only requirement is a C compiler (``$BONDGRAPH_CC``, ``$CC``, else ``cc``,
 once with :class:`CompilerWarning` and returns the numpy model.
 
 The library holds the right-hand side, its analytic Jacobian (see
-:mod:`bondgraph.numeric.ccode`) and the C integration loop
-(:mod:`bondgraph.numeric.integrators`). It is cached on disk
+:mod:`bondgraph.numeric.ccode`), the C integration loop
+(:mod:`bondgraph.numeric.integrators`) and its batched form for parameter
+studies (:mod:`bondgraph.numeric.batch`). It is cached on disk
 (:mod:`bondgraph.numeric.cache`), keyed on the model's structure, the options,
 the library version, the generator's own source and the compiler and flags.
 
@@ -35,8 +36,9 @@ import numpy as np
 from ..exceptions import BondGraphError, CacheError, ParameterError, SimulationError
 from . import cache as _cache
 from .ccode import c_source
+from .batch import BATCH_C
 from .integrators import C_METHODS, INTEGRATOR_C, STATUS_MESSAGES, CSolution
-from .model import NumericModel
+from .model import NumericModel, with_input_derivatives
 
 __all__ = ["CompiledModel", "compiled_model", "find_compiler", "CompilerWarning",
            "DEFAULT_CFLAGS"]
@@ -83,7 +85,7 @@ def _generator_version():
     # library's version number does not (development builds).
     here = Path(__file__).parent
     h = hashlib.sha256()
-    for name in ("ccode.py", "integrators.py", "codegen.py"):
+    for name in ("ccode.py", "integrators.py", "codegen.py", "batch.py"):
         h.update((here / name).read_bytes())
     return h.hexdigest()[:16]
 
@@ -139,7 +141,7 @@ def build_library(eqs, cflags=DEFAULT_CFLAGS, use_cache=True, cache_root=None,
             return SimpleNamespace(path=path, source=source, from_cache=True, key=key,
                                    build_time=0.0)
     start = time.perf_counter()
-    source = c_source(eqs, prefix="bg", jacobian=jacobian) + INTEGRATOR_C
+    source = c_source(eqs, prefix="bg", jacobian=jacobian) + INTEGRATOR_C + BATCH_C
     with tempfile.TemporaryDirectory(prefix="bondgraph-build-") as tmp:
         built = compile_shared(source, Path(tmp) / "model.so", cc, cflags)
         elapsed = time.perf_counter() - start
@@ -298,7 +300,7 @@ class CompiledModel(NumericModel):
 
     # -- inputs ----------------------------------------------------------------
     def _normalise_inputs(self, inputs):
-        inputs = {getattr(k, "name", k): v for k, v in (inputs or {}).items()}
+        inputs = with_input_derivatives(self.equations, inputs)
         out = {}
         for k, v in inputs.items():
             if isinstance(v, tuple) and len(v) == 2 and not callable(v):

@@ -13,7 +13,7 @@ import pytest
 from bondgraph.cli import MAX_POINTS, main
 from bondgraph.export.json_model import save
 
-from conftest import ROOT, python
+from hostile_helpers import ROOT, python
 from models_hostile import msd, unstable
 
 

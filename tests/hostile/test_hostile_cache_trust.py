@@ -20,7 +20,7 @@ from bondgraph.numeric.cache_trust import CacheWarning
 from bondgraph.numeric.compiled import compiled_model, find_compiler
 from bondgraph.numeric.model import NumericModel
 
-from conftest import python
+from hostile_helpers import python
 from models_hostile import msd
 
 needs_cc = pytest.mark.skipif(find_compiler() is None, reason="no C compiler")
