@@ -27,11 +27,12 @@ _os.environ.setdefault("SYMPY_CACHE_SIZE", "100000")
 from .cached import CachedBuild, cached_build
 from .causality import CausalityResult, assign_causality
 from .elements import (GY, MGY, MTF, TF, C, CField, Element, I, ICField, IField, MSe, MSf,
-                       MultiportTF, One, Port, R, Se, Sf, Zero)
+                       MultiportTF, One, Port, R, RField, Se, Sf, StickSlip, Zero)
 from .equations import StateEquations, derive_equations
 from .exceptions import (BondGraphError, CacheError, CausalityConflictError, InvalidPortError,
                          MissingSymbolError, ParameterError, SimulationError,
                          UnresolvableError, ValidationError)
+from .delay import Delayed
 from .graph import Bond, BondGraph
 from .simulate import SimulationResult, simulate
 from .symbols import Input, inputs, t
@@ -50,11 +51,11 @@ def __getattr__(name):
     raise AttributeError(f"module 'bondgraph' has no attribute {name!r}")
 
 __all__ = [
-    "BondGraph", "Bond", "Port", "Element", "Se", "Sf", "MSe", "MSf", "R", "C", "I",
-    "CField", "IField", "ICField", "TF", "GY", "MTF", "MGY", "MultiportTF", "Zero", "One",
+    "BondGraph", "Bond", "Port", "Element", "Se", "Sf", "MSe", "MSf", "R", "RField", "StickSlip",
+    "C", "I", "CField", "IField", "ICField", "TF", "GY", "MTF", "MGY", "MultiportTF", "Zero", "One",
     "assign_causality", "CausalityResult", "derive_equations", "StateEquations",
-    "Input", "inputs", "t", "simulate", "SimulationResult", "linearize", "equilibrium",
-    "cached_build", "CachedBuild",
+    "Input", "inputs", "t", "Delayed", "simulate", "SimulationResult", "linearize",
+    "equilibrium", "cached_build", "CachedBuild",
     "BondGraphError", "ValidationError", "InvalidPortError", "ParameterError",
     "CausalityConflictError", "UnresolvableError", "MissingSymbolError", "SimulationError",
     "CacheError",
