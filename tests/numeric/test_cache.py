@@ -1,6 +1,7 @@
 """The model cache: hits, rebuilds on changed options, and never loads a
 corrupt entry."""
 
+import contextlib
 import json
 import os
 import pickle
@@ -12,7 +13,7 @@ import pytest
 
 from bondgraph.numeric import cache as cache_mod
 from bondgraph.numeric import compiled as compiled_mod
-from bondgraph.numeric.cache import cached_model, equations_key, graph_key
+from bondgraph.numeric.cache import CacheWarning, cached_model, equations_key, graph_key
 from bondgraph.numeric.compiled import compiled_model
 from numeric_models import cart_pendulum, msd, nonlinear_loop
 
@@ -70,7 +71,10 @@ def test_truncated_entry_is_rebuilt_not_loaded(root, victim):
     tmp = path.with_suffix(".tmp")
     tmp.write_bytes(data[: len(data) // 2])
     os.replace(tmp, path)
-    b = compiled_model(eqs)
+    # A torn file fails its integrity check (and says so); torn metadata does not parse.
+    with (pytest.warns(CacheWarning, match="fails its integrity check")
+          if victim != "meta.json" else contextlib.nullcontext()):
+        b = compiled_model(eqs)
     assert not b.build.from_cache
     np.testing.assert_array_equal(b.rhs(0, x, u, p), ref)
     assert compiled_model(eqs).build.from_cache          # and the entry is whole again
@@ -127,7 +131,8 @@ def test_cached_model_truncated_pickle_is_rebuilt(root):
     cached_model(("msd",), msd)
     [blob] = (root / "equations").glob("*.pickle")
     blob.write_bytes(blob.read_bytes()[:50])
-    eqs = cached_model(("msd",), msd)
+    with pytest.warns(CacheWarning, match="fails its integrity check"):
+        eqs = cached_model(("msd",), msd)
     assert not cached_model.last_hit
     assert eqs.state_names == msd().state_names
     assert pickle.loads(blob.read_bytes()).state_names == eqs.state_names

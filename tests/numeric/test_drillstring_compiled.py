@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import models.drillstring as ds
+from bondgraph.numeric.cache import CacheWarning
 from bondgraph.numeric.compiled import find_compiler
 from bondgraph.numeric.model import NumericModel
 from bondgraph.simulate import simulate
@@ -195,7 +196,8 @@ def test_truncated_or_corrupt_entry_is_rebuilt(cache_root, monkeypatch):
     assert len(blobs) == 1
     data = blobs[0].read_bytes()
     blobs[0].write_bytes(data[: len(data) // 2])             # truncated
-    _, eqs2, _ = ds.load(backend=False, **TINY)
+    with pytest.warns(CacheWarning, match="fails its integrity check"):
+        _, eqs2, _ = ds.load(backend=False, **TINY)
     assert len(calls) == 2 and not ds.load.last["from_cache"]
     assert eqs2.state_names == eqs.state_names
     meta = blobs[0].with_suffix(".json")
