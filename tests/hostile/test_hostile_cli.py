@@ -175,3 +175,21 @@ def test_ctrl_c_at_any_time_ends_with_one_line_and_status_130(tmp_path, delay):
     status, err = _interrupt(tmp_path, wait)
     assert status == 130, err
     assert "Traceback" not in err and len(err.strip().splitlines()) == 1, err
+
+
+def test_case_study_files_get_the_umask_mode_like_every_library_file(tmp_path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from models.report import save_figure, write_csv
+    mask = os.umask(0o022)
+    try:
+        write_csv(tmp_path / "table.csv", ["a", "b"], [[1.0, 2.5]])
+        save_figure(plt.figure(), tmp_path / "figure.png")
+    finally:
+        os.umask(mask)
+    assert (tmp_path / "table.csv").read_text() == "a,b\n1,2.5\n"
+    for name in ("table.csv", "figure.png"):
+        assert (tmp_path / name).stat().st_mode & 0o777 == 0o644, name
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["figure.png", "table.csv"]
