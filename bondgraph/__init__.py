@@ -11,6 +11,11 @@ The pipeline, one module per stage::
 
 import os as _os
 
+from . import _interrupt
+
+# Ctrl-C while the command line imports NumPy and SymPy: one line, status 130.
+_interrupt.install()
+
 # SymPy memoises expression construction in an LRU cache of 1000 entries by
 # default. Graphs with hundreds of states overflow it, and the derivation then
 # grows faster than linearly (400-state chain, graph to numeric RHS: 0.42 s with
@@ -19,6 +24,7 @@ import os as _os
 # sympy; a SYMPY_CACHE_SIZE set by the user always wins.
 _os.environ.setdefault("SYMPY_CACHE_SIZE", "100000")
 
+from .cached import CachedBuild, cached_build
 from .causality import CausalityResult, assign_causality
 from .elements import (GY, MGY, MTF, PID, TF, Block, C, CField, Constant, Derivative,
                        EffortSensor, Element, ExpressionBlock, FirstOrder, FlowSensor, Gain, I,
@@ -54,7 +60,7 @@ __all__ = [
     "Constant", "EffortSensor", "FlowSensor", "IField", "ICField", "TF", "GY", "MTF", "MGY", "MultiportTF", "Zero", "One",
     "assign_causality", "CausalityResult", "derive_equations", "StateEquations",
     "Input", "inputs", "t", "Delayed", "simulate", "SimulationResult", "linearize",
-    "equilibrium",
+    "equilibrium", "cached_build", "CachedBuild",
     "BondGraphError", "ValidationError", "InvalidPortError", "ParameterError",
     "CausalityConflictError", "UnresolvableError", "MissingSymbolError", "SimulationError",
     "CacheError",

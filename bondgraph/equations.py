@@ -76,6 +76,7 @@ from .elements.friction import StickSlip
 from .elements.signals import Block, Signal
 from .elements.storage import _Storage
 from .exceptions import BondGraphError, ParameterError, UnresolvableError
+from .names import check_equation_names
 from .symbols import Input, t as TIME
 
 __all__ = ["StateEquations", "derive_equations", "tear", "SwitchingEffort", "DelayedValue"]
@@ -168,6 +169,9 @@ class StateEquations:
     outputs: dict
     causality: object
     bond_values: tuple = field(repr=False, default=())
+    #: Parameter name -> ((element, what, "positive" or "nonzero"), ...): the
+    #: checks of the elements' constructors, made again on values given later.
+    constraints: dict = field(repr=False, default_factory=dict)
     input_derivatives: dict = field(default_factory=dict)
     switching: tuple = ()
     delays: tuple = ()
@@ -454,7 +458,9 @@ class _Deriver:
         for d in delays:
             exprs += [d.expr, d.lag, d.along, d.initial]
         free = set().union(*(sympy.sympify(x).free_symbols for x in exprs)) if exprs else set()
-        free |= set().union(*(sympy.sympify(x).free_symbols for x in self.flat_outputs()))
+        # Every output must be evaluable, so its parameters are the model's too (the
+        # effort of a speed source may use a resistance no state equation does).
+        free |= set().union(*(sympy.sympify(x).free_symbols for x in outputs.values()))
         # Derivative inputs are inputs even when only port outputs use them.
         free |= set(self.input_derivatives.values())
         leftover = [s for s in free if isinstance(s, sympy.Dummy) and s not in z
@@ -470,15 +476,21 @@ class _Deriver:
         if clash:
             raise BondGraphError(f"'{self.flat.name}': parameter names {sorted(clash)} are "
                                  f"also state names; rename the parameters")
-        defaults, wanted = {}, set(params)
+        check_equation_names(self.flat.name, states, inputs, params, self.port_outputs,
+                             self.flat.outputs, self.elements.values())
+        defaults, wanted, constraints = {}, set(params), {}
         for el in self.elements.values():
             defaults.update({k: v for k, v in el.defaults.items() if k in wanted})
+            for sym, (what, rule) in getattr(el, "constraints", {}).items():
+                if sym in wanted:
+                    constraints.setdefault(sym.name, ())
+                    constraints[sym.name] += ((el.name, what, rule),)
         return StateEquations(
             name=self.flat.name, time=TIME, states=states, inputs=inputs, parameters=params,
             defaults=defaults, rhs=rhs, velocities=tuple(velocities), mass_matrix=mass,
             momenta=mom, algebraic=tuple(z), residuals=res, energy=energy,
             outputs=outputs, causality=self.cz, bond_values=bond_values,
-            input_derivatives=dict(self.input_derivatives),
+            constraints=constraints, input_derivatives=dict(self.input_derivatives),
             switching=tuple(switching), delays=tuple(delays))
 
     def flat_outputs(self):
@@ -824,6 +836,7 @@ class _Deriver:
                     outputs[f"e_{tag}"] = e
                 if not f.free_symbols & absorbed:
                     outputs[f"f_{tag}"] = f
+        self.port_outputs = set(outputs)
         outputs.update(self.flat.outputs)
         return outputs
 

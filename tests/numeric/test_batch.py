@@ -75,15 +75,19 @@ def test_batch_on_a_mass_matrix_model_matches_and_conserves_energy():
 
 def test_a_failing_point_keeps_its_status_and_the_others_go_on(msd_model):
     num = msd_model
-    # m = 0: dq/dt = p/m = 0/0 at the start; the step size collapses
-    P = _points(num, [{"m": 1.0, "k": 1.0, "b": 0.1}, {"m": 0.0, "k": 1.0, "b": 0.1},
+    # m = 0: dq/dt = p/m = 0/0 at the start; the step size collapses. Written into
+    # the matrix directly: parameter_vector refuses it (see below).
+    P = _points(num, [{"m": 1.0, "k": 1.0, "b": 0.1}, {"m": 1.0, "k": 1.0, "b": 0.1},
                       {"m": 2.0, "k": 1.0, "b": 0.1}])
+    P[1, num.parameter_names.index("m")] = 0.0
     Y0 = np.array([[0.0, 1.0]] * 3)
     te = np.linspace(0, 2, 5)
     sol = integrate_batch(num, (0, 2), Y0, P, te, inputs={"F": 0.0})
     assert list(sol.success) == [True, False, True]
     assert sol.status[1] == -1 and np.isnan(sol.y[1]).all()
-    with pytest.raises(Exception, match="step size"):
+    # simulate() refuses m = 0 at its door, as the element's constructor does
+    with pytest.raises(ParameterError, match=r"parameter 'm' = 0.0 \(m of element 'mass'\); "
+                                             r"expected a positive number"):
         simulate(num, (0, 2), x0=Y0[1], inputs={"F": 0.0},
                  params={"m": 0.0, "k": 1.0, "b": 0.1}, t_eval=te, rtol=1e-3, atol=1e-6)
     # the neighbours are untouched: exactly the single-point numbers
