@@ -48,15 +48,10 @@ from dataclasses import dataclass, field
 from bondgraph import (PID, BondGraph, Constant, Derivative, Gain, SecondOrder, Sum)
 from bondgraph.exceptions import ParameterError
 
+from .top_drive import characteristic_impedance
+
 __all__ = ["StiffPI", "SoftTorque", "ImpedanceMatching", "CONTROLLERS", "tune",
            "characteristic_impedance", "fundamental_frequency"]
-
-
-def characteristic_impedance(section):
-    """``zeta = I_p sqrt(G rho)`` [N m s/rad] of a pipe section, or of a layout's
-    top section (the pipe the top drive sees)."""
-    section = getattr(section, "sections", (section,))[0]
-    return section.I_p * math.sqrt(section.G * section.rho)
 
 
 def fundamental_frequency(layout):

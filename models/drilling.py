@@ -40,7 +40,7 @@ import time
 import numpy as np
 import sympy
 
-from bondgraph import BondGraph, Se, derive_equations
+from bondgraph import BondGraph, Se
 from bondgraph.exceptions import ParameterError
 from components.bit_rock import (BIT_LAWS, RGD, VELOCITY_WEAKENING, add_rgd_bit,
                                  add_rock_contact, add_velocity_weakening_bit)
@@ -298,11 +298,6 @@ class DrillingCase:
         return initial_state(self, numeric.equations, numeric, params)
 
 
-def _source_hash():
-    from .drillstring import source_hash
-    return source_hash()
-
-
 def load(backend="auto", use_cache=True, cache_root=None, jacobian="fd1", **options):
     """Build (or load from the cache) the drilling model of ``options``.
 
@@ -310,42 +305,25 @@ def load(backend="auto", use_cache=True, cache_root=None, jacobian="fd1", **opti
     :func:`models.drillstring.load`; tunable options (:data:`TUNABLE`) do not
     enter the cache key: set them as parameters (:func:`parameters`).
     """
-    from bondgraph import __version__
-    from bondgraph.numeric import numeric_model
-    from bondgraph.numeric.cache import cached_model, digest
-    from .drillstring import _key_options, _resolve_backend
+    from bondgraph.cached import cached_build
+    from .drillstring import SOURCES, _key_options, _resolve_backend
     o = _options(options)
     structural = {k: v for k, v in o.items() if k not in TUNABLE and k != "t_end"}
-    key_parts = ("models.drilling", 1, __version__, _source_hash(), _key_options(structural))
-    times = {}
-    t0 = time.perf_counter()
-
-    def build_payload():
-        t = time.perf_counter()
-        graph = build(**o)
-        times["graph"] = time.perf_counter() - t
-        t = time.perf_counter()
-        eqs = derive_equations(graph)
-        times["derive"] = time.perf_counter() - t
-        return dict(equations=eqs, case=DrillingCase(graph, o))
-
-    payload = cached_model(key_parts, build_payload, root=cache_root, use_cache=use_cache)
-    hit = cached_model.last_hit
-    eqs, case = payload["equations"], payload["case"]
-    case.options = dict(o)
-    times["equations"] = time.perf_counter() - t0
+    if not isinstance(structural["controller"], str):
+        # A controller object: its class and gains identify the equations.
+        structural["controller"] = repr(structural["controller"])
     backend = _resolve_backend(backend)
-    t1 = time.perf_counter()
-    kw = {}
-    if backend == "compiled":
-        kw = dict(use_cache=use_cache, cache_root=cache_root, jacobian=jacobian)
-        if use_cache:
-            kw["structure_key"] = digest("models.drilling", key_parts)
-    num = numeric_model(eqs, backend=backend, **kw) if backend is not False else None
-    times["numeric"] = time.perf_counter() - t1
-    load.last = dict(from_cache=hit, seconds=times, total=time.perf_counter() - t0,
-                     backend=getattr(num, "backend", backend))
-    return case, eqs, num
+    got = cached_build(build, o, name=f"{__name__}.build", sources=SOURCES,
+                       backend=backend, payload=lambda graph: DrillingCase(graph, o),
+                       key_options=_key_options(structural), use_cache=use_cache,
+                       cache_root=cache_root,
+                       numeric_options=dict(jacobian=jacobian) if backend == "compiled"
+                       else None)
+    case = got.payload
+    case.options = dict(o)
+    load.last = dict(from_cache=got.from_cache, seconds=dict(got.seconds), total=got.total,
+                     backend=got.backend, library_from_cache=got.library_from_cache)
+    return case, got.equations, got.numeric
 
 
 load.last = {}
@@ -596,7 +574,10 @@ def format_summary(s):
         f"  critical bit load {eq['critical_bit_load'] / 1e3:.1f} kN (stepped string, "
         f"supports at the bit and stabilisers)",
         "  natural frequencies [rad/s]: " + "; ".join(
-            f"{k} {', '.join(f'{v:.3g}' for v in vals[:3])}" for k, vals in f.items()),
+            f"{k} {', '.join(f'{v:.3g}' for v in vals[:3]) or 'none'}"
+            for k, vals in f.items()),
+        f"  top drive: {s['controller']['name']} controller ("
+        + ", ".join(f"{k} {v:.4g}" for k, v in s["controller"]["gains"].items()) + ")",
         f"  bit speed mean {bs['mean']:.3f} rad/s, min {bs['min']:.3f}, max {bs['max']:.3f}; "
         f"stick-slip severity {bs['stick_slip_severity']:.3f}, stuck "
         f"{100 * bs['stick_time_fraction']:.1f} % of the time"

@@ -1,46 +1,53 @@
 """Stick-slip of the drilling model as a stability question: steady drilling, the
-linearised torsional mode around it, and where stick-slip sets in.
+linearised torsional modes around it, and where stick-slip sets in.
 
 Steady drilling at a set-point ``Omega`` is a relative equilibrium: the whole
 string turns at ``Omega`` (``theta`` grows, every other rate is zero), twisted
 by the bit's torque ``T_b(Omega)`` and held by the drive's integral action.
 :func:`steady_drilling` finds it (Newton on the model's own equations with the
 bit sliding, :func:`bondgraph.analysis.sliding.sliding_equations`);
-:func:`torsional_mode` linearises there (exact derivatives,
-:func:`bondgraph.linearize`) and picks the eigenvalue of the string's
-fundamental torsional mode. The velocity-weakening bit adds a negative damping
-``dT_b/dw = -W r (mu_s - mu_c) (gamma / v_f) exp(-gamma Omega / v_f)`` that
-fades with speed: below the set-point :func:`linear_onset` finds, the
-torsional mode is in the right half-plane.
+:func:`torsional_modes` linearises there (exact derivatives,
+:func:`bondgraph.linearize`). The velocity-weakening bit adds a negative
+damping ``dT_b/dw = -W r (mu_s - mu_c) (gamma / v_f) exp(-gamma Omega / v_f)``
+that fades with speed: below the set-point :func:`linear_onset` finds, the
+rightmost torsional eigenvalue is in the right half-plane.
 
 In a simulation, stick-slip sets in where a small perturbation of steady
 drilling grows into the limit cycle (:func:`grows`, :func:`simulated_onset`).
 From rest the bit starts stuck, a large perturbation: it can stick-slip above
-the linear onset too (the limit cycle coexists with stable steady drilling).
+the linear onset too (the limit cycle coexists with stable steady drilling;
+note D7 of docs/physics.md).
 """
 
-import math
+import weakref
 
 import numpy as np
 
 from bondgraph import simulate
+from bondgraph.exceptions import ParameterError
 from bondgraph.analysis.linearize import equilibrium, linearize
 from bondgraph.analysis.sliding import sliding_equations
 
 from . import drilling
 
-__all__ = ["steady_drilling", "torsional_mode", "linear_onset", "grows", "simulated_onset"]
+__all__ = ["steady_drilling", "torsional_modes", "torsional_stability", "linear_onset", "grows",
+           "simulated_onset"]
 
 THETA = "q_string.ds.theta"
 
 
 def _sliding(eqs):
-    if not hasattr(_sliding, "cache"):
-        _sliding.cache = {}
-    key = id(eqs)
-    if key not in _sliding.cache:
-        _sliding.cache[key] = (eqs, sliding_equations(eqs))
-    return _sliding.cache[key][1]
+    """The sliding equations of ``eqs`` (derived once per equations object)."""
+    hit = _SLIDING.get(id(eqs))
+    if hit is None or hit[0]() is not eqs:
+        hit = (weakref.ref(eqs), sliding_equations(eqs))
+        for k in [k for k, (ref, _) in _SLIDING.items() if ref() is None]:
+            del _SLIDING[k]
+        _SLIDING[id(eqs)] = hit
+    return hit[1]
+
+
+_SLIDING = {}
 
 
 def steady_drilling(case, eqs, num, rpm):
@@ -71,35 +78,41 @@ def _torsional_share(vec, names):
     return float(w[tors].sum() / w.sum()) if w.sum() else 0.0
 
 
-def torsional_mode(case, eqs, num, rpm, op=None):
-    """The eigenvalue [1/s] of the fundamental torsional mode, linearised about
-    steady drilling at ``rpm``: of the modes between half and twice the string's
-    fundamental torsional frequency, the one with most of its weight in the
-    torsional coordinates (twist, spin momenta, the drive's states)."""
+def torsional_modes(case, eqs, num, rpm, op=None):
+    """The eigenvalues [1/s] of the torsional modes, linearised about steady
+    drilling at ``rpm``, rightmost first: the modes with most of their weight
+    in the torsional coordinates (twist, spin momenta, the drive's and the
+    controller's states), one of each conjugate pair, without the spin's own
+    zero (the angle turned is cyclic)."""
     op = op or steady_drilling(case, eqs, num, rpm)
     lin = linearize(_sliding(eqs), x0=op, outputs=())
     vals, vecs = np.linalg.eig(lin.A)
-    from components.controllers import fundamental_frequency
-    w0 = fundamental_frequency(case.layout)
-    best, score = None, -1.0
-    for k, lam in enumerate(vals):
-        if 0.5 * w0 <= abs(lam.imag) <= 2.0 * w0 and lam.imag > 0:
-            share = _torsional_share(vecs[:, k], eqs.state_names)
-            if share > score:
-                best, score = lam, share
-    return complex(best)
+    scale = np.max(np.abs(vals))
+    keep = [vals[k] for k in range(len(vals))
+            if vals[k].imag >= 0 and abs(vals[k]) > 1e-12 * scale
+            and _torsional_share(vecs[:, k], eqs.state_names) > 0.5]
+    return np.array(sorted(keep, key=lambda lam: -lam.real))
+
+
+def torsional_stability(case, eqs, num, rpm, op=None):
+    """The rightmost torsional eigenvalue (:func:`torsional_modes`): steady
+    drilling at ``rpm`` is linearly stable when its real part is negative."""
+    return complex(torsional_modes(case, eqs, num, rpm, op)[0])
 
 
 def linear_onset(case, eqs, num, lo, hi, tol=0.25):
-    """The set-point [rpm] where the torsional mode crosses the imaginary axis,
-    by bisection between ``lo`` (unstable) and ``hi`` (stable)."""
-    f_lo, f_hi = (torsional_mode(case, eqs, num, r).real for r in (lo, hi))
+    """The set-point [rpm] where the rightmost torsional eigenvalue crosses the
+    imaginary axis, by bisection between ``lo`` (unstable) and ``hi`` (stable)."""
+    def re(rpm):
+        return torsional_stability(case, eqs, num, rpm).real
+    f_lo, f_hi = re(lo), re(hi)
     if not (f_lo > 0 > f_hi):
-        raise ValueError(f"no crossing between {lo} and {hi} rpm (Re = {f_lo:.3g}, "
-                         f"{f_hi:.3g})")
+        raise ParameterError(f"linear_onset: no crossing between {lo} and {hi} rpm (the "
+                             f"rightmost torsional eigenvalue has real part {f_lo:.3g} "
+                             f"and {f_hi:.3g} 1/s); expected unstable at lo, stable at hi")
     while hi - lo > tol:
         mid = 0.5 * (lo + hi)
-        if torsional_mode(case, eqs, num, mid).real > 0:
+        if re(mid) > 0:
             lo = mid
         else:
             hi = mid
@@ -107,30 +120,33 @@ def linear_onset(case, eqs, num, lo, hi, tol=0.25):
 
 
 def grows(case, eqs, num, rpm, t_end=80.0, kick=0.2):
-    """Whether a small perturbation of steady drilling at ``rpm`` grows into
-    stick-slip: the bit's spin is kicked by ``kick`` [rad/s] (its modal momentum),
-    and the run's severity over its last half is compared to the first tenth."""
+    """Whether a small perturbation of steady drilling at ``rpm`` grows: the
+    fundamental torsional mode's speed is kicked by ``kick`` [rad/s] (its modal
+    momentum by its modal mass times that), the switching model is simulated,
+    and the bit speed's range over the run's last half is compared with that
+    over its first tenth. Returns ``(grew, bit speed statistics)``."""
     op = steady_drilling(case, eqs, num, rpm)
     x0 = op.x.copy()
-    names = eqs.state_names
-    # A kick of the first torsional mode's momentum.
-    x0[names.index("p_string.ds.qpsi1")] += kick * float(
-        num.mass_matrix(0.0, op.x, np.zeros(0), num.parameter_vector(op.params))[
-            *([[v.name for v in eqs.velocities].index("v_string.ds.qpsi1")] * 2)])
+    vel = [v.name for v in eqs.velocities]
+    k = vel.index("v_string.ds.qpsi1")
+    M = num.mass_matrix(0.0, op.x, np.zeros(len(eqs.inputs)),
+                        num.parameter_vector(op.params))
+    x0[eqs.state_names.index("p_string.ds.qpsi1")] += kick * float(M[k, k])
     te = np.linspace(0.0, t_end, int(t_end * 50) + 1)
     res = simulate(num, (0.0, t_end), x0=x0, params=drilling.parameters(case, rpm=rpm),
                    rtol=1e-8, atol=1e-10, t_eval=te)
     w = res["f_string.bit_friction"]
     early = np.ptp(w[te <= 0.1 * t_end])
     late = np.ptp(w[te >= 0.5 * t_end])
-    return late > early, drilling.bit_speed_statistics(te, w)
+    return bool(late > early), drilling.bit_speed_statistics(te, w)
 
 
 def simulated_onset(case, eqs, num, lo, hi, tol=0.25, t_end=80.0):
     """The set-point [rpm] below which a small perturbation of steady drilling
     grows, by bisection between ``lo`` (grows) and ``hi`` (decays)."""
     if not grows(case, eqs, num, lo, t_end)[0] or grows(case, eqs, num, hi, t_end)[0]:
-        raise ValueError(f"the perturbation does not grow at {lo} rpm and decay at {hi} rpm")
+        raise ParameterError(f"simulated_onset: a perturbation of steady drilling must "
+                             f"grow at lo={lo} rpm and decay at hi={hi} rpm")
     while hi - lo > tol:
         mid = 0.5 * (lo + hi)
         if grows(case, eqs, num, mid, t_end)[0]:

@@ -8,6 +8,7 @@ the staged equations (:mod:`bondgraph.analysis.staged`).
 from .linearize import (BodeData, Linearization, Modes, OperatingPoint, equilibrium, linearize,
                         modes)
 from .port_hamiltonian import PortHamiltonian, port_hamiltonian
+from .sliding import sliding_equations
 
 __all__ = ["linearize", "Linearization", "equilibrium", "OperatingPoint", "modes", "Modes",
-           "BodeData", "port_hamiltonian", "PortHamiltonian"]
+           "BodeData", "port_hamiltonian", "PortHamiltonian", "sliding_equations"]

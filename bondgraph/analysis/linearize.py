@@ -454,6 +454,24 @@ class OperatingPoint:
         return out
 
 
+def _newton_step(J, F):
+    """The least-squares, minimum-norm ``dx`` of ``J dx = -F`` after equilibrating
+    rows and columns: a model's rates mix units (m/s, N, N m) and its states
+    too (m, kg m/s), and without scaling the rank cut-off of the solve would
+    drop well-determined directions whose entries are merely small (a stiff
+    string's lateral rates against its rock contact: singular values 1e-8 of
+    the largest)."""
+    if not J.size:
+        return np.zeros(J.shape[1])
+    rows = np.max(np.abs(J), axis=1)
+    rows = np.where(rows > 0, 1.0 / np.where(rows > 0, rows, 1.0), 1.0)
+    Js = J * rows[:, None]
+    cols = np.max(np.abs(Js), axis=0)
+    cols = np.where(cols > 0, 1.0 / np.where(cols > 0, cols, 1.0), 1.0)
+    y = np.linalg.lstsq(Js * cols[None, :], -F * rows, rcond=1e-12)[0]
+    return y * cols
+
+
 def equilibrium(equations, x0=None, u0=None, params=None, hold=(), free_inputs=(),
                 rates=None, t0=0.0, tol=1e-10, max_iter=50):
     """Solve ``dx/dt = rates`` (zero by default) for the states by Newton.
@@ -516,7 +534,7 @@ def equilibrium(equations, x0=None, u0=None, params=None, hold=(), free_inputs=(
         J = np.hstack([out["A"][:, free_x], out["B"][:, free_u]])
         scale = 1.0 + np.abs(target) + np.abs(x)
         res_norm = float(np.max(np.abs(F) / scale)) if F.size else 0.0
-        step = np.linalg.lstsq(J, -F, rcond=1e-12)[0] if J.size else np.zeros(0)
+        step = _newton_step(J, F)
         dx, du = step[:len(free_x)], step[len(free_x):]
         x[free_x] += dx
         u[free_u] += du

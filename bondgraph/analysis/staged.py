@@ -63,10 +63,15 @@ def check_supported(eqs, what):
             continue                      # an empty new stage changes nothing
         extra.append(f.name)
     if extra:
+        hint = ""
+        if "switching" in extra:
+            hint = ("; stick-slip elements switch between sticking and sliding: take "
+                    "bondgraph.analysis.sliding_equations(equations) for an operating "
+                    "point where they slide")
         raise UnsupportedModelError(
             f"{what} of '{eqs.name}': the equations have stage(s) {extra} that {what} does "
             f"not handle yet (it handles algebraic unknowns, the mass-matrix stage and the "
-            f"right-hand side)")
+            f"right-hand side){hint}")
 
 
 def _table(eqs):

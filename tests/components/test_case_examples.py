@@ -51,3 +51,16 @@ def test_drilling_example_sticks_at_40_rpm_and_not_at_200(tmp_path):
            for m in re.finditer(r"^\s*(\d+) rpm:.*severity ([0-9.]+)", out, re.M)}
     assert sev[40.0] >= 1.0 and sev[200.0] < 0.1
     assert os.path.getsize(tmp_path / "stick_slip.png") > 0
+
+
+def test_controllers_example_cures_the_stiff_pis_stick_slip(tmp_path):
+    import re
+    out = _run("drilling_controllers.py", tmp_path, "--lateral-modes", "0")
+    sev = {m.group(1).strip(): float(m.group(2))
+           for m in re.finditer(r"^\s*(.+?): severity ([0-9.]+)", out, re.M)}
+    assert sev["stiff PI"] >= 1.0
+    assert sev["SoftTorque"] < 0.3 and sev["impedance matching"] < 0.3
+    onsets = [float(v) for v in re.findall(r"linear onset ([0-9.]+) rpm", out)]
+    assert len(onsets) == 3 and onsets[0] == pytest.approx(36.8, abs=0.3)
+    for name in ("controllers.png", "stability.png"):
+        assert os.path.getsize(tmp_path / name) > 0
