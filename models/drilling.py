@@ -529,6 +529,12 @@ def run(out_dir="out/drilling", t_end=None, backend="auto", **options):
     axes[1].set_ylabel("torque on bit [kN m]")
     axes[2].plot(t, wob_t / 1e3)
     axes[2].set_ylabel("weight on bit [kN]")
+    # A WOB held to round-off (the axial modes at rest, a velocity-weakening bit)
+    # would be drawn as 1e-8 kN of noise around an offset: show it on its scale.
+    axes[2].ticklabel_format(axis="y", useOffset=False)
+    lo, hi = float(np.min(wob_t)), float(np.max(wob_t))
+    if hi - lo < 1e-3 * abs(o["wob"]):
+        axes[2].set_ylim((o["wob"] * 0.9) / 1e3, (o["wob"] * 1.1) / 1e3)
     axes[2].set_xlabel("time t [s]")
     save_figure(fig, os.path.join(out_dir, "bit.png"))
     fig, ax = plt.subplots(figsize=(5, 5), layout="constrained")
