@@ -290,15 +290,14 @@ class BondGraph:
     def flatten(self):
         """A validated :class:`FlatGraph` snapshot of the whole hierarchy."""
         if self._flat is None or self._flat.version != self.version:
-            self.validate()
-            self._flat = self._flatten(check=False)
+            # One flattening serves both the validation and the snapshot: each
+            # copies (and renames) every element's expressions.
+            flat, found = self._flatten_collect()
+            found += _structural_problems(flat)
+            if found:
+                raise ValidationError(found, header=f"bond graph '{self.name}' is invalid")
+            self._flat = flat
         return self._flat
-
-    def _flatten(self, check):
-        flat, problems = self._flatten_collect()
-        if problems:
-            raise ValidationError(problems, header=f"bond graph '{self.name}' is invalid")
-        return flat
 
     def _flatten_collect(self):
         """The flat snapshot of the bonds that resolve, and the problems found."""

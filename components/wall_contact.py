@@ -60,14 +60,20 @@ def add_wall_contact(string, depths=None, clearance=0.1, stiffness=2.5e6, shape=
             raise ParameterError(f"wall contact: point {i} at z={z!r} m is outside the "
                                  f"string; expected 0 <= z <= L = {L} m")
     k, lc = sympy.Float(stiffness), sympy.Float(clearance)
+
+    def penetration(d):
+        # Unevaluated: SymPy would compare 0 with the long position expression
+        # (70 ms a law), which never simplifies.
+        return sympy.Max(0, d, evaluate=False)
+
     for i, z in enumerate(depths):
         X, Y, _ = string.position(z)
         if shape == "axis":
-            fx = -k * sympy.Max(0, X - lc) ** 1.5 + k * sympy.Max(0, -X - lc) ** 1.5
-            fy = -k * sympy.Max(0, Y - lc) ** 1.5 + k * sympy.Max(0, -Y - lc) ** 1.5
+            fx = -k * penetration(X - lc) ** 1.5 + k * penetration(-X - lc) ** 1.5
+            fy = -k * penetration(Y - lc) ** 1.5 + k * penetration(-Y - lc) ** 1.5
         else:
             r = sympy.sqrt(X ** 2 + Y ** 2 + sympy.Float(1e-300))
-            mag = -k * sympy.Max(0, r - lc) ** 1.5 / r
+            mag = -k * penetration(r - lc) ** 1.5 / r
             fx, fy = mag * X, mag * Y
         ports = string.add_point(f"contact{i}", z, axes=("x", "y"))
         for axis, force, port in zip(("x", "y"), (fx, fy), ports):

@@ -206,24 +206,58 @@ class Element:
         new.name = new_name
         new.defaults = {mapping.get(k, k): v for k, v in self.defaults.items()}
         new._ports = {p: Port(new, p) for p in self._ports}
+        memo = {}
         for attr, value in vars(self).items():
             if attr not in ("name", "defaults", "_ports"):
-                setattr(new, attr, _replace(value, mapping))
+                setattr(new, attr, _replace(value, mapping, memo))
         return new
 
     def __repr__(self):
         return f"{type(self).__name__}({self.name!r})"
 
 
-def _replace(value, mapping):
+def _replace(value, mapping, memo=None):
     if not mapping:
         return value
-    if isinstance(value, (sympy.Basic, sympy.MatrixBase)):
-        return value.xreplace(mapping)
+    memo = {} if memo is None else memo
+    if isinstance(value, sympy.MatrixBase):
+        return value.applyfunc(lambda e: _rename(e, mapping, memo))
+    if isinstance(value, sympy.Basic):
+        return _rename(value, mapping, memo)
     if isinstance(value, tuple):
-        return tuple(_replace(v, mapping) for v in value)
+        return tuple(_replace(v, mapping, memo) for v in value)
     if isinstance(value, list):
-        return [_replace(v, mapping) for v in value]
+        return [_replace(v, mapping, memo) for v in value]
     if isinstance(value, dict):
-        return {_replace(k, mapping): _replace(v, mapping) for k, v in value.items()}
+        return {_replace(k, mapping, memo): _replace(v, mapping, memo)
+                for k, v in value.items()}
     return value
+
+
+#: Nodes rebuilt without evaluation when only their symbols are renamed: their
+#: constructors simplify the arguments (Max/Min compare every pair), which
+#: renaming cannot change, and cost 70 ms each on a wall-contact law.
+_UNEVALUATED = (sympy.Max, sympy.Min, sympy.Piecewise)
+
+
+def _rename(expr, mapping, memo):
+    """``expr.xreplace(mapping)`` for a renaming of symbols, sharing the
+    rebuilt subtrees (``memo``) and without re-running the simplifying
+    constructors of :data:`_UNEVALUATED`."""
+    hit = memo.get(expr)
+    if hit is not None:
+        return hit
+    if expr in mapping:
+        out = mapping[expr]
+    elif not expr.args:
+        out = expr
+    else:
+        args = tuple(_rename(a, mapping, memo) for a in expr.args)
+        if all(a is b for a, b in zip(args, expr.args)):
+            out = expr
+        elif isinstance(expr, _UNEVALUATED):
+            out = expr.func(*args, evaluate=False)
+        else:
+            out = expr.func(*args)
+    memo[expr] = out
+    return out
