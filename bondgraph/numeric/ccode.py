@@ -21,15 +21,18 @@ big models and keeps every temporary local to the stage that needs it):
 
 1. algebraic unknowns ``z``: Newton on ``g(t, x, z, u) = 0`` with the
    symbolic ``dg/dz``, LU with partial pivoting;
-2. velocities: ``M(x) v = b(x)`` by an in-place Cholesky factorisation
-   (``M`` is symmetric positive definite; only its upper triangle is
-   generated);
+2. velocities: ``M(x) v = b(x)``, ``M`` symmetric positive definite: by a
+   Schur complement on the rows of ``M`` that depend on the state, the
+   constant rest factored once per parameter vector, or by a dense in-place
+   Cholesky when that is cheaper (:mod:`bondgraph.numeric.cmass`, which also
+   defines ``PREFIX_mass_factor`` and ``PREFIX_mass_solve`` for stages that
+   apply ``M⁻¹`` to more vectors at the same state);
 3. ``dx/dt = f(t, x, z, v, u)``.
 
 The Jacobian ``d(dx/dt)/dx`` is analytic. For the mass-matrix form, with
 ``v = M⁻¹ b`` and ``W = ∂(b − M v)/∂x`` evaluated at fixed ``v`` (that is
 ``∂b/∂x − (∂M/∂x) v``), ``dv/dx = M⁻¹ W`` and
-``J = ∂f/∂x + ∂f/∂v · dv/dx``; the Cholesky factor of the right-hand side is
+``J = ∂f/∂x + ∂f/∂v · dv/dx``; the factor of ``M`` of the right-hand side is
 reused. Models with algebraic unknowns get a central finite-difference
 Jacobian in C instead (2n right-hand sides, relative accuracy ~1e-10), because
 the implicit-function derivative of ``z`` through every stage is rarely worth
@@ -39,6 +42,7 @@ its code size for the few such models.
 import sympy
 from sympy.printing.c import C99CodePrinter
 
+from .cmass import factor_code, mass_c_source, mass_plan
 from .codegen import check_symbols, safe_identifier, stage_entries, symbol_table
 
 __all__ = ["c_source", "c_header", "c_symbol_table"]
@@ -84,6 +88,15 @@ class _CPrinter(C99CodePrinter):
             b = self.parenthesize(base, 60)
             prod = "*".join([b] * abs(int(exp)))
             return prod if exp > 0 else f"(1.0/({prod}))"
+        twice = float(2 * exp) if exp.is_Rational or exp.is_Float else 0.0
+        if twice == int(twice) and int(twice) % 2 and abs(twice) <= 9:
+            # d^(k+1/2) as d^k sqrt(d) (also for a Float exponent such as 1.5):
+            # pow() of a Hertzian contact's d^1.5 costs a fifth of the drill
+            # string's right-hand side.
+            b = self.parenthesize(base, 60)
+            prod = "*".join([b] * (abs(int(twice)) // 2) + [f"sqrt({self._print(base)})"])
+            # (the base is printed twice; the compiler evaluates it once)
+            return f"({prod})" if exp > 0 else f"(1.0/({prod}))"
         return super()._print_Pow(expr)
 
     def _print_Heaviside(self, expr):
@@ -115,6 +128,35 @@ def _block(exprs, table, printer, targets, indent="    ", tag="c"):
     return lines
 
 
+def _fused_block(fcode, exprs, table, printer, targets, after, middle, tag="c"):
+    """One CSE over the mass-factor stage of ``fcode`` and ``exprs``: the
+    temporaries free of the symbols in ``after`` (and of temporaries that use
+    them) are printed before the stage's epilogue and ``middle``, the rest
+    after; the stage's momenta go to ``v``."""
+    n_stage = len(fcode.exprs)
+    allx = [sympy.sympify(e) for e in list(fcode.exprs) + list(exprs)]
+    temps, reduced = sympy.cse(allx, symbols=sympy.numbered_symbols(f"_{tag}_cse"),
+                               optimizations=None, order="none")
+    printer._names = dict(table)
+    printer._names.update({s: f"{tag}_{i}" for i, (s, _) in enumerate(temps)})
+    late = set(after)
+    pre, post = [], []
+    for s, e in temps:
+        line = f"    const double {printer._names[s]} = {printer.doprint(e)};"
+        if e.free_symbols & late:
+            late.add(s)
+            post.append(line)
+        else:
+            pre.append(line)
+    stage_targets = [t.replace("b[", "v[", 1) if t.startswith("b[") else t
+                     for t in fcode.targets]
+    lines = list(fcode.prologue) + pre
+    lines += [f"    {t} = {printer.doprint(e)};" for t, e in zip(stage_targets, reduced[:n_stage])]
+    lines += list(fcode.epilogue) + list(middle) + post
+    lines += [f"    {t} = {printer.doprint(e)};" for t, e in zip(targets, reduced[n_stage:])]
+    return lines
+
+
 def _comment_lists(eqs):
     lines = []
     for label, syms in (("x (states)", eqs.states), ("u (inputs)", eqs.inputs),
@@ -138,42 +180,6 @@ def _c_comment(text):
 _HELPERS = r"""
 static double bg_heaviside(double a) { return a > 0.0 ? 1.0 : (a < 0.0 ? 0.0 : 0.5); }
 static double bg_sign(double a) { return a > 0.0 ? 1.0 : (a < 0.0 ? -1.0 : 0.0); }
-"""
-
-_CHOLESKY = r"""
-/* In-place Cholesky M = U^T U of the upper triangle (row-major n x n), then
-   solves U^T U v = b; b is overwritten with v. Returns BG_NOT_SPD if a pivot
-   is not positive (the model left its physical range). */
-static int PREFIX_chol(int n, double *M)
-{
-    for (int j = 0; j < n; ++j) {
-        double s = M[j*n + j];
-        for (int k = 0; k < j; ++k) s -= M[k*n + j] * M[k*n + j];
-        if (!(s > 0.0)) return BG_NOT_SPD;
-        const double d = sqrt(s);
-        M[j*n + j] = d;
-        for (int i = j + 1; i < n; ++i) {
-            double r = M[j*n + i];
-            for (int k = 0; k < j; ++k) r -= M[k*n + j] * M[k*n + i];
-            M[j*n + i] = r / d;
-        }
-    }
-    return BG_OK;
-}
-
-static void PREFIX_chol_solve(int n, const double *U, double *b)
-{
-    for (int i = 0; i < n; ++i) {
-        double s = b[i];
-        for (int k = 0; k < i; ++k) s -= U[k*n + i] * b[k];
-        b[i] = s / U[i*n + i];
-    }
-    for (int i = n - 1; i >= 0; --i) {
-        double s = b[i];
-        for (int k = i + 1; k < n; ++k) s -= U[i*n + k] * b[k];
-        b[i] = s / U[i*n + i];
-    }
-}
 """
 
 _NEWTON = r"""
@@ -279,7 +285,7 @@ def _jacobian_kind(eqs, jacobian):
     return "analytic" if size <= 20000 else "fd"
 
 
-def c_source(eqs, prefix="bg", jacobian=True):
+def c_source(eqs, prefix="bg", jacobian=True, mass_solve="auto"):
     """C99 source of the right-hand side (and its Jacobian) of ``eqs``.
 
     Parameters
@@ -295,6 +301,10 @@ def c_source(eqs, prefix="bg", jacobian=True):
         Newton matrix of an implicit method), ``"auto"`` or True (analytic unless the model
         has algebraic unknowns, Max/Min/Piecewise, or more than 20 000
         expression nodes), False (none).
+    mass_solve : {"auto", "dense", "schur", "schur-solve", "schur-monomial"}
+        How ``M v = b`` is solved (:func:`bondgraph.numeric.cmass.mass_plan`):
+        ``"auto"`` uses the Schur complement on the state-dependent rows of
+        ``M`` when that needs fewer operations than a dense Cholesky.
 
     Returns
     -------
@@ -325,7 +335,7 @@ def c_source(eqs, prefix="bg", jacobian=True):
             " * Returns 0 (BG_OK), 1 (mass matrix not positive definite) or 2 (Newton on "
             "the", " * algebraic unknowns failed).", " *"]
     if nv:
-        out.append(" * Staged form: M(x) v = b(x) (Cholesky), then dx/dt = f(t, x, z, v, u).")
+        out.append(" * Staged form: M(x) v = b(x) (factored, see below), then dx/dt = f(t, x, z, v, u).")
     out += _comment_lists(eqs) + [" */", "#include <math.h>", "#include <string.h>", ""]
     out += [f"#define {P}_NX {nx}", f"#define {P}_NU {nu}", f"#define {P}_NP {npar}",
             f"#define {P}_NV {nv}", f"#define {P}_NZ {nz}",
@@ -348,39 +358,50 @@ def c_source(eqs, prefix="bg", jacobian=True):
         out.append("}")
         out.append(_pre(prefix, _NEWTON).replace(f"{prefix}_NZ", f"{P}_NZ"))
     if nv:
-        entries, targets = _upper_entries(eqs)
-        out.append(f"static void {prefix}_stage(double t, const double *x, const double *u, "
-                   f"const double *p, const double *z, double *M, double *b)\n{{")
-        out.append("    " + unused)
-        out.append(f"    memset(M, 0, sizeof(double) * {nv * nv});")
-        out += _block(entries, table, printer, targets, tag="s")
-        out.append("}")
-        out.append(_pre(prefix, _CHOLESKY))
+        plan = mass_plan(eqs, mass_solve)
 
-    def solve_stages(lines, z_arg="z"):
+        def block(exprs, targets, tag):
+            return _block(exprs, table, printer, targets, tag=tag)
+
+        fcode = factor_code(plan, eqs, prefix, block)
+        out.append(f"/* Mass matrix: {_c_comment(plan.summary())}. */")
+        out.append(mass_c_source(plan, eqs, prefix, block, unused, code=fcode))
+
+    def solve_stages(lines, with_mass=True):
         if nz:
             lines += [f"    double zl[{P}_NZ];",
                       f"    for (int i = 0; i < {P}_NZ; ++i) zl[i] = z ? z[i] : 0.0;",
                       f"    int rc = {prefix}_solve_algebraic(t, x, u, p, zl);",
                       "    if (rc) return rc;",
                       f"    if (z) for (int i = 0; i < {P}_NZ; ++i) z[i] = zl[i];"]
-        if nv:
-            lines += [f"    double M[{nv * nv}], v[{nv}];",
-                      f"    {prefix}_stage(t, x, u, p, {'zl' if nz else 'z'}, M, v);",
-                      f"    if ({prefix}_chol({nv}, M)) return BG_NOT_SPD;",
-                      f"    {prefix}_chol_solve({nv}, M, v);"]
+        if nv and with_mass:
+            lines += [f"    {prefix}_mfac F;",
+                      f"    double v[{nv}];",
+                      f"    if ({prefix}_mass_factor(t, x, u, p, {'zl' if nz else 'z'}, &F, v)) "
+                      "return BG_NOT_SPD;",
+                      f"    {prefix}_mass_solve(&F, v);"]
 
     # Right-hand side.
     out.append(f"int {prefix}_rhs(double t, const double *x, const double *u, const double *p, "
                f"double *z, double *dx)\n{{")
     out.append("    " + unused)
-    body = []
-    solve_stages(body)
-    out += body
     rhs_table = dict(table)
     if nz:
         rhs_table.update({s: f"zl[{i}]" for i, s in enumerate(eqs.algebraic)})
-    out += _block(list(eqs.rhs), rhs_table, printer, [f"dx[{i}]" for i in range(nx)], tag="c")
+    body = []
+    if nv:
+        # The mass matrix, the momenta and dx/dt share one CSE: what does
+        # not depend on v is computed once, before the solve.
+        solve_stages(body, with_mass=False)
+        body += [f"    {prefix}_mfac F_, *F = &F_;", f"    double v[{nv}];"]
+        body += _fused_block(fcode, list(eqs.rhs), rhs_table, printer,
+                             [f"dx[{i}]" for i in range(nx)], set(eqs.velocities),
+                             [f"    {prefix}_mass_solve(F, v);"])
+    else:
+        solve_stages(body)
+        body += _block(list(eqs.rhs), rhs_table, printer, [f"dx[{i}]" for i in range(nx)],
+                       tag="c")
+    out += body
     out += ["    return BG_OK;", "}"]
 
     if nv:
@@ -425,10 +446,10 @@ def _analytic_jacobian(eqs, prefix, table, printer, nx, nv):
     w_ent = _sparse_jacobian(resid, xs)          # W = d(b - M v)/dx at fixed v
     fx_ent = _sparse_jacobian(list(eqs.rhs), xs)
     fv_ent = _sparse_jacobian(list(eqs.rhs), vs)
-    lines += [f"    double M[{nv * nv}], v[{nv}];",
-              f"    {prefix}_stage(t, x, u, p, z, M, v);",
-              f"    if ({prefix}_chol({nv}, M)) return BG_NOT_SPD;",
-              f"    {prefix}_chol_solve({nv}, M, v);",
+    lines += [f"    {prefix}_mfac F;",
+              f"    double v[{nv}];",
+              f"    if ({prefix}_mass_factor(t, x, u, p, z, &F, v)) return BG_NOT_SPD;",
+              f"    {prefix}_mass_solve(&F, v);",
               f"    static const int fv_n = {len(fv_ent)};",
               f"    double W[{nv * nx}], Fv[{max(1, len(fv_ent))}], col[{nv}];",
               "    memset(W, 0, sizeof(W));"]
@@ -448,7 +469,7 @@ def _analytic_jacobian(eqs, prefix, table, printer, nx, nv):
                   f"        for (int i = 0; i < {nv}; ++i) {{ col[i] = W[i*{nx} + j]; "
                   "any |= col[i] != 0.0; }",
                   "        if (!any) continue;",
-                  f"        {prefix}_chol_solve({nv}, M, col);",
+                  f"        {prefix}_mass_solve(&F, col);",
                   "        for (int k = 0; k < fv_n; ++k)",
                   f"            J[fv_row[k]*{nx} + j] += Fv[k] * col[fv_col[k]];",
                   "    }"]

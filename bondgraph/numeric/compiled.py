@@ -34,6 +34,7 @@ import numpy as np
 from ..exceptions import BondGraphError, ParameterError, SimulationError
 from . import cache as _cache
 from .ccode import c_source
+from .implicit import BDF_C, BDF_DEFAULTS, IMPLICIT_METHODS
 from .integrators import C_METHODS, INTEGRATOR_C, STATUS_MESSAGES, CSolution
 from .model import NumericModel
 
@@ -82,7 +83,7 @@ def _generator_version():
     # library's version number does not (development builds).
     here = Path(__file__).parent
     h = hashlib.sha256()
-    for name in ("ccode.py", "integrators.py", "codegen.py"):
+    for name in ("ccode.py", "cmass.py", "integrators.py", "implicit.py", "codegen.py"):
         h.update((here / name).read_bytes())
     return h.hexdigest()[:16]
 
@@ -106,7 +107,7 @@ def compile_shared(source, out_path, cc=None, cflags=DEFAULT_CFLAGS):
 
 
 def build_library(eqs, cflags=DEFAULT_CFLAGS, use_cache=True, cache_root=None,
-                  jacobian="auto", structure_key=None):
+                  jacobian="auto", structure_key=None, mass_solve="auto"):
     """Generate, compile (or fetch from the cache) the library of ``eqs``.
 
     ``structure_key`` (optional) stands in for
@@ -130,7 +131,7 @@ def build_library(eqs, cflags=DEFAULT_CFLAGS, use_cache=True, cache_root=None,
                  else ("given", str(structure_key)))
     key = _cache.digest("compiled", structure, __version__,
                         _generator_version(), _compiler_id(cc), tuple(cflags),
-                        {"jacobian": jacobian})
+                        {"jacobian": jacobian, "mass_solve": mass_solve})
     if use_cache:
         hit = _cache.load_library_entry(key, cache_root)
         if hit is not None:
@@ -138,7 +139,8 @@ def build_library(eqs, cflags=DEFAULT_CFLAGS, use_cache=True, cache_root=None,
             return SimpleNamespace(path=path, source=source, from_cache=True, key=key,
                                    build_time=0.0)
     start = time.perf_counter()
-    source = c_source(eqs, prefix="bg", jacobian=jacobian) + INTEGRATOR_C
+    source = (c_source(eqs, prefix="bg", jacobian=jacobian, mass_solve=mass_solve) +
+              INTEGRATOR_C + BDF_C)
     with tempfile.TemporaryDirectory(prefix="bondgraph-build-") as tmp:
         built = compile_shared(source, Path(tmp) / "model.so", cc, cflags)
         elapsed = time.perf_counter() - start
@@ -162,6 +164,26 @@ def build_library(eqs, cflags=DEFAULT_CFLAGS, use_cache=True, cache_root=None,
 
 
 _dbl, _vp = ctypes.c_double, ctypes.c_void_p
+
+#: The C loops and the options each takes beyond max_step and first_step.
+_LOOPS = tuple(C_METHODS) + tuple(IMPLICIT_METHODS)
+_LOOP_OPTIONS = {m: () for m in C_METHODS}
+_LOOP_OPTIONS["BDF"] = tuple(BDF_DEFAULTS)
+
+
+_MORE_STATUS = {-4: "Out of memory for the integrator's work arrays."}
+
+
+def _bdf_options(options):
+    o = {**BDF_DEFAULTS, **options}
+    age, tol = o["jac_max_age"], o["lu_tolerance"]
+    if not (isinstance(age, (int, np.integer)) and age >= 0):
+        raise ParameterError(f"jac_max_age = {age!r}; expected a whole number of steps >= 0 "
+                             f"(0: refresh the Jacobian only when Newton fails)")
+    if not (isinstance(tol, (int, float)) and 0 <= tol < 1):
+        raise ParameterError(f"lu_tolerance = {tol!r}; expected a number in [0, 1) (0: "
+                             f"refactor whenever h/alpha changes)")
+    return np.array([float(age), float(tol)])
 
 
 def _ptr(a):
@@ -196,6 +218,9 @@ class CompiledModel(NumericModel):
                                           _vp, _dbl, _dbl, ctypes.c_long, _vp,
                                           ctypes.POINTER(CSolution)]
         lib.bg_integrate_rk45.restype = ctypes.c_int
+        lib.bg_integrate_bdf.argtypes = (lib.bg_integrate_rk45.argtypes[:-1] +
+                                         [_vp, ctypes.POINTER(CSolution)])
+        lib.bg_integrate_bdf.restype = ctypes.c_int
         lib.bg_free_solution.argtypes = [ctypes.POINTER(CSolution)]
         lib.bg_free_solution.restype = None
         self._c_rhs, self._c_jac = lib.bg_rhs, lib.bg_jacobian
@@ -343,9 +368,9 @@ class CompiledModel(NumericModel):
     def c_integration_possible(self, method, inputs, options):
         """``(True, "")`` if :meth:`integrate` can run this case, else
         ``(False, reason)``."""
-        if method not in C_METHODS:
-            return False, f"method {method!r} has no C loop (C loops: {list(C_METHODS)})"
-        extra = set(options) - {"max_step", "first_step"}
+        if method not in _LOOPS:
+            return False, f"method {method!r} has no C loop (C loops: {list(_LOOPS)})"
+        extra = set(options) - {"max_step", "first_step"} - set(_LOOP_OPTIONS[method])
         if extra:
             return False, f"options {sorted(extra)} are only supported by solve_ivp"
         if not self._n:
@@ -357,17 +382,25 @@ class CompiledModel(NumericModel):
 
     # -- the C loop --------------------------------------------------------------
     def integrate(self, t_span, y0, p, inputs=None, method="RK45", t_eval=None,
-                  rtol=1e-3, atol=1e-6, max_step=np.inf, first_step=None):
+                  rtol=1e-3, atol=1e-6, max_step=np.inf, first_step=None, **options):
         """Integrate in C; returns an object like :func:`solve_ivp`'s result
         (``t``, ``y``, ``nfev``, ``njev``, ``nlu``, ``status``, ``message``,
         ``success``) plus ``nsteps`` and ``nrejected``.
 
-        Same semantics as ``solve_ivp(method="RK45")`` for ``rtol``, ``atol``
+        Same semantics as ``solve_ivp(method=...)`` for ``rtol``, ``atol``
         (scalar or per state), ``max_step``, ``first_step`` and ``t_eval``.
+        ``method="RK45"`` takes scipy's steps; ``"BDF"`` is scipy's BDF with the
+        generated Jacobian, and takes the options ``jac_max_age`` and
+        ``lu_tolerance`` (:mod:`bondgraph.numeric.implicit`; both 0: scipy's steps).
         """
-        if method not in C_METHODS:
+        if method not in _LOOPS:
             raise ParameterError(f"method {method!r} has no C loop; expected one of "
-                                 f"{list(C_METHODS)}")
+                                 f"{list(_LOOPS)}")
+        unknown = set(options) - set(_LOOP_OPTIONS[method])
+        if unknown:
+            raise ParameterError(f"options {sorted(unknown)} are not options of the C "
+                                 f"{method} loop; it takes max_step, first_step"
+                                 + "".join(f", {k}" for k in _LOOP_OPTIONS[method]))
         t0, t1 = (float(v) for v in t_span)
         if not t1 > t0:
             raise ParameterError(f"t_span = {t_span!r}; expected t1 > t0")
@@ -407,9 +440,13 @@ class CompiledModel(NumericModel):
         counts = np.ascontiguousarray(counts, dtype=np.dtype("l"))   # C long
         z = np.zeros(max(1, len(self.equations.algebraic)))
         sol = CSolution()
-        status = self._lib.bg_integrate_rk45(
-            t0, t1, _ptr(y0), _ptr(p), _ptr(counts), _ptr(ut), _ptr(uv), _ptr(z), rtol,
-            _ptr(atol_v), max_step, fs, n_eval, _ptr(te), ctypes.byref(sol))
+        args = (t0, t1, _ptr(y0), _ptr(p), _ptr(counts), _ptr(ut), _ptr(uv), _ptr(z), rtol,
+                _ptr(atol_v), max_step, fs, n_eval, _ptr(te))
+        if method == "BDF":
+            opts = _bdf_options(options)
+            status = self._lib.bg_integrate_bdf(*args, _ptr(opts), ctypes.byref(sol))
+        else:
+            status = self._lib.bg_integrate_rk45(*args, ctypes.byref(sol))
         try:
             k = sol.n
             if k:
@@ -426,7 +463,7 @@ class CompiledModel(NumericModel):
             except SimulationError as exc:
                 raise SimulationError(f"simulating '{self.equations.name}' failed at "
                                       f"t = {sol.t_last:g}: {exc}") from None
-        message = STATUS_MESSAGES.get(status, f"status {status}")
+        message = STATUS_MESSAGES.get(status, _MORE_STATUS.get(status, f"status {status}"))
         return SimpleNamespace(t=t, y=y, nfev=int(sol.nfev), njev=int(sol.njev),
                                nlu=int(sol.nlu), nsteps=int(sol.nsteps),
                                nrejected=int(sol.nrejected), status=int(status),
@@ -487,7 +524,7 @@ class CompiledModel(NumericModel):
 
 
 def compiled_model(eqs, use_cache=True, cflags=DEFAULT_CFLAGS, cache_root=None,
-                   jacobian="auto", structure_key=None):
+                   jacobian="auto", structure_key=None, mass_solve="auto"):
     """The compiled model of ``eqs``; the numpy model, with one
     :class:`CompilerWarning`, when no C compiler is available.
 
@@ -505,6 +542,8 @@ def compiled_model(eqs, use_cache=True, cflags=DEFAULT_CFLAGS, cache_root=None,
         also ``"fd1"`` (forward differences, half the cost of ``"fd"``).
     structure_key : str, optional
         A key identifying ``eqs`` (see :func:`build_library`), to skip hashing them.
+    mass_solve : {"auto", "dense", "schur", "schur-solve", "schur-monomial"}
+        How the C code solves ``M v = b`` (:func:`bondgraph.numeric.cmass.mass_plan`).
     """
     if find_compiler() is None:
         warnings.warn("no C compiler found (looked for $BONDGRAPH_CC, $CC, cc, gcc, "
@@ -514,5 +553,9 @@ def compiled_model(eqs, use_cache=True, cflags=DEFAULT_CFLAGS, cache_root=None,
     if jacobian not in ("auto", "analytic", "fd", "fd1"):
         raise ParameterError(f"jacobian = {jacobian!r}; expected 'auto', 'analytic' or 'fd' "
                              f"(or 'fd1': forward differences)")
+    from .cmass import MASS_SOLVES
+    if mass_solve not in MASS_SOLVES:
+        raise ParameterError(f"mass_solve = {mass_solve!r}; expected one of "
+                             f"{list(MASS_SOLVES)}")
     return CompiledModel(eqs, build_library(eqs, tuple(cflags), use_cache, cache_root,
-                                            jacobian, structure_key))
+                                            jacobian, structure_key, mass_solve))
