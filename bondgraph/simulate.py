@@ -89,10 +89,12 @@ def simulate(model, t_span, x0=None, inputs=None, params=None, method="RK45",
         LSODA) unless ``jac`` is given.
     solver : {"auto", "scipy", "c"}
         Who runs the stepping loop. ``"auto"`` (default) runs it in C when the
-        backend offers a C loop for ``method`` (the compiled backend: ``RK45``,
-        the same algorithm and step control as scipy's), every input is a
-        number or a table ``(t_k, u_k)`` and no option other than
-        ``max_step``/``first_step`` is given; otherwise ``solve_ivp``.
+        backend offers a C loop for ``method`` (the compiled backend: ``RK45``
+        and, for stiff models, ``BDF`` with the generated Jacobian; both take
+        scipy's steps up to rounding, :mod:`bondgraph.numeric.implicit`),
+        every input is a number or a table ``(t_k, u_k)`` and no option other
+        than ``max_step``/``first_step`` (and the C BDF's ``jac_max_age``,
+        ``lu_tolerance``) is given; otherwise ``solve_ivp``.
         ``"scipy"`` always uses ``solve_ivp``; ``"c"`` requires the C loop and
         raises ParameterError, saying why, if it cannot be used.
         ``result.solver.path`` tells which ran.

@@ -20,9 +20,10 @@ __all__ = ["build", "run", "main"]
 
 #: The solver suited to each cross-section: the "paper" line mass is stiff (one
 #: real eigenvalue near -4.4e4 1/s at rest, so RK45 is held to steps of ~1e-4 s
-#: by stability). LSODA switches to BDF on it and runs 2x faster than BDF
-#: itself (benchmarks/drillstring_speed.py).
-METHODS = {"ring": "RK45", "paper": "LSODA"}
+#: by stability). BDF runs in C on the compiled backend, with the generated
+#: Jacobian: 3x faster than LSODA through solve_ivp, which itself is 2x faster
+#: than solve_ivp's BDF (benchmarks/drillstring_speed.py).
+METHODS = {"ring": "RK45", "paper": "BDF"}
 
 
 def run(out_dir="out/case1", t_end=20.0, cross_section="ring", method=None, backend="auto",

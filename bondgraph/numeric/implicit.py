@@ -14,24 +14,25 @@ chosen as there (Hairer, Nørsett & Wanner, *Solving ODEs I*, II.4).
 
 The Newton matrix ``I − c J`` (``c = h/α_k``) uses the model's generated
 Jacobian (``bg_jacobian``; see :mod:`bondgraph.numeric.ccode`) and a dense LU
-with partial pivoting. When it is refreshed is the one thing that may differ
-from SciPy, by two options:
+with partial pivoting, refreshed as SciPy does: the Jacobian when Newton
+fails with a stale one, the LU whenever ``c`` changes. With the same
+``rtol``, ``atol``, ``max_step`` and ``first_step`` the loop takes SciPy's
+steps up to rounding (the tests compare the counts); only the Python
+overhead per right-hand side, Jacobian and LU is gone. Two options let the
+Newton matrix live longer, as CVODE does:
 
-``jac_max_age`` (default 50)
+``jac_max_age`` (default 0: off)
     Re-evaluate the Jacobian at the start of a step once it is that many
-    steps old (as CVODE does). 0: only when Newton fails with a stale one
-    (SciPy).
-``lu_tolerance`` (default 0.3)
+    steps old.
+``lu_tolerance`` (default 0: off)
     Keep the LU while ``c`` differs by less than this fraction from the
     ``c`` it was built with, scaling each Newton correction by
     ``2 / (1 + c/c_LU)`` (CVODE's correction for a stale ``γ``); refactor
-    at once if Newton then fails. 0: refactor whenever the step changes
-    (SciPy).
+    at once if Newton then fails.
 
-With both at 0 the loop takes SciPy's steps up to rounding (the tests check
-the step counts); the defaults save most of the Jacobians and LU
-factorisations of stiff, non-smooth models such as the drill string with the
-"paper" section (benchmarks/drillstring_speed.py).
+On the drill string with the "paper" section neither pays: the Jacobian
+there is refreshed on Newton failures, mostly one step after the last one,
+as the wall contacts switch (benchmarks/drillstring_speed.py).
 
 Status codes as for ``bg_integrate_rk45`` (:data:`~bondgraph.numeric.integrators.STATUS_MESSAGES`),
 and ``-4`` when the work arrays cannot be allocated.
@@ -43,7 +44,7 @@ __all__ = ["BDF_C", "IMPLICIT_METHODS", "BDF_DEFAULTS"]
 IMPLICIT_METHODS = ("BDF",)
 
 #: Options of the C BDF and their defaults (see the module docstring).
-BDF_DEFAULTS = {"jac_max_age": 50, "lu_tolerance": 0.3}
+BDF_DEFAULTS = {"jac_max_age": 0, "lu_tolerance": 0.0}
 
 #: C source appended after :data:`~bondgraph.numeric.integrators.INTEGRATOR_C`
 #: (it uses its context, input tables, solution storage and RMS norm).
@@ -215,15 +216,15 @@ static void bg_bdf_dense(int n, const double *D, int order, double t_now, double
 }
 
 /* opts (may be NULL): [0] jac_max_age (steps; 0: on Newton failure only),
-   [1] lu_tolerance (0: refactor at every change of h/alpha). */
+   [1] lu_tolerance (0: refactor at every change of h/alpha), as scipy. */
 int bg_integrate_bdf(double t0, double t1, const double *y0, const double *p,
                      const long *u_n, const double *u_t, const double *u_v, double *z,
                      double rtol, const double *atol, double max_step, double first_step,
                      long n_eval, const double *t_eval, const double *opts, bg_solution *sol)
 {
     const int n = BG_NX;
-    const long jac_max_age = opts ? (long)opts[0] : 50;
-    const double lu_tol = opts ? opts[1] : 0.3;
+    const long jac_max_age = opts ? (long)opts[0] : 0;
+    const double lu_tol = opts ? opts[1] : 0.0;
     bg_ctx c = {p, u_n, u_t, u_v, {0}, z, 0, 0};
     bg_bdf_ws w;
     double gamma[BG_BDF_MAX_ORDER + 1], alpha[BG_BDF_MAX_ORDER + 1];
