@@ -132,7 +132,7 @@ def simulate(model, t_span, *args, progress=None, backend="numpy", **kwargs):
 
 def _numeric(model, backend):
     from .equations import StateEquations, derive_equations
-    from .numeric.model import numeric_model
+    from .numeric.backends import numeric_model
     if isinstance(model, StateEquations):
         return numeric_model(model, backend)
     if hasattr(model, "flatten"):

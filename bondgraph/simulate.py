@@ -103,7 +103,7 @@ def simulate(model, t_span, x0=None, inputs=None, params=None, method="RK45",
     -------
     SimulationResult
     """
-    from .numeric.model import numeric_model
+    from .numeric.backends import numeric_model
     num = _as_numeric(model, backend, numeric_model)
     p = num.parameter_vector(params)
     u = num.input_function(inputs)

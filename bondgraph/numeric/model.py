@@ -1,8 +1,9 @@
-"""The numeric model: compiled functions of one StateEquations, and the
+"""The numeric model: generated functions of one StateEquations, and the
 bookkeeping that turns names into vectors (parameters, inputs, states).
 
-Backends are chosen from :data:`BACKENDS`; ``"numpy"`` (generated Python
-source run on ``math``/``numpy``) is always available.
+This is the ``"numpy"`` backend (generated Python source run on
+``math``/``numpy``), always available; :mod:`bondgraph.numeric.backends`
+chooses backends by name.
 """
 
 import math
@@ -13,7 +14,7 @@ import numpy as np
 from ..exceptions import MissingSymbolError, ParameterError, SimulationError
 from .codegen import python_source
 
-__all__ = ["NumericModel", "numeric_model", "BACKENDS"]
+__all__ = ["NumericModel", "output_function", "apply_outputs"]
 
 
 def _solve_spd(M, b):
@@ -251,22 +252,3 @@ class NumericModel:
                                              Z[:, j] if eqs.algebraic else None)
                     V[:, j] = _solve_spd(M, b)
         return apply_outputs(fn, names, t, x, U, p, V, Z)
-
-
-def _compiled_backend(eqs, **options):
-    # Imported on use: the compiled backend needs a C compiler, numpy does not.
-    from .compiled import compiled_model
-    return compiled_model(eqs, **options)
-
-
-#: Backends by name: a factory taking (eqs) and returning a NumericModel-like object.
-BACKENDS = {"numpy": lambda eqs, **kw: NumericModel(eqs, backend="numpy"),
-            "compiled": _compiled_backend}
-
-
-def numeric_model(eqs, backend="numpy", **options):
-    """Make the numeric model of ``eqs`` with the named backend."""
-    if backend not in BACKENDS:
-        raise ParameterError(f"unknown backend {backend!r}; expected one of "
-                             f"{sorted(BACKENDS)}")
-    return BACKENDS[backend](eqs, **options)
