@@ -6,17 +6,21 @@ same way), each figure repeated ``--repeat`` times (min and median shown):
 * Case 1 (ring section, 18 DOF, exact rotation, contact + PID + damping, 20 s):
   numpy + solve_ivp, compiled + solve_ivp, compiled + C RK45 loop;
 * Case 3 (the 18-, 14- and 12-DOF models, 5 s): the same three paths;
-* the "paper" cross-section (stiff; 18 DOF, 20 s): compiled RHS with the
-  compiled Jacobian (forward "fd1" and central "fd" differences) under
-  LSODA, BDF and Radau, and the explicit C RK45 loop; the numpy BDF baseline
-  over ``--paper-numpy-horizon`` seconds (default 2 s; it runs at t_rt ~ 5-8);
+* the "paper" cross-section (stiff; 18 DOF, 20 s): the compiled RHS and
+  forward-difference Jacobian under solve_ivp's LSODA and BDF, the C BDF
+  loop (scipy's BDF in C) and the explicit C RK45 loop, with the ratio of the
+  C BDF to LSODA; the numpy BDF baseline over ``--paper-numpy-horizon``
+  seconds (default 2 s; it runs at t_rt ~ 5-8);
 * cold build (derivation + generation + compilation, fresh cache directory,
   fresh process) and warm start (fresh process, same cache) of 18 DOF;
   cold build of 36 DOF (n_x = n_y = n_z = n_r = 8);
 * the cost of one right-hand side for n = 2, 4, 8, 16 modes per direction
-  (n_x = n_y = n_z = n_r = n, so n_q = 4 + 4n: 12, 20, 36, 68), measured in C
+  (n_x = n_y = n_z = n_r = n, so n_q = 4 + 4n: 12, 20, 36, 68; add 50 for
+  204 with ``--sizes 2 4 8 16 50``, a cold build of minutes), measured in C
   (the forward-difference Jacobian is n_x + 1 right-hand sides in one C call)
-  and through ctypes, with the ratio to (n_q / n_q0)^3.
+  with the dense Cholesky of M and with the structured solve
+  (:mod:`bondgraph.numeric.cmass`), side by side, and Case 1 (5 s, C RK45) at
+  each size.
 
 ``t_rt = wall time / simulated time``. Ratios: ``vs numpy`` is the numpy
 backend's wall time over this one's; ``vs solve_ivp`` is the compiled
@@ -125,48 +129,54 @@ def bench_case3(repeat):
 
 
 def bench_paper(repeat, numpy_horizon):
-    _header("paper section, 18 DOF, 20 s (stiff; goal t_rt <= 0.1)")
+    _header("paper section, 18 DOF, 20 s (stiff; goal C BDF t_rt <= 0.02 and <= 0.25 x LSODA)")
     t_end = 20.0
     case, eqs, num_np = load(backend="numpy", cross_section="paper")
-    _, _, num_fd1 = load(backend="compiled", cross_section="paper", jacobian="fd1")
-    _, _, num_fd = load(backend="compiled", cross_section="paper", jacobian="fd")
+    _, _, num = load(backend="compiled", cross_section="paper", jacobian="fd1")
     x = np.zeros(len(eqs.states))
-    p, u = num_fd1.parameter_vector(), np.zeros(1)
-    J = num_fd1.jacobian(0.0, x, u, p)
+    p, u = num.parameter_vector(), np.zeros(1)
+    J = num.jacobian(0.0, x, u, p)
     ev = np.linalg.eigvals(J)
     ev = ev[np.argsort(-np.abs(ev))]
     print(f"  stiffness: eigenvalues of J at rest, largest |.|: "
           f"{', '.join(f'{e:.3g}' for e in ev[:4])}")
-    for label, num in (("fd1", num_fd1), ("fd", num_fd)):
-        t0 = time.perf_counter()
-        for _ in range(200):
-            num.jacobian(0.0, x, u, p)
-        t1 = time.perf_counter()
-        for _ in range(2000):
-            num.rhs(0.0, x, u, p)
-        t2 = time.perf_counter()
-        print(f"  compiled Jacobian ({label}): {(t1 - t0) / 200 * 1e6:.0f} us a call; "
-              f"one RHS through ctypes {(t2 - t1) / 2000 * 1e6:.1f} us")
+    t0 = time.perf_counter()
+    for _ in range(200):
+        num.jacobian(0.0, x, u, p)
+    t1 = time.perf_counter()
+    for _ in range(2000):
+        num.rhs(0.0, x, u, p)
+    t2 = time.perf_counter()
+    print(f"  compiled Jacobian (fd1, n + 1 RHS in C): {(t1 - t0) / 200 * 1e6:.0f} us a call; "
+          f"one RHS through ctypes {(t2 - t1) / 2000 * 1e6:.1f} us")
     r_np = _run(num_np, case, numpy_horizon, "BDF", "scipy", 1)
     ref = r_np["wall"][1] / numpy_horizon       # numpy t_rt, the reference
     _row(f"numpy + BDF ({numpy_horizon:g} s horizon)", r_np, numpy_horizon)
-    results = {}
-    for label, num, method, solver in (
-            ("compiled + LSODA, J fd1", num_fd1, "LSODA", "scipy"),
-            ("compiled + BDF, J fd1", num_fd1, "BDF", "scipy"),
-            ("compiled + LSODA, J fd", num_fd, "LSODA", "scipy"),
-            ("compiled + BDF, J fd", num_fd, "BDF", "scipy"),
-            ("compiled + Radau, J fd1", num_fd1, "Radau", "scipy"),
-            ("compiled + RK45 (solve_ivp)", num_fd1, "RK45", "scipy"),
-            ("compiled + C RK45 (explicit)", num_fd1, "RK45", "c")):
-        reps = 1 if method in ("Radau",) or (method == "RK45" and solver == "scipy") \
-            else repeat
-        r = _run(num, case, t_end, method, solver, reps)
-        _row(label, r, t_end, ref * t_end)
+    r_lsoda = _run(num, case, t_end, "LSODA", "scipy", repeat)
+    lsoda = r_lsoda["wall"][1]
+    _row("compiled + LSODA (solve_ivp)", r_lsoda, t_end, ref * t_end)
+    results = {"compiled + LSODA (solve_ivp)": lsoda / t_end}
+    runs = {}
+    # The analytic Jacobian: a minute of generation and compilation the first time.
+    _, _, num_an = load(backend="compiled", cross_section="paper", jacobian="analytic")
+    for label, m, method, solver in (
+            ("compiled + BDF (solve_ivp)", num, "BDF", "scipy"),
+            ("compiled + C BDF", num, "BDF", "c"),
+            ("compiled + C BDF, analytic J", num_an, "BDF", "c"),
+            ("compiled + C RK45 (explicit)", num, "RK45", "c")):
+        r = _run(m, case, t_end, method, solver, repeat)
+        _row(label, r, t_end, ref * t_end, lsoda)
         results[label] = r["wall"][1] / t_end
-    best = min(results, key=results.get)
-    print(f"  best: {best} (t_rt {results[best]:.3g}); 'vs numpy' uses the numpy t_rt of "
-          f"the shorter horizon")
+        runs[label] = r
+    ls = results["compiled + LSODA (solve_ivp)"]
+    dev = np.max(np.abs(runs["compiled + C BDF"]["x_end"] - r_lsoda["x_end"]) /
+                 (1e-6 + np.abs(r_lsoda["x_end"])))
+    print(f"  C BDF / LSODA wall time: {results['compiled + C BDF'] / ls:.2f} with the "
+          f"fd1 Jacobian, {results['compiled + C BDF, analytic J'] / ls:.2f} with the "
+          f"analytic one (goal <= 0.25); 'vs s_ivp' above is LSODA's wall time over the "
+          f"row's. Final state C BDF vs LSODA: max rel. deviation {dev:.1e} (the whirl "
+          f"amplifies the solvers' own 1e-6 errors; tests/numeric/test_c_bdf.py compares "
+          f"both with a tight reference)")
     return results
 
 
@@ -217,40 +227,53 @@ def bench_build(repeat, big=True):
     return res
 
 
+def _c_rhs_time(num, x, p, u, reps):
+    """One C right-hand side, from the forward-difference Jacobian (n + 1 of
+    them in one C call); min over 5 batches."""
+    best = np.inf
+    num.jacobian(0.0, x, u, p)
+    for _ in range(5):
+        t0 = time.perf_counter()
+        for _ in range(reps):
+            num.jacobian(0.0, x, u, p)
+        best = min(best, (time.perf_counter() - t0) / reps / (len(x) + 1))
+    return best
+
+
 def bench_rhs_scaling(sizes):
-    print("\n== RHS cost per call, n_x = n_y = n_z = n_r = n (n_q = 4 + 4n)")
-    print(f"{'n':>3} {'n_q':>4} {'C RHS [us]':>11} {'ctypes [us]':>12} {'ratio':>8} "
-          f"{'(n_q/n_q0)^3':>13} {'build [s]':>10}")
-    base = None
+    from bondgraph.numeric.cmass import mass_plan
+    from bondgraph.numeric.compiled import compiled_model
+    print("\n== RHS cost per call in C, n_x = n_y = n_z = n_r = n (n_q = 4 + 4n): dense "
+          "Cholesky of M against the structured (Schur) solve; Case 1 with the C RK45 loop")
+    print(f"{'n':>3} {'n_q':>4} {'dense [us]':>11} {'struct. [us]':>13} {'ratio':>7} "
+          f"{'ctypes [us]':>12} {'Case 1 t_rt':>12} {'build [s]':>10}  mass solve")
     out = {}
     for n in sizes:
         t0 = time.perf_counter()
-        case, eqs, num = load(backend="compiled", n_x=n, n_y=n, n_z=n, n_r=n,
-                              jacobian="fd1")
+        opts = dict(n_x=n, n_y=n, n_z=n, n_r=n)
+        case, eqs, num = load(backend="compiled", jacobian="fd1", **opts)
         tb = time.perf_counter() - t0
+        dense = compiled_model(eqs, jacobian="fd1", mass_solve="dense")
         nx = len(eqs.states)
-        rng = np.random.default_rng(1)
-        x = rng.normal(size=nx) * 1e-4
+        x = np.random.default_rng(1).normal(size=nx) * 1e-4
         p = num.parameter_vector()
         u = np.zeros(1)
-        reps = max(20, int(20000 / nx))
-        t0 = time.perf_counter()
-        for _ in range(reps):
-            num.jacobian(0.0, x, u, p)           # nx + 1 right-hand sides in C
-        c_rhs = (time.perf_counter() - t0) / reps / (nx + 1)
+        reps = max(10, int(20000 / nx))
+        c_dense = _c_rhs_time(dense, x, p, u, max(2, reps // 10) if nx > 200 else reps)
+        c_rhs = _c_rhs_time(num, x, p, u, reps)
         reps2 = max(200, reps * 5)
         t0 = time.perf_counter()
         for _ in range(reps2):
             num.rhs(0.0, x, u, p)
         py_rhs = (time.perf_counter() - t0) / reps2
+        t_end = 5.0
+        r = _run(num, case, t_end, "RK45", "c", 1)
+        t_rt = r["wall"][1] / t_end
         nq = len(eqs.velocities)
-        if base is None:
-            base = (nq, c_rhs)
-        ratio = c_rhs / base[1]
-        cube = (nq / base[0]) ** 3
-        out[n] = dict(nq=nq, c_rhs=c_rhs, ratio=ratio, cube=cube, build=tb)
-        print(f"{n:>3} {nq:>4} {c_rhs * 1e6:11.2f} {py_rhs * 1e6:12.2f} {ratio:8.1f} "
-              f"{cube:13.1f} {tb:10.1f}", flush=True)
+        out[n] = dict(nq=nq, dense=c_dense, c_rhs=c_rhs, t_rt=t_rt, build=tb)
+        print(f"{n:>3} {nq:>4} {c_dense * 1e6:11.2f} {c_rhs * 1e6:13.2f} "
+              f"{c_dense / c_rhs:7.1f} {py_rhs * 1e6:12.2f} {t_rt:12.3g} {tb:10.1f}  "
+              f"{mass_plan(eqs).kind}", flush=True)
     return out
 
 
@@ -285,8 +308,17 @@ def main(argv=None):
         print("  Case 3 t_rt (C loop, median) " + ", ".join(
             f"{d}: {v:.3g}" for d, v in summary["case3"].items()) + "  goal <= 2e-3")
     if "paper" in summary:
-        best = min(summary["paper"].values())
-        print(f"  paper t_rt (best path, median) {best:.3g}  goal <= 0.1")
+        pp = summary["paper"]
+        ls = pp["compiled + LSODA (solve_ivp)"]
+        for key in ("compiled + C BDF", "compiled + C BDF, analytic J"):
+            print(f"  paper t_rt ({key[11:]}, median) {pp[key]:.3g}  goal <= 0.02; "
+                  f"{pp[key] / ls:.2f} x LSODA (goal <= 0.25)")
+    if "rhs" in summary:
+        for n, r in summary["rhs"].items():
+            goal = {16: "  goal <= 20 us, Case 1 t_rt <= 1e-2",
+                    50: "  goal <= 200 us"}.get(n, "")
+            print(f"  RHS {r['nq']} DOF: {r['c_rhs'] * 1e6:.2f} us structured, "
+                  f"{r['dense'] * 1e6:.2f} us dense; Case 1 t_rt {r['t_rt']:.3g}{goal}")
     if "build" in summary:
         b = summary["build"]
         print(f"  18 DOF cold build {b['18 DOF']['cold'][1]:.2f} s (goal 15), warm start "

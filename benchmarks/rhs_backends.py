@@ -3,7 +3,9 @@
 For each model: the cost of one RHS call (numpy backend vs compiled C, called
 from Python), then one simulation three ways: solve_ivp + numpy RHS,
 solve_ivp + compiled RHS, and the C integration loop (same RK45 algorithm),
-with steps, RHS evaluations and wall/simulated time.
+with steps, RHS evaluations and wall/simulated time. Then a stiff chain under
+the implicit methods: solve_ivp's Radau, BDF and LSODA against the C BDF loop
+(the same BDF), with their ratio.
 
     PYTHONPATH=. python benchmarks/rhs_backends.py [--quick] [--drillstring]
 """
@@ -94,17 +96,26 @@ def run(quick=False, drillstring=False, rtol=1e-6, atol=1e-9):
     eqs = spring_chain(50, k=1e4, b=1e5)
     x0 = {eqs.state_names[-1]: 1.0}
     print("stiff chain N=50 (b/m = 1e5), t = 0..20, rtol=1e-6 atol=1e-9")
+    walls = {}
     for label, kw in (("Radau + numpy RHS, FD jac", dict(method="Radau")),
-                      ("Radau + compiled RHS + jac", dict(method="Radau", backend="compiled")),
+                      ("Radau + compiled RHS + jac", dict(method="Radau", backend="compiled",
+                                                          solver="scipy")),
                       ("BDF + numpy RHS, FD jac", dict(method="BDF")),
-                      ("BDF + compiled RHS + jac", dict(method="BDF", backend="compiled")),
+                      ("BDF + compiled RHS + jac", dict(method="BDF", backend="compiled",
+                                                        solver="scipy")),
+                      ("LSODA + compiled RHS + jac", dict(method="LSODA", backend="compiled")),
+                      ("C BDF loop + jac", dict(method="BDF", backend="compiled", solver="c")),
                       ("C RK45 loop (explicit)", dict(method="RK45", backend="compiled"))):
         simulate(eqs, (0, 0.01), x0=x0, inputs={"F": 1.0}, **kw)       # build/warm up
         t0 = time.perf_counter()
         r = simulate(eqs, (0, 20), x0=x0, inputs={"F": 1.0}, rtol=1e-6, atol=1e-9, **kw)
         wall = time.perf_counter() - t0
+        walls[label] = wall
         print(f"  {label:30s} {wall:8.4f} s  steps {getattr(r.solver, 'nsteps', r.t.size - 1):7d}"
               f"  nfev {r.nfev:8d}  njev {getattr(r.solver, 'njev', 0):4d}")
+    print(f"  C BDF loop / solve_ivp BDF (compiled): "
+          f"{walls['C BDF loop + jac'] / walls['BDF + compiled RHS + jac']:.3f}; "
+          f"/ LSODA: {walls['C BDF loop + jac'] / walls['LSODA + compiled RHS + jac']:.3f}")
 
 
 if __name__ == "__main__":

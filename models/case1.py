@@ -25,6 +25,13 @@ __all__ = ["build", "run", "main"]
 #: than solve_ivp's BDF (benchmarks/drillstring_speed.py).
 METHODS = {"ring": "RK45", "paper": "BDF"}
 
+#: The generated Jacobian for each cross-section (the Newton matrix of BDF).
+#: The paper section refreshes it about every second step as the wall contacts
+#: switch, so the analytic one (25 us a call against 77 us for forward
+#: differences, 18 DOF) halves the run time -- at the price of a minute of
+#: code generation and compilation in the cold build (cached afterwards).
+JACOBIANS = {"paper": "analytic"}
+
 
 def run(out_dir="out/case1", t_end=20.0, cross_section="ring", method=None, backend="auto",
         **options):
@@ -34,6 +41,7 @@ def run(out_dir="out/case1", t_end=20.0, cross_section="ring", method=None, back
     import matplotlib.pyplot as plt
 
     method = method or METHODS.get(cross_section, "BDF")
+    options.setdefault("jacobian", JACOBIANS.get(cross_section, "fd1"))
     result, info = simulate_case(t_end=t_end, cross_section=cross_section, method=method,
                                  backend=backend, setpoint=options.pop("setpoint", 5.0),
                                  **options)
