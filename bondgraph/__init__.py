@@ -21,22 +21,35 @@ _os.environ.setdefault("SYMPY_CACHE_SIZE", "100000")
 
 from .causality import CausalityResult, assign_causality
 from .elements import (GY, MGY, MTF, TF, C, CField, Element, I, ICField, IField, MSe, MSf,
-                       MultiportTF, One, Port, R, Se, Sf, Zero)
+                       MultiportTF, One, Port, R, RField, Se, Sf, StickSlip, Zero)
 from .equations import StateEquations, derive_equations
 from .exceptions import (BondGraphError, CacheError, CausalityConflictError, InvalidPortError,
                          MissingSymbolError, ParameterError, SimulationError,
                          UnresolvableError, ValidationError)
+from .delay import Delayed
 from .graph import Bond, BondGraph
 from .simulate import SimulationResult, simulate
 from .symbols import Input, inputs, t
 
 __version__ = "0.1.0"
 
+#: Imported on first use (PEP 562): the analysis package costs ~30 ms of import
+#: time that a simulation-only start need not pay.
+_LAZY = {"linearize": "analysis", "equilibrium": "analysis"}
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        import importlib
+        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    raise AttributeError(f"module 'bondgraph' has no attribute {name!r}")
+
 __all__ = [
-    "BondGraph", "Bond", "Port", "Element", "Se", "Sf", "MSe", "MSf", "R", "C", "I",
-    "CField", "IField", "ICField", "TF", "GY", "MTF", "MGY", "MultiportTF", "Zero", "One",
+    "BondGraph", "Bond", "Port", "Element", "Se", "Sf", "MSe", "MSf", "R", "RField", "StickSlip",
+    "C", "I", "CField", "IField", "ICField", "TF", "GY", "MTF", "MGY", "MultiportTF", "Zero", "One",
     "assign_causality", "CausalityResult", "derive_equations", "StateEquations",
-    "Input", "inputs", "t", "simulate", "SimulationResult",
+    "Input", "inputs", "t", "Delayed", "simulate", "SimulationResult", "linearize",
+    "equilibrium",
     "BondGraphError", "ValidationError", "InvalidPortError", "ParameterError",
     "CausalityConflictError", "UnresolvableError", "MissingSymbolError", "SimulationError",
     "CacheError",

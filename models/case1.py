@@ -13,10 +13,10 @@ import sys
 
 import numpy as np
 
-from .drillstring import build, simulate_case
+from .drillstring import build, load, simulate_case
 from .report import case_main, modal_rms, save_figure, spin_speeds, twist_field, write_csv
 
-__all__ = ["build", "run", "main"]
+__all__ = ["build", "load", "run", "main"]
 
 #: The solver suited to each cross-section: the "paper" line mass is stiff (one
 #: real eigenvalue near -4.4e4 1/s at rest, so RK45 is held to steps of ~1e-4 s
@@ -58,8 +58,9 @@ def run(out_dir="out/case1", t_end=20.0, cross_section="ring", method=None, back
               ["mode", "rms_qx", "rms_qy", "rms_qz", "rms_qpsi"], rows)
 
     depths = np.linspace(0.0, L, 41)
-    psi, psi_dot = twist_field(result, eqs, depths, L)
-    top, bit = spin_speeds(result, eqs, L)
+    index = model.options.get("mode_index", "corrected")
+    psi, psi_dot = twist_field(result, eqs, depths, L, index)
+    top, bit = spin_speeds(result, eqs, L, index)
     write_csv(os.path.join(out_dir, "twist.csv"),
               ["t", "psi_L", "psi_dot_L", "omega_top", "omega_bit"],
               zip(result.t, psi[-1], psi_dot[-1], top, bit))
