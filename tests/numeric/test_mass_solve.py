@@ -109,15 +109,19 @@ def test_mass_matrix_not_positive_definite_is_reported_by_the_structured_solve()
 def test_structured_solve_agrees_with_dense_cholesky(cross_section, rotation):
     """The compiled structured solve (G by forward solves: the "auto" choice of
     the cached model; and by monomial sums) against the dense Cholesky of the
-    numpy backend."""
+    numpy backend. (The compiled dense path is the one of the small models in
+    test_compiled_backend.py.)"""
     size = SMALL if cross_section in ("ring", "paper") else TINY
     _, eqs, auto = ds.load(backend="compiled", cross_section=cross_section,
                            rotation=rotation, **size)
     assert [c[0] for c in mass_plan(eqs).coupling] == ["solve"] * len(mass_plan(eqs).D)
     ref = NumericModel(eqs)
-    models = {"schur-solve": auto,
-              "schur-monomial": compiled_model(eqs, mass_solve="schur-monomial",
-                                               jacobian="fd1")}
+    models = {"schur-solve": auto}
+    if rotation == "exact":
+        # The monomial sums: one compilation more per model (seconds for the
+        # paper section), so with one rotation; the code does not depend on it.
+        models["schur-monomial"] = compiled_model(eqs, mass_solve="schur-monomial",
+                                                  jacobian="fd1")
     p = ref.parameter_vector()
     u = np.zeros(len(eqs.inputs))
     for t, x in zip((0.0, 0.4, 2.0), _random_states(eqs, 3, seed=11)):
