@@ -55,7 +55,12 @@ BDF_C = r"""
 
 static const double BG_BDF_KAPPA[6] = {0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0};
 
-/* LU with partial pivoting of the row-major n x n matrix A, in place. */
+/* LU with partial pivoting of the row-major n x n matrix A, in place. Its
+   row updates are elementwise (no reassociation), so vectorising them leaves
+   every result bit unchanged; -O2 alone does not (2-3x slower at n = 40). */
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((optimize("tree-vectorize")))
+#endif
 static int bg_lu(int n, double *A, int *piv)
 {
     for (int k = 0; k < n; ++k) {
