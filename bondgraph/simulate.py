@@ -121,6 +121,8 @@ def simulate(model, t_span, x0=None, inputs=None, params=None, method="RK45",
         t0, t1 = (float(v) for v in t_span)
     except (TypeError, ValueError):
         raise ParameterError(f"t_span = {t_span!r}; expected (t0, t1)") from None
+    if not (np.isfinite(t0) and np.isfinite(t1)):
+        raise ParameterError(f"t_span = {t_span!r}; expected finite times t0 < t1")
     if not t1 > t0:
         raise ParameterError(f"t_span = {t_span!r}; expected t1 > t0")
     if solver not in ("auto", "scipy", "c"):
@@ -158,18 +160,90 @@ def simulate(model, t_span, x0=None, inputs=None, params=None, method="RK45",
             options["jac"] = num.ode_function(u, p, jac=True)
         else:
             options["jac"] = lambda t, x: num.jacobian(t, x, u(t), p)
+    if method not in _SCIPY_METHODS and not isinstance(method, type):
+        raise ParameterError(f"method = {method!r}; expected one of {list(_SCIPY_METHODS)} "
+                             f"(or an OdeSolver class)")
+    watch = _Watch(num.state_names)
+    fun = watch.wrap(fun, len(y0))
     # Imported here: scipy.integrate costs 0.3 s, which a warm start on the C
     # integrator path need not pay.
     from scipy.integrate import solve_ivp
     try:
         sol = solve_ivp(fun, (t0, t1), y0, method=method, t_eval=t_eval, rtol=rtol,
                         atol=atol, **options)
-    except SimulationError:
-        raise
+    except SimulationError as exc:
+        if exc.t is not None and exc.status is None:
+            raise                      # already says where (a loop without a root, ...)
+        raise SimulationError(f"simulating '{num.equations.name}' failed at t = "
+                              f"{watch.t:g} (of {t1:g}): {exc}", status=exc.status,
+                              t=watch.t, state=exc.state) from None
     except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
-        raise SimulationError(f"simulating '{num.equations.name}' failed: {exc}") from exc
+        raise SimulationError(f"simulating '{num.equations.name}' failed at t = "
+                              f"{watch.t:g} (of {t1:g}): {exc}", t=watch.t) from exc
     sol.path = f"solve_ivp {method}"
+    sol.nonfinite = watch.bad
+    if not sol.success:
+        sol.t_last = watch.t           # the outputs may stop well before (t_eval)
     return _result(sol, num, p, u, t0, t1, raise_on_failure)
+
+
+#: The methods of :func:`scipy.integrate.solve_ivp` (checked before importing it).
+_SCIPY_METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
+
+
+class _Watch:
+    """Wraps the right-hand side given to solve_ivp: keeps the time of the last
+    call (for messages) and the first state whose rate was not finite.
+
+    A non-finite trial stage is the step control's to reject, so it is only
+    recorded; but a time that is NaN (the step size became NaN, on which
+    scipy's step loop never ends) or :data:`STUCK` non-finite rates in a row
+    stop the run with a SimulationError naming the state."""
+
+    __slots__ = ("t", "bad", "streak", "names")
+    #: Consecutive non-finite rates after which the solver is taken to be stuck.
+    STUCK = 200
+
+    def __init__(self, names):
+        self.t = 0.0
+        self.bad = None
+        self.streak = 0
+        self.names = names
+
+    def wrap(self, fun, n):
+        zeros = np.zeros(n)
+
+        def watched(t, x):
+            if t != t:
+                raise self._stuck("the solver's step size became NaN")
+            self.t = t
+            out = fun(t, x)
+            # rate . 0 is 0 for finite rates and NaN otherwise, without overflow:
+            # 0.3 us a call, against 1.3 us for isfinite(rate).all().
+            if np.dot(out, zeros) != 0.0:
+                self._note(t, x, out)
+            elif self.streak:
+                self.streak = 0
+            return out
+        return watched
+
+    def _note(self, t, x, out):
+        x, out = np.asarray(x, dtype=float), np.asarray(out, dtype=float)
+        bad = np.flatnonzero(~(np.isfinite(x) & np.isfinite(out)))
+        if bad.size:
+            if self.bad is None:
+                self.bad = (int(bad[0]), float(t))
+            self.streak += 1
+            if self.streak >= self.STUCK:
+                raise self._stuck(f"{self.STUCK} evaluations in a row gave non-finite rates")
+
+    def _stuck(self, why):
+        i, t_bad = self.bad if self.bad is not None else (None, self.t)
+        state = self.names[i] if i is not None else None
+        named = f"state '{state}' left the finite range near t = {t_bad:g}" if state \
+            else "the rates are not finite"
+        return SimulationError(f"{named} and the solver cannot go on ({why}); last time "
+                               f"reached t = {self.t:g}", status=-4, t=self.t, state=state)
 
 
 def _integrate_with_history(num, p, u, y0, t0, t1, method, t_eval, rtol, atol, options):
@@ -224,21 +298,42 @@ def _integrate_with_history(num, p, u, y0, t0, t1, method, t_eval, rtol, atol, o
 
 
 def _result(sol, num, p, u, t0, t1, raise_on_failure):
-    if not sol.success and raise_on_failure:
-        reached = getattr(sol, "t_last", None)
-        if reached is None:
-            reached = sol.t[-1] if len(sol.t) else t0     # solve_ivp: [] if no t_eval reached
+    names = num.state_names
+    t = np.asarray(sol.t, dtype=float).reshape(-1)
+    y = np.asarray(sol.y, dtype=float).reshape(len(names), t.size)
+    success, message = bool(sol.success), str(sol.message)
+    status = int(getattr(sol, "status", 0 if success else -1))
+    reached = getattr(sol, "t_last", None)
+    if reached is None:
+        reached = float(t[-1]) if t.size else t0
+    state = None
+    finite = np.isfinite(y)
+    if not finite.all():
+        # The output itself holds a non-finite state: the first one, in time.
+        j = int(np.flatnonzero(~finite.all(axis=0))[0])
+        i = int(np.flatnonzero(~finite[:, j])[0])
+        state, success, status, reached = names[i], False, -4, float(t[j])
+        message = (f"state '{state}' left the finite range (it is {y[i, j]}) at "
+                   f"t = {t[j]:g}; the last finite output is at t = "
+                   f"{t[j - 1] if j else t0:g}")
+        t, y = t[:j], y[:, :j]
+    elif not success and getattr(sol, "nonfinite", None) is not None:
+        i, t_bad = sol.nonfinite
+        state = names[i]
+        message = (f"{message} State '{state}' left the finite range near t = {t_bad:g} "
+                   f"(its value or its rate was not finite there).")
+    if not success and raise_on_failure:
         raise SimulationError(f"simulating '{num.equations.name}' failed at t = {reached:g} "
-                              f"(of {t1:g}): {sol.message}")
+                              f"(of {t1:g}), solver status {status}: {message}",
+                              status=status, t=reached, state=state)
     internals = None
     eqs = num.equations
     if getattr(eqs, "delays", ()):
         # Now, while the model's history is this run's: outputs that need the
         # history values (or switching efforts that depend on them) read these.
         # Switching efforts alone are recomputed when an output asks for them.
-        internals = num.internals_along(sol.t, sol.y, u, p)
-    return SimulationResult(t=sol.t, x=sol.y, state_names=num.state_names,
-                            success=bool(sol.success), message=str(sol.message),
+        internals = num.internals_along(t, y, u, p)
+    return SimulationResult(t=t, x=y, state_names=names, success=success, message=message,
                             nfev=int(sol.nfev), model=num, parameters=p, inputs=u,
                             solver=sol, internals=internals)
 

@@ -101,12 +101,17 @@ class Port:
 
 
 def check_name(name, what="element"):
-    """Return ``name`` if it is an identifier, else raise ParameterError."""
+    """Return ``name`` if it is an identifier in NFKC normal form, else raise
+    ParameterError."""
     if not isinstance(name, str) or not name.isidentifier():
         raise ParameterError(
             f"{what} name {name!r} is not valid; expected an identifier (letters, "
             f"digits and '_', not starting with a digit; '.' is reserved for "
             f"'element.port' and for sub-models)")
+    from ..names import normalisation_problem
+    problem = normalisation_problem(name)
+    if problem is not None:
+        raise ParameterError(f"{what} name {name!r} {problem}")
     return name
 
 
@@ -129,6 +134,9 @@ class Element:
         self.name = check_name(name)
         #: Default numeric values of the parameter symbols this element created.
         self.defaults = {}
+        #: Parameter symbol -> (what it is, "positive" or "nonzero"): the checks
+        #: the constructor made, made again on values given at simulation time.
+        self.constraints = {}
         self._ports = {p: Port(self, p) for p in self.port_names}
 
     # -- ports ------------------------------------------------------------------
@@ -180,9 +188,13 @@ class Element:
         return ()
 
     def _param(self, value, symbol_name, what, **checks):
-        from ..symbols import as_parameter
+        from ..symbols import Input, as_parameter
         expr, defaults = as_parameter(value, symbol_name, self.name, what, **checks)
         self.defaults.update(defaults)
+        rule = "positive" if checks.get("positive") else \
+            "nonzero" if checks.get("nonzero") else None
+        if rule and type(expr) is sympy.Symbol and not isinstance(expr, Input):
+            self.constraints = {**getattr(self, "constraints", {}), expr: (what, rule)}
         return expr
 
     def symbol_renames(self, new_name):

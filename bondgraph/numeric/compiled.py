@@ -19,6 +19,7 @@ Python (no numpy model of the right-hand side is built); models with algebraic
 unknowns, and the mass matrix, use the numpy model, built lazily on first use.
 """
 
+import atexit
 import ctypes
 import hashlib
 import os
@@ -32,7 +33,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from ..exceptions import BondGraphError, ParameterError, SimulationError
+from ..exceptions import BondGraphError, CacheError, ParameterError, SimulationError
 from . import cache as _cache
 from .ccode import c_source
 from .batch import BATCH_C
@@ -155,15 +156,16 @@ def build_library(eqs, cflags=DEFAULT_CFLAGS, use_cache=True, cache_root=None,
                                          "cflags": list(cflags)}, cache_root)
                 return SimpleNamespace(path=path, source=source, from_cache=False,
                                        key=key, build_time=elapsed)
-            except OSError as exc:
-                warnings.warn(f"cannot write the model cache ({exc}); set "
-                              f"BONDGRAPH_CACHE_DIR to a writable directory",
-                              _cache.CacheWarning, stacklevel=3)
-        # Uncached: keep the library in a private directory for this process.
+            except (OSError, CacheError) as exc:
+                _cache.warn_once(f"cannot write the model cache ({exc}); set "
+                                 f"BONDGRAPH_CACHE_DIR to a writable directory")
+        # Uncached: a private copy, removed as soon as CompiledModel has opened it
+        # (the mapping outlives the file), or at exit if it never is.
         keep = Path(tempfile.mkdtemp(prefix="bondgraph-lib-")) / "model.so"
+        atexit.register(shutil.rmtree, keep.parent, True)
         shutil.copy(built, keep)
     return SimpleNamespace(path=keep, source=source, from_cache=False, key=key,
-                           build_time=elapsed)
+                           build_time=elapsed, temporary=True)
 
 
 _dbl, _vp = ctypes.c_double, ctypes.c_void_p
@@ -174,7 +176,7 @@ _LOOP_OPTIONS = {m: () for m in C_METHODS}
 _LOOP_OPTIONS["BDF"] = tuple(BDF_DEFAULTS)
 
 
-_MORE_STATUS = {-4: "Out of memory for the integrator's work arrays."}
+_MORE_STATUS = {-5: "Out of memory for the integrator's work arrays."}
 
 
 def _bdf_options(options):
@@ -212,7 +214,11 @@ class CompiledModel(NumericModel):
         self.parameter_names = eqs.parameter_names
         self.build = build
         self._numpy = None
-        self._lib = lib = ctypes.CDLL(str(build.path))
+        try:
+            self._lib = lib = ctypes.CDLL(str(build.path))
+        finally:
+            if getattr(build, "temporary", False):
+                shutil.rmtree(Path(build.path).parent, ignore_errors=True)
         sig = [_dbl, _vp, _vp, _vp, _vp, _vp]
         for name in ("bg_rhs", "bg_jacobian"):
             fn = getattr(lib, name)
@@ -270,10 +276,11 @@ class CompiledModel(NumericModel):
             raise SimulationError("the mass matrix is not positive definite at this state "
                                   "(the model left its physical range?)")
         if rc == 2:
+            from .model import algebraic_description
             raise SimulationError(
-                f"'{self.equations.name}': Newton on the algebraic loop "
-                f"({', '.join(map(str, self.equations.algebraic))}) did not converge at "
-                f"t={t}")
+                f"'{self.equations.name}': Newton on "
+                f"{algebraic_description(self.equations)} did not converge, or found no "
+                f"real solution, at t = {t:g}", t=t)
         if rc == 3:
             raise SimulationError(
                 f"'{self.equations.name}': the stick-slip efforts of "
@@ -397,6 +404,9 @@ class CompiledModel(NumericModel):
             return False, f"options {sorted(extra)} are only supported by solve_ivp"
         if not self._n:
             return False, "the model has no states"
+        if method in IMPLICIT_METHODS and getattr(self.equations, "delays", ()):
+            return False, (f"the C {method} loop records no history for the model's delays; "
+                           f"use RK45 or solve_ivp")
         if self.input_tables(inputs) is None:
             return False, ("an input is a Python function; give inputs as numbers or "
                            "tables (t, u) for the C loop")
@@ -418,6 +428,9 @@ class CompiledModel(NumericModel):
         if method not in _LOOPS:
             raise ParameterError(f"method {method!r} has no C loop; expected one of "
                                  f"{list(_LOOPS)}")
+        if method in IMPLICIT_METHODS and getattr(self.equations, "delays", ()):
+            raise ParameterError(f"the C {method} loop records no history for the delays of "
+                                 f"'{self.equations.name}'; use method='RK45' or solve_ivp")
         unknown = set(options) - set(_LOOP_OPTIONS[method])
         if unknown:
             raise ParameterError(f"options {sorted(unknown)} are not options of the C "
@@ -484,13 +497,15 @@ class CompiledModel(NumericModel):
                 self._check(sol.rhs_code, sol.t_last)
             except SimulationError as exc:
                 raise SimulationError(f"simulating '{self.equations.name}' failed at "
-                                      f"t = {sol.t_last:g}: {exc}") from None
+                                      f"t = {sol.t_last:g}: {exc}", status=-2,
+                                      t=sol.t_last) from None
         message = STATUS_MESSAGES.get(status, _MORE_STATUS.get(status, f"status {status}"))
+        nonfinite = (int(sol.bad_state), float(sol.t_bad)) if sol.bad_state >= 0 else None
         return SimpleNamespace(t=t, y=y, nfev=int(sol.nfev), njev=int(sol.njev),
                                nlu=int(sol.nlu), nsteps=int(sol.nsteps),
                                nrejected=int(sol.nrejected), status=int(status),
                                message=message, success=status >= 0, t_last=sol.t_last,
-                               path=f"C {method}")
+                               path=f"C {method}", nonfinite=nonfinite)
 
     # -- switching efforts and history values -------------------------------------
     def _vectors(self, x, u, p):

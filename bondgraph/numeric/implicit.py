@@ -35,7 +35,8 @@ there is refreshed on Newton failures, mostly one step after the last one,
 as the wall contacts switch (benchmarks/drillstring_speed.py).
 
 Status codes as for ``bg_integrate_rk45`` (:data:`~bondgraph.numeric.integrators.STATUS_MESSAGES`),
-and ``-4`` when the work arrays cannot be allocated.
+and ``-5`` when the work arrays cannot be allocated. Models with delays
+(a history to record) are left to the RK45 loop and solve_ivp.
 """
 
 __all__ = ["BDF_C", "IMPLICIT_METHODS", "BDF_DEFAULTS"]
@@ -162,7 +163,7 @@ static int bg_bdf_alloc(bg_bdf_ws *w, int n)
     w->scale = (double *)malloc(v);
     w->piv = (int *)malloc(sizeof(int) * (size_t)(n > 0 ? n : 1));
     if (!w->D || !w->J || !w->LU || !w->work || !w->y_pred || !w->psi || !w->y || !w->d ||
-        !w->f || !w->dy || !w->scale || !w->piv) { bg_bdf_free(w); return -4; }
+        !w->f || !w->dy || !w->scale || !w->piv) { bg_bdf_free(w); return -5; }
     return 0;
 }
 
@@ -238,7 +239,8 @@ int bg_integrate_bdf(double t0, double t1, const double *y0, const double *p,
     sol->status = 0; sol->rhs_code = 0; sol->nsteps = sol->nrejected = 0;
     sol->njev = sol->nlu = 0;
     sol->t_last = t0;
-    if (bg_bdf_alloc(&w, n)) { sol->status = -4; return -4; }
+    sol->bad_state = -1; sol->t_bad = t0;
+    if (bg_bdf_alloc(&w, n)) { sol->status = -5; return -5; }
     gamma[0] = 0.0;
     for (int k = 1; k <= BG_BDF_MAX_ORDER; ++k) gamma[k] = gamma[k - 1] + 1.0 / k;
     for (int k = 0; k <= BG_BDF_MAX_ORDER; ++k) {

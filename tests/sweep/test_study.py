@@ -100,7 +100,8 @@ def test_a_dask_local_cluster_gives_the_serial_numbers(reference, dask_client, t
 
 
 def test_a_failing_point_is_recorded_and_the_study_completes(tmp_path):
-    # I_mass = 0: dq/dt = p/m = 0/0; the metric refuses damping > 1
+    # I_mass = 0 is refused as the element's constructor refuses it (an inertance
+    # must be positive); the metric refuses damping > 1
     design = Points({"I_mass": [1.0, 0.0, 2.0, 1.0], "R_damper": [0.5, 0.5, 0.5, 1.5]})
     metrics = [("v", study_models.fails_above)]
     for batch in (True, False):
@@ -108,12 +109,13 @@ def test_a_failing_point_is_recorded_and_the_study_completes(tmp_path):
         res = sweep("models.demo:msd", design, metrics, t_end=2.0, points=5,
                     executor="serial", batch=batch, out=out)
         assert res.ok.tolist() == [True, False, True, False]
-        assert "step size" in res.errors[1] and "simulating 'msd' failed" in res.errors[1]
+        assert "parameter 'I_mass'" in res.errors[1] and \
+            "expected a positive number" in res.errors[1]
         assert res.errors[3] == "metric 'v': RuntimeError: refusing damping 1.5"
         assert np.isnan(res["v"][[1, 3]]).all() and np.isfinite(res["v"][[0, 2]]).all()
         rows = (out / "results.csv").read_text().splitlines()
         assert rows[0] == "index,I_mass,R_damper,ok,v,error" and len(rows) == 5
-        assert rows[2].startswith("1,0.0,0.5,0,nan,") and "step size" in rows[2]
+        assert rows[2].startswith("1,0.0,0.5,0,nan,") and "positive number" in rows[2]
 
 
 @pytest.mark.parametrize("make, match", [
