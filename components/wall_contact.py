@@ -114,16 +114,22 @@ def add_wall_contact(string, depths=None, clearance=0.1, stiffness=2.5e6, shape=
     return depths
 
 
+def _penetration(d):
+    # Unevaluated: SymPy would compare 0 with the long position expression
+    # (70 ms a law), which never simplifies.
+    return sympy.Max(0, d, evaluate=False)
+
+
 def contact_forces(X, Y, clearance, stiffness, shape="radial"):
     """The wall's Hertzian force ``(F_x, F_y)`` on a centre line at ``(X, Y)``
     (expressions), for a square (``"axis"``) or round (``"radial"``) hole."""
     k, lc = sympy.Float(stiffness), sympy.Float(clearance)
     if shape == "axis":
-        fx = -k * sympy.Max(0, X - lc) ** 1.5 + k * sympy.Max(0, -X - lc) ** 1.5
-        fy = -k * sympy.Max(0, Y - lc) ** 1.5 + k * sympy.Max(0, -Y - lc) ** 1.5
+        fx = -k * _penetration(X - lc) ** 1.5 + k * _penetration(-X - lc) ** 1.5
+        fy = -k * _penetration(Y - lc) ** 1.5 + k * _penetration(-Y - lc) ** 1.5
         return fx, fy
     r = _radius(X, Y)
-    normal = k * sympy.Max(0, r - lc) ** 1.5
+    normal = k * _penetration(r - lc) ** 1.5
     return -normal / r * X, -normal / r * Y
 
 
@@ -138,7 +144,7 @@ def wall_friction(name, X, Y, clearance, stiffness, radius, friction, regularisa
     ``mu_wall`` and ``veps_wall``, shared by every station.
     """
     r = _radius(X, Y)
-    normal = sympy.Float(stiffness) * sympy.Max(0, r - sympy.Float(clearance)) ** 1.5
+    normal = sympy.Float(stiffness) * _penetration(r - sympy.Float(clearance)) ** 1.5
     r_o, mu, v_eps = radius, friction, regularisation
     mu_s, veps = sympy.Symbol("mu_wall"), sympy.Symbol("veps_wall")
 

@@ -184,7 +184,7 @@ def _derive_cached(graph):
 
 
 def _numeric(eqs, backend, structure_key=None):
-    from ..numeric.model import numeric_model
+    from ..numeric.backends import numeric_model
     if backend == "compiled":
         return numeric_model(eqs, "compiled", structure_key=structure_key)
     return numeric_model(eqs, backend)
