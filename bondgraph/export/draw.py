@@ -7,16 +7,33 @@ that *receives* the effort (the other end sets it)::
 
     Se:F ────⇀| 1:v         F sets the effort; the stroke is at the junction
 
+A stroke at a storage element in derivative causality is drawn in its own
+colour (class ``causal-stroke derivative``). Signal links — an element's
+state modulating a source (``MSe``, ``MSf``), and any link the graph lists in
+``graph.signals`` or the caller passes as ``signals=`` — are dashed lines with
+an arrow in the signal's direction (class ``signal``)::
+
+    I:J - - - -> MSe:V           the source's law reads J's state
+
 A sub-model is drawn collapsed (one box, labelled with its instance and model
 names, its exposed ports written where the bonds meet it) or, with
-``expand=True``, flattened with a dashed frame around each instance's
-elements.
+``expand=True``, flattened with a labelled dashed frame (a cluster) around
+each instance's elements.
 
-The layout is Graphviz's ``dot`` when that program is installed (and
-``layout="auto"`` or ``"dot"``), otherwise a Kamada–Kawai layout from
-networkx; no system binary is needed. Strokes, half-arrows and labels carry
-SVG classes (``causal-stroke``, ``half-arrow``, ``label``, ...) so tools and
-tests can find them.
+Layouts (``layout=``):
+
+* ``"layered"``: the junction structure from left to right, the one-port
+  elements stacked above and below their junctions, sub-models as clusters
+  (:func:`bondgraph.export.layout.layered_layout`; pure Python, no system
+  binary);
+* ``"dot"``: Graphviz's ``dot`` (left to right, sub-models as clusters) when
+  that program is installed, else the layered layout;
+* ``"auto"`` (default): ``"dot"`` when Graphviz is installed, else
+  ``"layered"``;
+* ``"kamada_kawai"``, ``"spring"``: force-directed layouts from networkx.
+
+Strokes, half-arrows and labels carry SVG classes (``causal-stroke``,
+``half-arrow``, ``signal``, ``label``, ...) so tools and tests can find them.
 
 Examples
 --------
@@ -43,12 +60,19 @@ import networkx as nx
 
 from ..exceptions import BondGraphError, ParameterError
 
-__all__ = ["to_svg", "draw", "scene", "Scene"]
+__all__ = ["to_svg", "draw", "scene", "Scene", "LAYOUTS"]
+
+#: Layout names accepted by :func:`scene`, :func:`to_svg` and :func:`draw`.
+LAYOUTS = ("auto", "layered", "dot", "kamada_kawai", "spring")
 
 _FONT_PX = 13
 _CHAR_PX = 7.6        # average glyph width at _FONT_PX, for box sizes
-_EDGE_PX = 120        # target bond length
+_EDGE_PX = 120        # target bond length of the force-directed layouts
 _MARGIN = 40
+#: Element kinds drawn stacked on their junction when bonded to it alone.
+_LEAF_KINDS = ("I", "C", "R")
+#: Element kinds whose law may read other elements' states (drawn as signals).
+_MODULATED_KINDS = ("MSe", "MSf")
 
 
 @dataclass
@@ -83,11 +107,25 @@ class _Bond:
     tail_sets: object = None
     tail_port: str = ""             # port labels shown at sub-model boxes
     head_port: str = ""
+    #: an end is a storage element in derivative causality
+    derivative: bool = False
+    route: tuple = ()               # bend points between the ends
+
+
+@dataclass
+class _Signal:
+    """A signal link: ``source``'s output is read by ``target`` (no power)."""
+    source: str
+    target: str
+    route: tuple = ()
+    #: read from a modulated source's law (drawn, not laid out)
+    implicit: bool = False
 
 
 @dataclass
 class Scene:
-    """What a drawing shows: nodes with positions, bonds, sub-model groups."""
+    """What a drawing shows: nodes with positions, bonds, signal links and
+    sub-model groups (``path -> model name``), in pixels."""
     name: str
     nodes: dict
     bonds: list
@@ -95,15 +133,17 @@ class Scene:
     note: str = ""
     width: float = 0.0
     height: float = 0.0
+    signals: list = field(default_factory=list)
+    layout: str = ""                             # the layout that was used
 
 
 # -- what to draw --------------------------------------------------------------------
-def scene(graph, expand=False, causality=True, layout="auto"):
+def scene(graph, expand=False, causality=True, layout="auto", signals=None):
     """The laid-out :class:`Scene` of ``graph`` (see :func:`to_svg`)."""
-    if layout not in ("auto", "dot", "kamada_kawai", "spring"):
-        raise ParameterError(f"layout {layout!r}; expected 'auto', 'dot', 'kamada_kawai' "
-                             f"or 'spring'")
+    if layout not in LAYOUTS:
+        raise ParameterError(f"layout {layout!r}; expected one of {', '.join(LAYOUTS)}")
     sc = _expanded(graph, causality) if expand else _collapsed(graph, causality)
+    sc.signals = _signals(graph, sc, expand, signals)
     _layout(sc, layout)
     return sc
 
@@ -113,16 +153,17 @@ def _label(el):
 
 
 def _setters(flat, causality):
-    """Per flat bond: True when its tail sets the effort; or a note why unknown."""
+    """Per flat bond: True when its tail sets the effort; the elements in
+    derivative causality; or a note why causality is unknown."""
     if not causality:
-        return None, ""
+        return None, (), ""
     from ..causality import assign_causality
     try:
         cz = assign_causality(flat)
     except BondGraphError as exc:
         first = str(exc).splitlines()[0]
-        return None, f"causality not assigned: {first}"
-    return [setter == tail for tail, head, setter in cz.bonds], ""
+        return None, (), f"causality not assigned: {first}"
+    return [setter == tail for tail, head, setter in cz.bonds], set(cz.derivative), ""
 
 
 def _collapsed(graph, causality):
@@ -156,24 +197,30 @@ def _collapsed(graph, causality):
         except BondGraphError as exc:
             note = f"causality not assigned: {str(exc).splitlines()[0]}"
         else:
-            setters, note = _setters(flat, causality)
+            setters, derivative, note = _setters(flat, causality)
             if setters is not None:
                 # The graph's own bonds come last in the flattened snapshot, in order.
                 own = setters[len(setters) - len(bonds):]
                 for bond, tail_sets in zip(bonds, own):
                     bond.tail_sets = tail_sets
+                    bond.derivative = bond.tail in derivative or bond.head in derivative
     return Scene(graph.name, nodes, bonds, note=note)
 
 
 def _expanded(graph, causality):
     flat = graph.flatten() if hasattr(graph, "flatten") else graph
-    nodes = {name: _Node(name, _label(el), el.kind, group=flat.origin.get(name, ""))
-             for name, el in flat.elements.items()}
-    setters, note = _setters(flat, causality)
+    # Inside its sub-model's frame an element is labelled by its own name.
+    nodes = {}
+    for name, el in flat.elements.items():
+        group = flat.origin.get(name, "")
+        short = name[len(group) + 1:] if group and name.startswith(group + ".") else name
+        nodes[name] = _Node(name, f"{el.kind}:{short}", el.kind, group=group)
+    setters, derivative, note = _setters(flat, causality)
     bonds = []
     for k, b in enumerate(flat.bonds):
-        bonds.append(_Bond(b.tail.element.name, b.head.element.name,
-                           None if setters is None else setters[k]))
+        tail, head = b.tail.element.name, b.head.element.name
+        bonds.append(_Bond(tail, head, None if setters is None else setters[k],
+                           derivative=tail in derivative or head in derivative))
     groups = {}
     if hasattr(graph, "submodels"):
         def walk(g, prefix):
@@ -184,16 +231,165 @@ def _expanded(graph, causality):
     return Scene(flat.name, nodes, bonds, groups=groups, note=note)
 
 
+# -- signal links ---------------------------------------------------------------------
+def _signal_ends(item):
+    """``(source, target)`` names of a signal link given as a pair or as an
+    object with ``source`` and ``target``; each end an element, a port, or a
+    name ``"element"`` / ``"element.port"``.
+
+    This is the one place that reads a signal link: when the core stores
+    signal links (``graph.signals``), whatever their class, this adapts them.
+    """
+    if isinstance(item, (tuple, list)) and len(item) == 2:
+        ends = item
+    elif hasattr(item, "source") and hasattr(item, "target"):
+        ends = (item.source, item.target)
+    else:
+        raise ParameterError(f"signal link {item!r}: expected a (source, target) pair or an "
+                             f"object with .source and .target")
+    out = []
+    for end in ends:
+        if hasattr(end, "element"):            # a Port
+            end = end.element
+        if hasattr(end, "name") and not isinstance(end, str):
+            end = end.name
+        out.append(str(end))
+    return tuple(out)
+
+
+def _node_of(name, sc):
+    """The drawn node of an element name (a sub-model's box when collapsed)."""
+    if name in sc.nodes:
+        return name
+    parts = name.split(".")
+    for k in range(len(parts) - 1, 0, -1):
+        if ".".join(parts[:k]) in sc.nodes:
+            return ".".join(parts[:k])
+    return None
+
+
+def _signals(graph, sc, expand, extra):
+    """The signal links to draw: modulated sources reading other elements'
+    states, ``graph.signals`` if the graph has them, and ``extra``."""
+    links = []
+    try:
+        flat = graph.flatten() if hasattr(graph, "flatten") else graph
+    except BondGraphError:
+        flat = None
+    if flat is not None:
+        owner = {}
+        for name, el in flat.elements.items():
+            for sym in el.state_symbols():
+                owner[sym] = name
+        for name, el in flat.elements.items():
+            if el.kind not in _MODULATED_KINDS:
+                continue
+            free = set()
+            for expr in el.expressions():
+                free |= getattr(expr, "free_symbols", set())
+            for src in sorted({owner[s] for s in free if s in owner and owner[s] != name}):
+                links.append((src, name))
+    items = [_signal_ends(i) for i in list(getattr(graph, "signals", None) or ())
+             + list(extra or ())]
+    out, seen = [], set()
+    for k, (src, dst) in enumerate(items + links):
+        a, b = _node_of(src, sc), _node_of(dst, sc)
+        if a is None or b is None:
+            raise ParameterError(f"signal link {src!r} -> {dst!r}: no such element in "
+                                 f"'{sc.name}'")
+        if a != b and (a, b) not in seen:
+            seen.add((a, b))
+            out.append(_Signal(a, b, implicit=k >= len(items)))
+    # Listed links are laid out with the bonds; the implicit ones follow them.
+    return [s for s in out if not s.implicit] + [s for s in out if s.implicit]
+
+
 # -- layout ----------------------------------------------------------------------------
 def _layout(sc, layout):
+    sc.layout = layout
     if not sc.nodes:
         sc.width, sc.height = 200, 80
         return
     pos = None
     if layout in ("auto", "dot") and shutil.which("dot"):
         pos = _dot_positions(sc)
+        sc.layout = "dot" if pos is not None else "layered"
+    elif layout == "auto" or layout == "dot":
+        sc.layout = "layered"
+    if sc.layout == "layered":
+        _layered(sc)
+        return
     if pos is None:
         pos = _nx_positions(sc, layout)
+    _place_scaled(sc, pos)
+
+
+def _edges(sc):
+    """The links that shape a layout: bonds, then listed signal links."""
+    return [(b.tail, b.head) for b in sc.bonds] + [(s.source, s.target) for s in sc.signals
+                                                    if not s.implicit]
+
+
+def _leaves(sc):
+    """Leaf -> node: I, C and R elements with a single bond, to a node of their
+    own sub-model that is not such an element itself; they are drawn stacked
+    on that node.
+
+    A node at the end of a chain (at most one other bond) keeps its first leaf
+    in the layers when the leaf's bond continues the chain's direction (power
+    into the end node, then on into the leaf), so that the chain ends in it,
+    as drawn by hand.
+    """
+    degree, neighbour = {}, {}
+    for b in sc.bonds:
+        for a, c in ((b.tail, b.head), (b.head, b.tail)):
+            degree[a] = degree.get(a, 0) + 1
+            neighbour[a] = c
+
+    def one_port(n):
+        return sc.nodes[n].kind in _LEAF_KINDS and degree.get(n) == 1
+    # A leaf stays in its own sub-model's frame: it is stacked only on a node
+    # of the same group.
+    leaves = {n: neighbour[n] for n in sc.nodes if one_port(n) and not one_port(neighbour[n])
+              and sc.nodes[n].group == sc.nodes[neighbour[n]].group}
+    into, out_of = {}, {}
+    for b in sc.bonds:
+        if b.tail not in leaves and b.head not in leaves:
+            out_of[b.tail] = out_of.get(b.tail, 0) + 1
+            into[b.head] = into.get(b.head, 0) + 1
+    kept = set()
+    for b in sc.bonds:
+        leaf, anchor = (b.head, b.tail) if b.head in leaves else (b.tail, b.head)
+        if leaf not in leaves or anchor in kept:
+            continue
+        n_in, n_out = into.get(anchor, 0), out_of.get(anchor, 0)
+        if n_in + n_out <= 1 and ((leaf == b.head and n_out == 0)
+                                  or (leaf == b.tail and n_in == 0)):
+            kept.add(anchor)
+            del leaves[leaf]
+    return leaves
+
+
+def _layered(sc):
+    from .layout import layered_layout
+    sizes = {n: node.size for n, node in sc.nodes.items()}
+    edges = _edges(sc)
+    groups = {n: node.group for n, node in sc.nodes.items()}
+    lay = layered_layout(sizes, edges, groups=groups, attached=_leaves(sc))
+    pad = _MARGIN + (30 if sc.groups else 0)
+    for n, node in sc.nodes.items():
+        x, y = lay.position[n]
+        node.x, node.y = round(x + pad, 1), round(y + pad, 1)
+    routes = [tuple((round(x + pad, 1), round(y + pad, 1)) for x, y in bends)
+              for bends in lay.bends]
+    for link, route in zip(sc.bonds + sc.signals, routes):
+        link.route = route
+    sc.width = round(lay.width + 2 * pad, 1)
+    sc.height = round(lay.height + 2 * pad + (20 if sc.note else 0), 1)
+
+
+def _place_scaled(sc, pos):
+    """Positions in bond lengths (force-directed, dot) scaled to pixels."""
     # Scale so that a typical bond is _EDGE_PX long, then grow until labels clear.
     lengths = [math.dist(pos[b.tail], pos[b.head]) for b in sc.bonds
                if b.tail != b.head and math.dist(pos[b.tail], pos[b.head]) > 0]
@@ -251,8 +447,8 @@ def _short_bond(sc, pos, scale, visible=55.0):
 def _nx_positions(sc, layout):
     g = nx.Graph()
     g.add_nodes_from(sc.nodes)
-    for b in sc.bonds:
-        g.add_edge(b.tail, b.head)
+    for u, v in _edges(sc):
+        g.add_edge(u, v)
     pos, offset = {}, 0.0
     components = sorted((sorted(c) for c in nx.connected_components(g)),
                         key=lambda c: (-len(c), c[0]))
@@ -278,15 +474,30 @@ def _nx_positions(sc, layout):
 
 
 def _dot_positions(sc):
-    """Positions from Graphviz ``dot -Tplain``; None if dot fails."""
-    lines = ["graph G {", "  graph [rankdir=LR, nodesep=0.4, ranksep=0.6];",
-             "  node [shape=box, fixedsize=true];"]
+    """Positions from Graphviz ``dot -Tplain`` (sub-models as clusters); None
+    if dot fails."""
+    lines = ["digraph G {", "  graph [rankdir=LR, nodesep=0.4, ranksep=0.6];",
+             "  node [shape=box, fixedsize=true];", "  edge [dir=none];"]
     ids = {nid: f"n{k}" for k, nid in enumerate(sc.nodes)}
+    clusters = {}
     for nid, node in sc.nodes.items():
-        w, h = node.size
-        lines.append(f"  {ids[nid]} [width={w / 72:.3f}, height={h / 72:.3f}];")
-    for b in sc.bonds:
-        lines.append(f"  {ids[b.tail]} -- {ids[b.head]};")
+        clusters.setdefault(node.group, []).append(nid)
+
+    def emit(path, depth):
+        indent = "  " * depth
+        for nid in clusters.get(path, []):
+            w, h = sc.nodes[nid].size
+            lines.append(f"{indent}{ids[nid]} [width={w / 72:.3f}, height={h / 72:.3f}];")
+        children = sorted(g for g in set(clusters) | set(sc.groups)
+                          if g and g.rsplit(".", 1)[0] == path and g != path
+                          and (g.count(".") == (path.count(".") + 1 if path else 0)))
+        for k, g in enumerate(children):
+            lines.append(f'{indent}subgraph "cluster_{g}" {{ label="{g}";')
+            emit(g, depth + 1)
+            lines.append(f"{indent}}}")
+    emit("", 1)
+    for u, v in _edges(sc):
+        lines.append(f"  {ids[u]} -> {ids[v]};")
     lines.append("}")
     try:
         out = subprocess.run(["dot", "-Tplain"], input="\n".join(lines), text=True,
@@ -319,9 +530,23 @@ def _clip(node, tx, ty, pad=3.0):
     return node.x + s * dx, node.y + s * dy
 
 
-def _primitives(sc):
-    """The drawing as (kind, attributes) primitives, shared by SVG and matplotlib."""
-    prims = []
+def _path(sc, tail, head, route):
+    """The drawn points of a link: clipped at both boxes, through its bends."""
+    t, h = sc.nodes[tail], sc.nodes[head]
+    first = route[0] if route else (h.x, h.y)
+    last = route[-1] if route else (t.x, t.y)
+    return [_clip(t, *first), *route, _clip(h, *last)]
+
+
+def _unit(p, q):
+    length = math.hypot(q[0] - p[0], q[1] - p[1])
+    if length < 1e-9:
+        return None
+    return (q[0] - p[0]) / length, (q[1] - p[1]) / length, length
+
+
+def _group_frames(sc):
+    frames = []
     for path in sorted(sc.groups):
         members = [n for n in sc.nodes.values()
                    if n.group == path or n.group.startswith(path + ".")]
@@ -333,32 +558,59 @@ def _primitives(sc):
         y0 = min(n.y - n.size[1] / 2 for n in members) - pad - 10
         x1 = max(n.x + n.size[0] / 2 for n in members) + pad
         y1 = max(n.y + n.size[1] / 2 for n in members) + pad
+        frames.append((path, x0, y0, x1, y1))
+    return frames
+
+
+def _primitives(sc):
+    """The drawing as (kind, attributes) primitives, shared by SVG and matplotlib."""
+    prims = []
+    for path, x0, y0, x1, y1 in _group_frames(sc):
         prims.append(("rect", dict(x=x0, y=y0, w=x1 - x0, h=y1 - y0, cls="submodel-group")))
         prims.append(("text", dict(x=x0 + 6, y=y0 + 13, text=f"{path}: {sc.groups[path]}",
                                    cls="group-label", anchor="start")))
     for b in sc.bonds:
-        t, h = sc.nodes[b.tail], sc.nodes[b.head]
-        x1, y1 = _clip(t, h.x, h.y)
-        x2, y2 = _clip(h, t.x, t.y)
-        length = math.hypot(x2 - x1, y2 - y1)
-        if length < 1e-9:
+        pts = _path(sc, b.tail, b.head, b.route)
+        start, end = _unit(pts[0], pts[1]), _unit(pts[-2], pts[-1])
+        if start is None or end is None:
             continue
-        dx, dy = (x2 - x1) / length, (y2 - y1) / length
-        nx_, ny_ = -dy, dx                          # the bond's left-hand normal
-        prims.append(("line", dict(x1=x1, y1=y1, x2=x2, y2=y2, cls="bond")))
+        prims.append(("line", dict(points=pts, cls="bond")))
+        (x1, y1), (x2, y2) = pts[0], pts[-1]
+        dx, dy, length = end
+        nx_, ny_ = -dy, dx                          # the last piece's left-hand normal
         barb = min(11.0, length / 3)
-        prims.append(("line", dict(x1=x2, y1=y2, x2=x2 - barb * dx + 0.7 * barb * nx_,
-                                   y2=y2 - barb * dy + 0.7 * barb * ny_, cls="half-arrow")))
+        prims.append(("line", dict(points=[(x2, y2), (x2 - barb * dx + 0.7 * barb * nx_,
+                                                      y2 - barb * dy + 0.7 * barb * ny_)],
+                                   cls="half-arrow")))
         if b.tail_sets is not None:
-            # The stroke sits at the end that receives the effort.
+            # The stroke sits at the end that receives the effort, across the
+            # piece of the bond that meets it.
             sx, sy = (x2, y2) if b.tail_sets else (x1, y1)
-            prims.append(("line", dict(x1=sx - 7 * nx_, y1=sy - 7 * ny_, x2=sx + 7 * nx_,
-                                       y2=sy + 7 * ny_, cls="causal-stroke")))
-        for port, (ex, ey), sign in ((b.tail_port, (x1, y1), 1), (b.head_port, (x2, y2), -1)):
+            ux, uy, _ = end if b.tail_sets else start
+            cls = "causal-stroke derivative" if b.derivative else "causal-stroke"
+            prims.append(("line", dict(points=[(sx + 7 * uy, sy - 7 * ux),
+                                               (sx - 7 * uy, sy + 7 * ux)], cls=cls)))
+        # Port names at sub-model boxes: the tail's on the left of the bond, the
+        # head's on its right, so that on a short bond they do not overlap.
+        for port, (ex, ey), (ux, uy, _), sign in ((b.tail_port, (x1, y1), start, 1),
+                                                  (b.head_port, (x2, y2), end, -1)):
             if port:
-                prims.append(("text", dict(x=ex + sign * 16 * dx - 10 * nx_,
-                                           y=ey + sign * 16 * dy - 10 * ny_ + 4,
+                prims.append(("text", dict(x=ex + sign * (16 * ux + 10 * uy),
+                                           y=ey + sign * (16 * uy - 10 * ux) + 4,
                                            text=port, cls="port-label", anchor="middle")))
+    for s in sc.signals:
+        pts = _path(sc, s.source, s.target, s.route)
+        end = _unit(pts[-2], pts[-1])
+        if end is None:
+            continue
+        prims.append(("line", dict(points=pts, cls="signal")))
+        (x2, y2), (dx, dy, length) = pts[-1], end
+        a = min(9.0, length / 2)
+        prims.append(("polygon", dict(points=[(x2, y2), (x2 - a * dx - 0.45 * a * dy,
+                                                         y2 - a * dy + 0.45 * a * dx),
+                                              (x2 - a * dx + 0.45 * a * dy,
+                                               y2 - a * dy - 0.45 * a * dx)],
+                                      cls="signal-arrow")))
     for node in sc.nodes.values():
         w, h = node.size
         cls = "submodel" if node.kind == "submodel" else (
@@ -382,49 +634,77 @@ def _primitives(sc):
 
 
 # -- output ------------------------------------------------------------------------------
-_STYLE = """
-  .bond, .half-arrow { stroke: #222; stroke-width: 1.6; fill: none; }
-  .causal-stroke { stroke: #c0392b; stroke-width: 2.2; }
-  .element { fill: #fff; stroke: #999; stroke-width: 0.8; rx: 3; }
-  .junction { fill: #fff; stroke: none; }
-  .submodel { fill: #eef3fb; stroke: #3367a8; stroke-width: 1.4; rx: 6; }
-  .submodel-group { fill: none; stroke: #3367a8; stroke-width: 1; stroke-dasharray: 5 4; rx: 8; }
-  .label { font-size: 13px; fill: #111; }
-  .port-list, .port-label, .group-label { font-size: 11px; fill: #3367a8; }
-  .note { font-size: 11px; fill: #a33; }
+_STROKE = "#c0392b"
+_DERIVATIVE = "#e67e22"
+_SIGNAL = "#1f7a4d"
+_STYLE = f"""
+  .bond, .half-arrow {{ stroke: #222; stroke-width: 1.6; fill: none; }}
+  .causal-stroke {{ stroke: {_STROKE}; stroke-width: 2.2; }}
+  .causal-stroke.derivative {{ stroke: {_DERIVATIVE}; stroke-width: 3; }}
+  .signal {{ stroke: {_SIGNAL}; stroke-width: 1.3; stroke-dasharray: 6 4; fill: none; }}
+  .signal-arrow {{ fill: {_SIGNAL}; stroke: none; }}
+  .element {{ fill: #fff; stroke: #999; stroke-width: 0.8; rx: 3; }}
+  .junction {{ fill: #fff; stroke: none; }}
+  .submodel {{ fill: #eef3fb; stroke: #3367a8; stroke-width: 1.4; rx: 6; }}
+  .submodel-group {{ fill: none; stroke: #3367a8; stroke-width: 1; stroke-dasharray: 5 4; rx: 8; }}
+  .label {{ font-size: 13px; fill: #111; }}
+  .port-list, .port-label, .group-label {{ font-size: 11px; fill: #3367a8; }}
+  .note {{ font-size: 11px; fill: #a33; }}
 """
 
 _MPL = {"bond": dict(color="#222", lw=1.6), "half-arrow": dict(color="#222", lw=1.6),
-        "causal-stroke": dict(color="#c0392b", lw=2.2),
+        "causal-stroke": dict(color=_STROKE, lw=2.2),
+        "causal-stroke derivative": dict(color=_DERIVATIVE, lw=3.0),
+        "signal": dict(color=_SIGNAL, lw=1.3, ls=(0, (6, 4))),
+        "signal-arrow": dict(fc=_SIGNAL, ec="none", lw=0),
         "element": dict(fc="#fff", ec="#999", lw=0.8),
         "junction": dict(fc="#fff", ec="none", lw=0),
         "submodel": dict(fc="#eef3fb", ec="#3367a8", lw=1.4),
         "submodel-group": dict(fc="none", ec="#3367a8", lw=1.0, ls="--")}
 
 
-def to_svg(graph, expand=False, causality=True, layout="auto"):
+def _svg_points(points):
+    return " ".join(f"{x:.1f},{y:.1f}" for x, y in points)
+
+
+def to_svg(graph, expand=False, causality=True, layout="auto", signals=None):
     """The SVG text of a drawing of ``graph``.
 
     Parameters
     ----------
     graph : BondGraph
     expand : bool
-        Draw sub-models flattened (inside dashed frames) instead of as boxes.
+        Draw sub-models flattened (inside labelled dashed frames) instead of as
+        boxes.
     causality : bool
         Draw causal strokes (when causality can be assigned; otherwise a note
         says why not).
-    layout : {"auto", "dot", "kamada_kawai", "spring"}
-        ``"auto"`` uses Graphviz ``dot`` if installed, else Kamada–Kawai.
+    layout : {"auto", "layered", "dot", "kamada_kawai", "spring"}
+        ``"auto"`` uses Graphviz ``dot`` if installed, else ``"layered"``
+        (see the module docstring).
+    signals : sequence, optional
+        Extra signal links to draw, each a ``(source, target)`` pair of
+        element names (or elements, or ports) or an object with ``source`` and
+        ``target``.
+
+    Returns
+    -------
+    str
     """
-    sc = scene(graph, expand, causality, layout)
+    sc = scene(graph, expand, causality, layout, signals)
     out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{sc.width:g}" '
            f'height="{sc.height:g}" viewBox="0 0 {sc.width:g} {sc.height:g}" '
            f'font-family="DejaVu Sans, Helvetica, Arial, sans-serif">',
            f"<title>{escape(sc.name)}</title>", f"<style>{_STYLE}</style>"]
     for kind, a in _primitives(sc):
-        if kind == "line":
-            out.append(f'<line class="{a["cls"]}" x1="{a["x1"]:.1f}" y1="{a["y1"]:.1f}" '
-                       f'x2="{a["x2"]:.1f}" y2="{a["y2"]:.1f}"/>')
+        if kind == "line" and len(a["points"]) == 2:
+            (x1, y1), (x2, y2) = a["points"]
+            out.append(f'<line class="{a["cls"]}" x1="{x1:.1f}" y1="{y1:.1f}" '
+                       f'x2="{x2:.1f}" y2="{y2:.1f}"/>')
+        elif kind == "line":
+            out.append(f'<polyline class="{a["cls"]}" points="{_svg_points(a["points"])}"/>')
+        elif kind == "polygon":
+            out.append(f'<polygon class="{a["cls"]}" points="{_svg_points(a["points"])}"/>')
         elif kind == "rect":
             out.append(f'<rect class="{a["cls"]}" x="{a["x"]:.1f}" y="{a["y"]:.1f}" '
                        f'width="{a["w"]:.1f}" height="{a["h"]:.1f}"/>')
@@ -435,26 +715,41 @@ def to_svg(graph, expand=False, causality=True, layout="auto"):
     return "\n".join(out) + "\n"
 
 
-def draw(graph, path, expand=False, causality=True, layout="auto", dpi=150):
-    """Draw ``graph`` into ``path``: ``.svg`` directly, ``.png`` or ``.pdf``
-    through matplotlib. The file is written atomically; returns the path."""
+def draw(graph, path, expand=False, causality=True, layout="auto", dpi=150, signals=None):
+    """Draw ``graph`` into a file.
+
+    Parameters
+    ----------
+    graph : BondGraph
+    path : str or path-like
+        ``.svg`` (written directly), ``.png`` or ``.pdf`` (through
+        matplotlib). The file is written atomically.
+    expand, causality, layout, signals
+        As for :func:`to_svg`.
+    dpi : int
+        Resolution of a PNG [dots per inch]; the scene's pixel is 1/100 inch.
+
+    Returns
+    -------
+    path
+    """
     from ..results import atomic_write
     ext = os.path.splitext(os.fspath(path))[1].lower()
     if ext == ".svg":
-        text = to_svg(graph, expand, causality, layout)
+        text = to_svg(graph, expand, causality, layout, signals)
         with atomic_write(path, "w") as fh:
             fh.write(text)
         return path
     if ext not in (".png", ".pdf"):
         raise ParameterError(f"cannot draw into '{path}': expected a .svg, .png or .pdf file")
-    fig = _figure(scene(graph, expand, causality, layout), dpi)
+    fig = _figure(scene(graph, expand, causality, layout, signals), dpi)
     from ..plotting import save_figure
     return save_figure(fig, path, dpi=dpi)
 
 
 def _figure(sc, dpi):
     from matplotlib.figure import Figure
-    from matplotlib.patches import FancyBboxPatch, Rectangle
+    from matplotlib.patches import FancyBboxPatch, Polygon, Rectangle
     fig = Figure(figsize=(max(sc.width, 1) / 100, max(sc.height, 1) / 100), dpi=dpi)
     ax = fig.add_axes((0, 0, 1, 1))
     ax.set_xlim(0, sc.width)
@@ -464,8 +759,11 @@ def _figure(sc, dpi):
     for kind, a in _primitives(sc):
         style = _MPL.get(a["cls"], {})
         if kind == "line":
-            ax.plot([a["x1"], a["x2"]], [a["y1"], a["y2"]], color=style["color"],
-                    lw=style["lw"], solid_capstyle="round", zorder=1)
+            xs, ys = zip(*a["points"])
+            ax.plot(xs, ys, color=style["color"], lw=style["lw"], ls=style.get("ls", "-"),
+                    solid_capstyle="round", zorder=1)
+        elif kind == "polygon":
+            ax.add_patch(Polygon(a["points"], closed=True, zorder=1, **style))
         elif kind == "rect":
             if a["cls"] in ("element", "submodel", "submodel-group"):
                 patch = FancyBboxPatch((a["x"], a["y"]), a["w"], a["h"],

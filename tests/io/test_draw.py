@@ -1,13 +1,18 @@
-"""Drawings: labels, half-arrows and causal strokes; no Graphviz needed."""
+"""Drawings: labels, half-arrows, causal strokes, signal links and the layered
+layout (compared on small graphs); no Graphviz needed."""
 
 import re
 import shutil
 import subprocess
+from types import SimpleNamespace
 
 import pytest
 
+from bondgraph import GY, MSe, BondGraph, I, One, R, Se
 from bondgraph.export import draw as draw_module
 from bondgraph.export.draw import draw, scene, to_svg
+from bondgraph.export.layout import layered_layout, segment_crossings
+from models.chains import torsional_chain
 from models.demo import conflict, linked, msd
 
 
@@ -46,7 +51,9 @@ def test_collapsed_and_expanded_hierarchy(no_graphviz):
     assert "first.mass" not in collapsed
     expanded = to_svg(linked(), expand=True)
     assert _count(expanded, "submodel-group") == 2
-    assert "I:first.mass" in expanded and "C:second.spring" in expanded
+    # Inside a frame labelled with the instance, an element has its own name.
+    assert ">first: spring_mass<" in expanded and ">second: spring_mass<" in expanded
+    assert expanded.count(">I:mass<") == 2 and "first.mass" not in expanded
     assert _count(expanded, "causal-stroke") == _count(expanded, "bond") == 9
 
 
@@ -85,3 +92,142 @@ def test_graphviz_positions_are_used_when_dot_exists(monkeypatch):
 
 def test_repr_svg_for_jupyter(no_graphviz):
     assert msd()._repr_svg_().count('class="causal-stroke"') == 4
+
+
+# -- the layered layout -----------------------------------------------------------------
+def _segments(sc):
+    """Every drawn straight piece of bonds and signal links, centre to centre."""
+    out = []
+    for link in sc.bonds + sc.signals:
+        a, b = (link.tail, link.head) if hasattr(link, "tail") else (link.source, link.target)
+        pts = [(sc.nodes[a].x, sc.nodes[a].y), *link.route, (sc.nodes[b].x, sc.nodes[b].y)]
+        out.extend(zip(pts[:-1], pts[1:]))
+    return out
+
+
+def _boxes_overlap(sc):
+    nodes = list(sc.nodes.values())
+    for i, a in enumerate(nodes):
+        for b in nodes[i + 1:]:
+            if abs(a.x - b.x) < (a.size[0] + b.size[0]) / 2 and \
+                    abs(a.y - b.y) < (a.size[1] + b.size[1]) / 2:
+                return (a.id, b.id)
+    return None
+
+
+@pytest.mark.parametrize("n", [1, 4, 9])
+def test_a_chain_has_no_crossing_and_its_junctions_in_order(n, no_graphviz):
+    sc = scene(torsional_chain(n))
+    assert sc.layout == "layered"
+    assert segment_crossings(_segments(sc)) == 0
+    assert _boxes_overlap(sc) is None
+    # Power flows w_n -> t_n -> w_(n-1) ... -> w_1: left to right, on one line.
+    spine = [f"w{n}"] + [x for i in range(n, 1, -1) for x in (f"t{i}", f"w{i - 1}")]
+    xs = [sc.nodes[j].x for j in spine]
+    assert xs == sorted(xs) and len(set(xs)) == len(xs)
+    assert len({sc.nodes[j].y for j in spine}) == 1
+    # Every shaft and inertia hangs off its own junction (same column), but for
+    # the chain's last inertia, which ends it on the right.
+    for i in range(2, n + 1):
+        assert sc.nodes[f"s{i}"].x == sc.nodes[f"t{i}"].x
+        assert sc.nodes[f"J{i}"].x == sc.nodes[f"w{i}"].x
+    assert sc.nodes["J1"].x > sc.nodes["w1"].x and sc.nodes["J1"].y == sc.nodes["w1"].y
+
+
+def test_msd_reads_source_junction_mass_with_spring_and_damper_on_the_junction(no_graphviz):
+    nodes = scene(msd()).nodes
+    assert nodes["F"].x < nodes["v"].x < nodes["mass"].x
+    assert nodes["F"].y == nodes["v"].y == nodes["mass"].y
+    assert nodes["spring"].x == nodes["damper"].x == nodes["v"].x
+    assert nodes["spring"].y < nodes["v"].y < nodes["damper"].y
+
+
+def test_clusters_hold_their_own_elements_and_do_not_overlap(no_graphviz):
+    sc = scene(linked(), expand=True)
+    frames = {path: box for path, *box in draw_module._group_frames(sc)}
+    assert set(frames) == {"first", "second"}
+    (ax0, ay0, ax1, ay1), (bx0, by0, bx1, by1) = frames["first"], frames["second"]
+    assert ax1 < bx0 or bx1 < ax0 or ay1 < by0 or by1 < ay0
+    for node in sc.nodes.values():
+        for path, (x0, y0, x1, y1) in frames.items():
+            inside = x0 < node.x < x1 and y0 < node.y < y1
+            assert inside == (node.group == path), (node.id, path)
+    # The series connection reads left to right: F, first, second, damper.
+    assert sc.nodes["F"].x < ax0 < ax1 < bx0 < bx1 < sc.nodes["damper"].x
+    assert segment_crossings(_segments(sc)) == 0
+
+
+def test_long_edges_bend_through_dummy_layers_and_reversed_edges_keep_their_ends():
+    sizes = {n: (30, 20) for n in "abcd"}
+    edges = [("a", "b"), ("b", "c"), ("c", "d"), ("a", "d"), ("d", "a")]
+    lay = layered_layout(sizes, edges)
+    assert [lay.layer[n] for n in "abcd"] == [0, 1, 2, 3]
+    # a -> d spans three layers: two bends, between a and d in x; d -> a (a
+    # cycle, laid out reversed) bends through the same columns, in its own order.
+    ad, da = lay.bends[3], lay.bends[4]
+    assert len(ad) == len(da) == 2
+    assert lay.position["a"][0] < ad[0][0] < ad[1][0] < lay.position["d"][0]
+    assert da[0][0] > da[1][0]
+    assert segment_crossings(lay.segments(edges)) == 0
+
+
+def test_layers_minimise_the_total_edge_length():
+    # s feeds j2 only; longest-path layering would put s in layer 0, two
+    # layers before j2. The balanced layering puts it just before j2.
+    sizes = {n: (30, 20) for n in ("a", "j1", "j2", "s")}
+    lay = layered_layout(sizes, [("a", "j1"), ("j1", "j2"), ("s", "j2")])
+    assert lay.layer == {"a": 0, "j1": 1, "j2": 2, "s": 1}
+
+
+def test_derivative_causality_strokes_are_marked(no_graphviz):
+    # Two inertias on one 1-junction: one of them is in derivative causality.
+    bg = BondGraph("rigid")
+    bg.add(Se("T", 1.0), One("w"), I("J1", 1.0), I("J2", 2.0))
+    for tail, head in (("T", "w"), ("w", "J1"), ("w", "J2")):
+        bg.connect(tail, head)
+    svg = to_svg(bg)
+    assert _count(svg, "causal-stroke derivative") == 1
+    assert _count(svg, "causal-stroke") == 2
+    assert ".causal-stroke.derivative" in svg        # its own colour
+
+
+def test_signal_links_are_dashed_arrows_in_the_signal_direction(no_graphviz):
+    bg = msd()
+    # A pair of names, and an object with .source and .target (as the core's
+    # signal links may come).
+    link = SimpleNamespace(source=bg["spring"], target="F")
+    sc = scene(bg, signals=[("mass", "F"), link])
+    assert [(s.source, s.target) for s in sc.signals] == [("mass", "F"), ("spring", "F")]
+    svg = to_svg(bg, signals=[("mass", "F")])
+    assert _count(svg, "signal") == 1 and _count(svg, "signal-arrow") == 1
+    assert "stroke-dasharray: 6 4" in svg
+    tip = re.search(r'class="signal-arrow" points="([\d.]+),([\d.]+)', svg).groups()
+    f = scene(bg, signals=[("mass", "F")]).nodes["F"]
+    # The arrow's tip is on the target's box (F), not on the source's.
+    assert abs(float(tip[0]) - f.x) <= f.size[0] / 2 + 4
+    assert abs(float(tip[1]) - f.y) <= f.size[1] / 2 + 4
+    with pytest.raises(ValueError, match="no such element"):
+        scene(bg, signals=[("mass", "nowhere")])
+
+
+def test_signal_links_read_from_the_graph_and_from_modulated_sources(no_graphviz):
+    # A DC motor whose voltage is a proportional speed loop: MSe reads p_J.
+    bg = BondGraph("loop")
+    bg.add(One("i"), R("Ra", 1.0), GY("k", 0.05), One("w"), I("J", 0.01))
+    bg.add(MSe("V", 2.0 * (3.0 - bg["J"].state / 0.01)))
+    for tail, head in (("V", "i"), ("i", "Ra"), ("i", "k.p1"), ("k.p2", "w"), ("w", "J")):
+        bg.connect(tail, head)
+    sc = scene(bg)
+    assert [(s.source, s.target, s.implicit) for s in sc.signals] == [("J", "V", True)]
+    bg.signals = [("Ra", "V")]                  # how the core may list them
+    assert [(s.source, s.target) for s in scene(bg).signals] == [("Ra", "V"), ("J", "V")]
+
+
+def test_unconnected_pieces_are_stacked(no_graphviz):
+    bg = BondGraph("two")
+    bg.add(Se("F1", 1.0), I("m1", 1.0), Se("F2", 1.0), I("m2", 1.0))
+    bg.connect("F1", "m1")
+    bg.connect("F2", "m2")
+    sc = scene(bg)
+    assert _boxes_overlap(sc) is None
+    assert sc.nodes["F1"].y == sc.nodes["m1"].y < sc.nodes["F2"].y == sc.nodes["m2"].y
