@@ -622,7 +622,8 @@ def segment_crossings(segments):
     def orient(p, q, r):
         v = (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
         return (v > 1e-9) - (v < -1e-9)
-    segs = [s for s in segments if s[0] != s[1]]
+    segs = [((float(a[0]), float(a[1])), (float(b[0]), float(b[1]))) for a, b in segments]
+    segs = [s for s in segs if s[0] != s[1]]
     boxes = [(min(a[0], b[0]), max(a[0], b[0]), min(a[1], b[1]), max(a[1], b[1]))
              for a, b in segs]
     count = 0
