@@ -12,31 +12,80 @@
 (``*.json``, see :mod:`bondgraph.export.json_model`), a registered case (its
 ``build()``) or a ``module:function`` factory returning a BondGraph.
 
-Exit status: 0 on success; 2 for bad arguments (one line on standard error);
-1 when the library reports an error (its message; the traceback with
-``--debug``) and when ``check`` finds a causal conflict.
+Exit status: 0 on success; 2 for bad arguments (one line on standard error,
+with a "did you mean" for a misspelt command, option, choice, case or
+parameter name); 1 when the library reports an error (its message; the
+traceback with ``--debug``) and when ``check`` finds a causal conflict.
+
+A registered case's graph and state equations are kept in the model cache
+(:func:`bondgraph.numeric.cache.cached_model`) under its name, its build
+options and its ``source_hash()``, so only the first ``check``, ``equations``
+or ``draw`` of a case builds it.
 """
 
 import argparse
+import difflib
 import importlib
+import inspect
 import json
 import os
+import re
 import sys
 import traceback
 
 from .exceptions import BondGraphError, ModelFileError
 
-__all__ = ["main", "resolve_model", "parse_settings"]
+__all__ = ["main", "resolve_model", "parse_settings", "did_you_mean"]
 
 
 class _UsageError(Exception):
     """A bad command line (exit status 2)."""
 
 
+def did_you_mean(name, candidates):
+    """`` (did you mean 'x'?)`` for the closest of ``candidates`` to ``name``, or ''.
+
+    Parameters
+    ----------
+    name : str
+        What was given.
+    candidates : iterable of str
+        What would have been accepted.
+
+    Returns
+    -------
+    str
+    """
+    close = difflib.get_close_matches(str(name), [str(c) for c in candidates], n=1,
+                                      cutoff=0.6)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message):
         # One line, and the status argparse uses.
-        self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+        self.exit(2, f"{self.prog}: error: {message}{self._hint(message)} "
+                     f"(see '{self.prog} --help')\n")
+
+    def _hint(self, message):
+        """A suggestion for a misspelt option or choice named in ``message``."""
+        m = re.search(r"invalid choice: '([^']*)' \(choose from (.*)\)", message)
+        if m:
+            return did_you_mean(m.group(1), re.findall(r"'([^']*)'", m.group(2))
+                                or [c.strip() for c in m.group(2).split(",")])
+        m = re.search(r"unrecognized arguments: (.*)", message)
+        if m:
+            options = set(self._option_string_actions)
+            for action in self._actions:
+                for sub in (getattr(action, "choices", None) or {}).values():
+                    if isinstance(sub, argparse.ArgumentParser):
+                        options |= set(sub._option_string_actions)
+            for arg in m.group(1).split():
+                if arg.startswith("-"):
+                    hint = did_you_mean(arg.split("=")[0], options)
+                    if hint:
+                        return hint
+        return ""
 
 
 # -- models ------------------------------------------------------------------------------
@@ -60,7 +109,58 @@ def resolve_model(spec, options=None):
         factory = _factory(spec)
         return _check_graph(_call(factory, options, spec), spec)
     module = _case_module(spec)
-    return _check_graph(_call(module.build, options, spec), spec)
+
+    def build():
+        graph = _check_graph(_call(module.build, options, spec), spec)
+        graph.flatten()                   # stored with the graph, so a load needs none
+        return graph
+    return _cached_case(module, spec, "graph", options, build)
+
+
+def _cached_case(module, spec, what, options, build):
+    """``build()``, kept in the model cache when the case module offers a
+    ``source_hash()`` of the sources its models are made by (else just built).
+
+    The key also holds a digest of the library's own sources, so what is
+    kept (a graph, equations, a report, a laid-out drawing) is rebuilt after
+    any edit of the code that made it.
+    """
+    source_hash = getattr(module, "source_hash", None)
+    if not callable(source_hash):
+        return build()
+    from .numeric.cache import cached_model
+    key = ("bondgraph.cli", what, spec, dict(options), source_hash(), _library_digest())
+    return cached_model(key, build)
+
+
+def _cached_output(spec, what, options, build):
+    """``build()``; for a registered case, through :func:`_cached_case`."""
+    if ":" in spec or _is_file_spec(spec):
+        return build()
+    return _cached_case(_case_module(spec), spec, what, options, build)
+
+
+_LIBRARY_DIGEST = []
+
+
+def _library_digest():
+    """SHA-256 of the ``bondgraph`` package's Python sources (by path and content)."""
+    if not _LIBRARY_DIGEST:
+        import hashlib
+        from pathlib import Path
+        root = Path(__file__).resolve().parent
+        h = hashlib.sha256()
+        for f in sorted(root.rglob("*.py")):
+            h.update(str(f.relative_to(root)).encode() + b"\0" + f.read_bytes() + b"\0")
+        _LIBRARY_DIGEST.append(h.hexdigest()[:16])
+    return _LIBRARY_DIGEST[0]
+
+
+def _derived_equations(spec, options):
+    """The state equations of ``spec``: from the cache for a registered case."""
+    from .equations import derive_equations
+    return _cached_output(spec, "equations", options,
+                          lambda: derive_equations(resolve_model(spec, options)))
 
 
 def _case_module(name):
@@ -72,7 +172,7 @@ def _case_module(name):
     if name not in CASES:
         raise ModelFileError(
             f"model {name!r} is not a file, a registered case ({', '.join(sorted(CASES))}) "
-            f"or a module:function factory")
+            f"or a module:function factory{did_you_mean(name, CASES)}")
     try:
         return get_case(name)
     except ModuleNotFoundError as exc:
@@ -101,13 +201,37 @@ def _factory(spec):
     return factory
 
 
+def _known_options(fn):
+    """The option names ``fn`` takes: its named parameters and, when it takes
+    ``**options``, the keys of its module's ``DEFAULTS`` (the convention of the
+    case-study factories)."""
+    try:
+        params = inspect.signature(fn).parameters.values()
+    except (TypeError, ValueError):
+        return set()
+    names = {p.name for p in params if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)}
+    if any(p.kind == p.VAR_KEYWORD for p in params):
+        for owner in (fn, getattr(sys.modules.get(fn.__module__), "build", None)):
+            defaults = getattr(sys.modules.get(getattr(owner, "__module__", "")),
+                               "DEFAULTS", None)
+            if isinstance(defaults, dict):
+                names |= set(defaults)
+    return names
+
+
 def _call(fn, options, spec):
+    """``fn(**options)``; an option it rejects is a usage error, with a
+    suggestion for a misspelt name."""
     try:
         return fn(**options)
-    except TypeError as exc:
-        if options and "argument" in str(exc):
-            raise _UsageError(f"{spec}: {exc}") from None
-        raise
+    except (TypeError, BondGraphError) as exc:
+        named = [o for o in options if repr(o) in str(exc) or f"'{o}'" in str(exc)]
+        if not options or not (named or (isinstance(exc, TypeError)
+                                         and "argument" in str(exc))):
+            raise
+        known = _known_options(fn)
+        hints = "".join(did_you_mean(o, known) for o in named if o not in known)
+        raise _UsageError(f"{spec}: {exc}{hints}") from None
 
 
 def _check_graph(obj, spec):
@@ -203,10 +327,12 @@ def _run_graph(spec, settings, out_dir):
         elif name in eqs.input_names:
             inputs[name] = value
         else:
+            known = ["t_end", "points", "method", *eqs.parameter_names, *eqs.state_names,
+                     *eqs.input_names]
             raise _UsageError(
                 f"--set {name}: not t_end, points, method, a parameter "
                 f"{list(eqs.parameter_names)}, a state {list(eqs.state_names)} or an input "
-                f"{list(eqs.input_names)}")
+                f"{list(eqs.input_names)}{did_you_mean(name, known)}")
     zero_inputs = [n for n in eqs.input_names if n not in inputs]
     inputs.update({n: 0.0 for n in zero_inputs})
     result = progress.simulate(eqs, (0.0, t_end), x0=x0 or None, inputs=inputs,
@@ -233,9 +359,15 @@ def _run_graph(spec, settings, out_dir):
 def _cmd_check(args):
     from .causality import assign_causality
     from .exceptions import CausalityConflictError, ValidationError
-    graph = resolve_model(args.model, parse_settings(args.set))
+    options = parse_settings(args.set)
+    graph = None
+
+    def report():
+        nonlocal graph
+        graph = resolve_model(args.model, options)
+        return assign_causality(graph).report()
     try:
-        result = assign_causality(graph)
+        text = _cached_output(args.model, "check", options, report)
     except CausalityConflictError as exc:
         print(f"causality of '{graph.name}':")
         print(f"  conflicts ({len(exc.conflicts)}):")
@@ -247,7 +379,7 @@ def _cmd_check(args):
         print(str(exc))
         print("the graph is invalid", file=sys.stderr)
         return 1
-    print(result.report())
+    print(text)
     return 0
 
 
@@ -294,9 +426,10 @@ _FORMATS = {
 
 
 def _cmd_equations(args):
-    from .equations import derive_equations
-    graph = resolve_model(args.model, parse_settings(args.set))
-    text = _FORMATS[args.format](derive_equations(graph))
+    options = parse_settings(args.set)
+    text = _cached_output(args.model, f"equations-{args.format}", options,
+                          lambda: _FORMATS[args.format](_derived_equations(args.model,
+                                                                           options)))
     header = None
     if isinstance(text, tuple):           # C: (source, header)
         text, header = text
@@ -315,13 +448,19 @@ def _cmd_equations(args):
 
 
 def _cmd_draw(args):
-    from .export.draw import draw
     ext = os.path.splitext(args.output)[1].lower()
     if ext not in (".svg", ".png", ".pdf"):
         raise _UsageError(f"-o {args.output!r}: expected a .svg, .png or .pdf file name")
-    graph = resolve_model(args.model, parse_settings(args.set))
-    draw(graph, args.output, expand=args.expand, causality=not args.no_causality,
-         layout=args.layout)
+    import shutil
+
+    from .export.draw import render, scene
+    options = parse_settings(args.set)
+    what = (f"draw-expand={args.expand}-causality={not args.no_causality}-"
+            f"layout={args.layout}-dot={shutil.which('dot') is not None}")
+    sc = _cached_output(args.model, what, options,
+                        lambda: scene(resolve_model(args.model, options), expand=args.expand,
+                                      causality=not args.no_causality, layout=args.layout))
+    render(sc, args.output)
     print(f"wrote {args.output}")
     return 0
 
@@ -331,11 +470,15 @@ def _parser():
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
                         help="show the traceback of a library error")
+    from . import __version__
     p = _Parser(prog="bondgraph", parents=[common],
                 description="Bond-graph models: run case studies, check causality, print "
                             "state equations, draw graphs.",
                 epilog="MODEL is a model file (*.json), a registered case (case1, case2, "
                        "case3) or a module:function factory returning a BondGraph.")
+    p.add_argument("--version", action="version",
+                   version=f"bondgraph {__version__} (Python {sys.version.split()[0]})",
+                   help="print the version and exit")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     model_help = "a model file (*.json), a registered case name or module:function"
@@ -381,8 +524,10 @@ def _parser():
     d.add_argument("--expand", action="store_true",
                    help="draw sub-models flattened instead of as boxes")
     d.add_argument("--no-causality", action="store_true", help="omit the causal strokes")
-    d.add_argument("--layout", choices=["auto", "dot", "kamada_kawai", "spring"],
-                   default="auto", help="layout engine (default: dot if installed)")
+    d.add_argument("--layout", choices=["auto", "layered", "dot", "kamada_kawai", "spring"],
+                   default="auto", help="layout: layered (built in, left to right), dot "
+                                        "(Graphviz), kamada_kawai or spring; default auto: "
+                                        "dot if Graphviz is installed, else layered")
     d.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
     d.set_defaults(func=_cmd_draw)
     return p

@@ -6,7 +6,10 @@ Each case module (``models.case1``, ...) has
   and benchmarks;
 * ``run(out_dir, t_end=None, **options) -> dict``: simulate, write figures (PNG)
   and tables (CSV) into ``out_dir`` and return a summary;
-* ``main()``: ``python -m models.caseN`` runs it with defaults and prints the summary.
+* ``main()``: ``python -m models.caseN`` runs it with defaults and prints the summary;
+* ``source_hash()`` (optional): a digest of the source files its models are
+  made by; the command line then keeps the built graph and equations in the
+  model cache under it (``bondgraph check case1`` builds only once).
 """
 
 import importlib

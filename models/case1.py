@@ -13,10 +13,10 @@ import sys
 
 import numpy as np
 
-from .drillstring import build, simulate_case
+from .drillstring import build, simulate_case, source_hash
 from .report import case_main, modal_rms, save_figure, spin_speeds, twist_field, write_csv
 
-__all__ = ["build", "run", "main"]
+__all__ = ["build", "run", "main", "source_hash"]
 
 #: The solver suited to each cross-section: the "paper" line mass is stiff (one
 #: real eigenvalue near -4.4e4 1/s at rest, so RK45 is held to steps of ~1e-4 s

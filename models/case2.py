@@ -18,10 +18,10 @@ import numpy as np
 from bondgraph.simulate import simulate
 
 from .case1 import METHODS
-from .drillstring import build, load
+from .drillstring import build, load, source_hash
 from .report import case_main, lateral_tip, save_figure, spin_speeds, write_csv
 
-__all__ = ["build", "run", "main", "SETPOINTS"]
+__all__ = ["build", "run", "main", "SETPOINTS", "source_hash"]
 
 SETPOINTS = (4.0, 8.0, 16.0, 20.0)
 

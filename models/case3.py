@@ -12,10 +12,10 @@ import sys
 import numpy as np
 
 from .case1 import METHODS
-from .drillstring import build, simulate_case
+from .drillstring import build, simulate_case, source_hash
 from .report import case_main, lateral_tip, save_figure, spin_speeds, write_csv
 
-__all__ = ["build", "run", "main", "MODELS", "CASE3_OPTIONS"]
+__all__ = ["build", "run", "main", "MODELS", "CASE3_OPTIONS", "source_hash"]
 
 #: Mode counts (n_x = n_y = n_z, n_r) of the three models.
 MODELS = {18: (4, 2), 14: (3, 1), 12: (2, 2)}

@@ -136,7 +136,10 @@ def case_main(module, argv=None):
                         help="output folder (default %(default)s)")
     parser.add_argument("--t-end", type=float, default=defaults["t_end"].default,
                         help="simulated time [s] (default %(default)s)")
-    parser.add_argument("--cross-section", default="ring", choices=["ring", "paper"])
+    parser.add_argument("--cross-section", default="ring", choices=["ring", "paper"],
+                        help="ring: the physical thin ring (default; no twist-lateral "
+                             "coupling); paper: the paper's eccentric line mass (stiff, "
+                             "whirls; docs/physics.md note 5)")
     parser.add_argument("--backend", default="auto", choices=["auto", "compiled", "numpy"],
                         help="auto: compiled if a C compiler is found, else numpy")
     args = parser.parse_args(argv)

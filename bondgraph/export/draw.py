@@ -60,7 +60,7 @@ import networkx as nx
 
 from ..exceptions import BondGraphError, ParameterError
 
-__all__ = ["to_svg", "draw", "scene", "Scene", "LAYOUTS"]
+__all__ = ["to_svg", "draw", "render", "scene", "Scene", "LAYOUTS"]
 
 #: Layout names accepted by :func:`scene`, :func:`to_svg` and :func:`draw`.
 LAYOUTS = ("auto", "layered", "dot", "kamada_kawai", "spring")
@@ -691,7 +691,10 @@ def to_svg(graph, expand=False, causality=True, layout="auto", signals=None):
     -------
     str
     """
-    sc = scene(graph, expand, causality, layout, signals)
+    return _svg(scene(graph, expand, causality, layout, signals))
+
+
+def _svg(sc):
     out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{sc.width:g}" '
            f'height="{sc.height:g}" viewBox="0 0 {sc.width:g} {sc.height:g}" '
            f'font-family="DejaVu Sans, Helvetica, Arial, sans-serif">',
@@ -733,16 +736,40 @@ def draw(graph, path, expand=False, causality=True, layout="auto", dpi=150, sign
     -------
     path
     """
-    from ..results import atomic_write
+    _check_extension(path)
+    return render(scene(graph, expand, causality, layout, signals), path, dpi)
+
+
+def _check_extension(path):
     ext = os.path.splitext(os.fspath(path))[1].lower()
+    if ext not in (".svg", ".png", ".pdf"):
+        raise ParameterError(f"cannot draw into '{path}': expected a .svg, .png or .pdf file")
+    return ext
+
+
+def render(sc, path, dpi=150):
+    """Write a laid-out :class:`Scene` (from :func:`scene`) into a file.
+
+    Parameters
+    ----------
+    sc : Scene
+    path : str or path-like
+        ``.svg``, ``.png`` or ``.pdf``; written atomically.
+    dpi : int
+        Resolution of a PNG [dots per inch]; the scene's pixel is 1/100 inch.
+
+    Returns
+    -------
+    path
+    """
+    from ..results import atomic_write
+    ext = _check_extension(path)
     if ext == ".svg":
-        text = to_svg(graph, expand, causality, layout, signals)
+        text = _svg(sc)
         with atomic_write(path, "w") as fh:
             fh.write(text)
         return path
-    if ext not in (".png", ".pdf"):
-        raise ParameterError(f"cannot draw into '{path}': expected a .svg, .png or .pdf file")
-    fig = _figure(scene(graph, expand, causality, layout, signals), dpi)
+    fig = _figure(sc, dpi)
     from ..plotting import save_figure
     return save_figure(fig, path, dpi=dpi)
 

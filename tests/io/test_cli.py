@@ -2,6 +2,7 @@
 
 import json
 import os
+import re
 import subprocess
 import sys
 
@@ -137,7 +138,8 @@ def test_draw_expanded_hierarchy(tmp_path, capsys):
     out = tmp_path / "linked.svg"
     status, _, err = call(["draw", "models.demo:linked", "--expand", "-o", str(out)], capsys)
     assert status == 0, err
-    assert "first.mass" in out.read_text()
+    svg = out.read_text()
+    assert "first: spring_mass" in svg and svg.count(">I:mass<") == 2
 
 
 def test_run_a_factory_writes_csv_and_plot(tmp_path, cli):
@@ -207,10 +209,61 @@ def test_a_bad_model_file_names_the_entry(tmp_path, cli):
     assert "hacked" not in res.stdout
 
 
+def test_version(capsys):
+    from bondgraph import __version__
+    status, out, _ = call(["--version"], capsys)
+    assert status == 0 and out.startswith(f"bondgraph {__version__} ")
+
+
+def test_every_option_has_help():
+    import argparse
+
+    from bondgraph.cli import _parser
+    parser = _parser()
+    subs = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)][0]
+    missing = [f"{name} {'/'.join(action.option_strings) or action.dest}"
+               for name, sub in [("bondgraph", parser), *subs.choices.items()]
+               for action in sub._actions
+               if not action.help and not isinstance(action, argparse._SubParsersAction)]
+    assert missing == []
+
+
+def test_case_modules_have_help_for_every_option(capsys):
+    from models import case1
+    from models.report import case_main
+    with pytest.raises(SystemExit):
+        case_main(case1, ["--help"])
+    out = capsys.readouterr().out
+    assert "--cross-section {ring,paper}" in out
+    assert "ring: the physical thin ring" in out
+
+
+@pytest.mark.parametrize("args, hint", [
+    (["chek", "models.demo:msd"], "did you mean 'check'?"),
+    (["draw", "models.demo:msd", "-o", "g.svg", "--expnad"], "did you mean '--expand'?"),
+    (["equations", "models.demo:msd", "-f", "latx"], "did you mean 'latex'?"),
+    (["check", "cas1"], "did you mean 'case1'?"),
+    (["run", "models.demo:msd", "--set", "I_mas=2"], "did you mean 'I_mass'?"),
+    (["check", "models.demo:msd", "--set", "kk=2"], "did you mean 'k'?"),
+])
+def test_misspelt_names_get_a_suggestion(args, hint, capsys):
+    status, _, err = call(args, capsys)
+    assert status in (1, 2)
+    assert len(err.strip().splitlines()) == 1 and hint in err
+
+
+def test_a_misspelt_case_option_gets_a_suggestion(capsys):
+    # The drill-string build rejects it before building anything.
+    status, _, err = call(["check", "case1", "--set", "n_xx=2"], capsys)
+    assert status == 2 and "unknown model option(s) ['n_xx']" in err
+    assert "did you mean 'n_x'?" in err
+
+
 @pytest.mark.skipif(not HAS_CASE1, reason="models/case1.py not written yet")
-def test_case1_short_run_and_check(tmp_path):
+def test_case1_short_run_and_check_then_the_cache(tmp_path, monkeypatch, capsys):
     # The two commands run concurrently: each builds the 18-DOF model (seconds).
-    env = dict(os.environ, PYTHONPATH=ROOT, MPLBACKEND="Agg")
+    cache = str(tmp_path / "cache")
+    env = dict(os.environ, PYTHONPATH=ROOT, MPLBACKEND="Agg", BONDGRAPH_CACHE_DIR=cache)
     commands = {"run": ["run", "case1", "--set", "t_end=0.5", "--out", str(tmp_path / "run")],
                 "check": ["check", "case1"]}
     procs = {k: subprocess.Popen([sys.executable, "-m", "bondgraph", *argv], cwd=ROOT, env=env,
@@ -220,4 +273,30 @@ def test_case1_short_run_and_check(tmp_path):
     for k, ((out, err), status) in results.items():
         assert status == 0, (k, err)
     assert os.listdir(tmp_path / "run")
-    assert "states (" in results["check"][0][0]
+    first = results["check"][0][0]
+    assert "states (" in first and "conflicts: none" in first
+
+    # The check kept the graph and its report in the cache: later commands
+    # (here in this process) do not build the model.
+    import models.drillstring
+    from bondgraph.exceptions import ParameterError
+    monkeypatch.setenv("BONDGRAPH_CACHE_DIR", cache)
+
+    def no_build(**options):
+        raise ParameterError("the graph was rebuilt instead of read from the cache")
+    monkeypatch.setattr(models.drillstring, "build", no_build)
+    monkeypatch.setattr("models.case1.build", no_build)
+    status, again, err = call(["check", "case1"], capsys)
+    assert status == 0 and again == first
+    # The expanded drawing (laid out from the cached graph) fits a page at the
+    # drawing's 13 px font: at most 3000 px wide.
+    svg = tmp_path / "case1.svg"
+    status, _, err = call(["draw", "case1", "--expand", "-o", str(svg)], capsys)
+    assert status == 0, err
+    text = svg.read_text()
+    width = float(re.search(r'<svg[^>]* width="([\d.]+)"', text).group(1))
+    assert 500 < width <= 3000
+    assert ".label { font-size: 13px" in text and "string: string" in text
+    # Other options are another model: built, not confused with the cached one.
+    status, _, err = call(["check", "case1", "--set", "n_x=2"], capsys)
+    assert status == 1 and "the graph was rebuilt" in err
