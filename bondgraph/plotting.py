@@ -21,6 +21,11 @@ prefix     quantity
 
 Names with the same unit share one axes; each group gets its own.
 
+The figures returned are :class:`NotebookFigure` objects: in Jupyter a figure
+left as a cell's value shows as an image, whether or not ``%matplotlib inline``
+was run, and only once (it is not registered with ``pyplot``, so the inline
+backend does not show it a second time).
+
 Examples
 --------
 >>> from bondgraph.plotting import axis_label
@@ -28,11 +33,32 @@ Examples
 ('p_mass (momentum)', 'q_spring [m]')
 """
 
+import io
 import os
+
+from matplotlib.figure import Figure
 
 from .exceptions import ParameterError
 
-__all__ = ["axis_label", "quantity", "plot", "plot_states", "plot_energy", "save_figure"]
+__all__ = ["axis_label", "quantity", "plot", "plot_states", "plot_energy", "save_figure",
+           "NotebookFigure"]
+
+
+class NotebookFigure(Figure):
+    """A matplotlib :class:`~matplotlib.figure.Figure` that Jupyter shows as a PNG.
+
+    IPython asks an object for ``_repr_png_`` when no formatter is registered
+    for its type; once ``%matplotlib inline`` has registered one for figures,
+    that formatter is used instead. Either way the figure shows once.
+    """
+
+    def _repr_png_(self):
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        if not isinstance(self.canvas, FigureCanvasAgg):
+            FigureCanvasAgg(self)
+        buf = io.BytesIO()
+        self.savefig(buf, format="png", dpi=100, bbox_inches="tight")
+        return buf.getvalue()
 
 _PREFIXES = (("p_", "momentum"), ("q_", "displacement"), ("e_", "effort"),
              ("f_", "flow"), ("v_", "velocity"))
@@ -78,12 +104,14 @@ def plot(result, names, units=None, title=None, time_unit="s", path=None, figsiz
         Unit of the time axis.
     path : str, optional
         Also save the figure there (atomically; format from the extension).
+    figsize : (float, float), optional
+        Figure size [inch]; default 7 wide, 2.1 per axes.
 
     Returns
     -------
-    matplotlib.figure.Figure
+    NotebookFigure
+        A matplotlib Figure (shown as an image when it is a notebook cell's value).
     """
-    from matplotlib.figure import Figure
     if isinstance(names, str):
         names = [names]
     names = list(names)
@@ -94,7 +122,7 @@ def plot(result, names, units=None, title=None, time_unit="s", path=None, figsiz
     for n in names:
         groups.setdefault(_unit_key(n, units), []).append(n)
     rows = len(groups)
-    fig = Figure(figsize=figsize or (7.0, 1.2 + 2.1 * rows))
+    fig = NotebookFigure(figsize=figsize or (7.0, 1.2 + 2.1 * rows))
     axes = fig.subplots(rows, 1, sharex=True, squeeze=False)[:, 0]
     for ax, (key, members) in zip(axes, groups.items()):
         for n in members:

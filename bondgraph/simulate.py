@@ -33,6 +33,24 @@ class SimulationResult:
     solver: object = field(repr=False, default=None)
     _cache: dict = field(repr=False, default_factory=dict)
 
+    def __repr__(self):
+        # Short: a notebook shows this for a bare ``result``; the arrays are
+        # one attribute away.
+        eqs = getattr(self.model, "equations", None)
+        name = getattr(eqs, "name", "?")
+        shown = ", ".join(self.state_names[:6])
+        if len(self.state_names) > 6:
+            shown += f", ... ({len(self.state_names) - 6} more)"
+        n_out = len(getattr(eqs, "outputs", None) or ())
+        out = f"; {n_out} outputs (bond variables and declared)" if n_out else ""
+        span = f"t = {self.t[0]:g} .. {self.t[-1]:g} s" if self.t.size else "no time points"
+        path = getattr(self.solver, "path", "")
+        status = "success" if self.success else f"failed: {self.message}"
+        return (f"<SimulationResult of '{name}': {span} ({self.t.size} points); "
+                f"x {self.x.shape[0]}x{self.x.shape[1] if self.x.ndim > 1 else 0}: "
+                f"{shown}{out}; {status}, {self.nfev} RHS evaluations"
+                f"{f' ({path})' if path else ''}>")
+
     def __getitem__(self, name):
         if name in self.state_names:
             return self.x[self.state_names.index(name)]

@@ -126,3 +126,23 @@ def test_progress_true_without_tqdm_says_what_to_install(monkeypatch):
     monkeypatch.setitem(sys.modules, "tqdm.auto", None)
     with pytest.raises(MissingDependencyError, match="pip install tqdm"):
         progress.simulate(msd(), (0.0, 1.0), progress=True)
+
+
+def test_a_result_repr_is_short_and_names_what_it_holds(result):
+    text = repr(result)
+    assert text.startswith("<SimulationResult of 'msd': t = 0 .. 2 s (21 points); x 2x21: "
+                           "p_mass, q_spring; 9 outputs (bond variables and declared); "
+                           "success, ")
+    assert len(text) < 200 and "array" not in text
+
+
+def test_a_plot_shows_itself_in_a_notebook_once(result):
+    # IPython's display machinery, as a notebook cell's value uses it: with no
+    # %matplotlib inline, the figure's own _repr_png_ answers.
+    formatters = pytest.importorskip("IPython.core.formatters")
+    fig = plot(result, ["p_mass"])
+    data, _ = formatters.DisplayFormatter().format(fig)
+    assert data["image/png"][:4] == b"\x89PNG"
+    assert "image/svg+xml" not in data        # one image, not two representations
+    import matplotlib.pyplot as plt
+    assert fig not in [plt.figure(n) for n in plt.get_fignums()]   # pyplot never shows it
