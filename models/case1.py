@@ -55,30 +55,32 @@ def run(out_dir="out/case1", t_end=20.0, cross_section="ring", method=None, back
               ["t", "psi_L", "psi_dot_L", "omega_top", "omega_bit"],
               zip(result.t, psi[-1], psi_dot[-1], top, bit))
 
-    fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True, layout="constrained")
     for k in range(0, len(depths), 8):
         axes[0].plot(result.t, psi[k], label=f"z = {depths[k]:.0f} m")
         axes[1].plot(result.t, psi_dot[k])
-    axes[0].set_ylabel("twist ψ [rad]")
-    axes[1].set_ylabel("twist rate ψ̇ [rad/s]")
+    # Mathtext: DejaVu has no combining dot, so a plain "ψ̇" shows as ψ.
+    axes[0].set_ylabel(r"twist $\psi$ [rad]")
+    axes[1].set_ylabel(r"twist rate $\dot{\psi}$ [rad/s]")
     axes[1].set_xlabel("time t [s]")
     axes[0].legend(fontsize=7)
     axes[0].set_title(f"Case 1: twist along the string ({cross_section} section)")
     save_figure(fig, os.path.join(out_dir, "twist.png"))
 
-    fig, ax = plt.subplots(figsize=(7, 3.5))
-    ax.plot(result.t, top, label="ω at z = 0")
-    ax.plot(result.t, bit, "--", label="ω at z = L")
+    fig, ax = plt.subplots(figsize=(7, 3.5), layout="constrained")
+    ax.plot(result.t, top, label=r"$\omega$ at z = 0")
+    ax.plot(result.t, bit, "--", label=r"$\omega$ at z = L")
     ax.set_xlabel("time t [s]")
     ax.set_ylabel("angular velocity [rad/s]")
     ax.legend()
     save_figure(fig, os.path.join(out_dir, "spin.png"))
 
-    tail = result.t >= result.t[-1] - min(2.0, 0.2 * t_end)
+    window = min(2.0, 0.2 * t_end)
+    tail = result.t >= result.t[-1] - window
     summary = dict(
         case="case1", cross_section=cross_section, dof=len(eqs.velocities),
         t_end=t_end, method=method, backend=info["backend"],
-        steady_twist_L=float(np.mean(psi[-1][tail])),
+        steady_twist_L=float(np.mean(psi[-1][tail])), averaging_window_s=window,
         omega_top_end=float(top[-1]), omega_bit_end=float(bit[-1]),
         max_lateral_modal=float(max(max(rms.get("qx", [0])), max(rms.get("qy", [0])))),
         modal_rms=rms, build_time_s=info["build_time"], run_time_s=info["run_time"],
@@ -90,7 +92,8 @@ def run(out_dir="out/case1", t_end=20.0, cross_section="ring", method=None, back
 def format_summary(s):
     lines = [f"Case 1 ({s['cross_section']} section, {s['dof']} DOF, {s['t_end']:g} s, "
              f"{s['method']}/{s['backend']}):",
-             f"  mean twist at z = L   : {s['steady_twist_L']:.5f} rad (last 2 s)",
+             f"  mean twist at z = L   : {s['steady_twist_L']:.5f} rad "
+             f"(last {s.get('averaging_window_s', 2.0):g} s)",
              f"  spin rate top / bit   : {s['omega_top_end']:.4f} / {s['omega_bit_end']:.4f} rad/s",
              "  modal RMS (Table 2 analogue):",
              "    mode      q_x         q_y         q_z         q_psi"]

@@ -2,9 +2,12 @@
 each (physics note 13).
 
 Writes ω at z = 0 and z = L and the drive torque (Fig. 7 analogue) and the
-lateral displacement of the bit for 4 and 20 rad/s (Fig. 8 analogue). The
-model is derived once; the set-point is a parameter, so the four runs reuse
-the same numeric model.
+lateral displacement of the bit for 4 and 20 rad/s (Fig. 8 analogue), and
+reports per set-point the mean bit speed and the mean twist ψ(L) over the last
+window of the run, with the Ritz value of the twist under the bottom damping
+torque at that speed (:func:`ritz_twist`), its natural check. The model is
+derived once; the set-point is a parameter, so the four runs reuse the same
+numeric model.
 
 Run ``python -m models.case2 [--out DIR] [--t-end T] [--cross-section ring|paper]``.
 """
@@ -19,11 +22,37 @@ from bondgraph.simulate import simulate
 
 from .case1 import METHODS
 from .drillstring import build, load, source_hash
-from .report import case_main, lateral_tip, save_figure, spin_speeds, write_csv
+from .report import case_main, lateral_tip, save_figure, spin_speeds, twist_field, write_csv
 
-__all__ = ["build", "run", "main", "SETPOINTS", "source_hash"]
+__all__ = ["build", "run", "main", "SETPOINTS", "source_hash", "ritz_twist"]
 
 SETPOINTS = (4.0, 8.0, 16.0, 20.0)
+
+
+def ritz_twist(section, torque, n_r):
+    """Static twist ``ψ(L)`` [rad] of the fixed-free string under a torque at the bit.
+
+    The Ritz solution with ``n_r`` sine modes ``sin((2n - 1) π z / 2L)``::
+
+        ψ(L) = T L / (G I_p) · 8/π² · Σ_{n=1}^{n_r} 1/(2n - 1)²
+
+    which tends to the exact ``T L / (G I_p)`` as ``n_r`` grows.
+
+    Parameters
+    ----------
+    section : PipeSection
+        Gives ``L`` [m], ``G`` [Pa] and ``I_p`` [m⁴].
+    torque : float
+        Torque at z = L [N·m], positive about +z.
+    n_r : int
+        Number of torsion modes.
+
+    Returns
+    -------
+    float
+    """
+    series = sum(1.0 / (2 * n - 1) ** 2 for n in range(1, int(n_r) + 1))
+    return float(torque * section.L / (section.G * section.I_p) * 8 / np.pi ** 2 * series)
 
 
 def drive_torque(result, model, top_speed):
@@ -48,7 +77,8 @@ def run(out_dir="out/case2", t_end=20.0, cross_section="ring", method=None, back
     model, eqs, num = load(backend=backend, cross_section=cross_section, **options)
     backend = getattr(num, "backend", backend)
     build_time = time.perf_counter() - t0
-    L = model.string.section.L
+    section = model.string.section
+    L = section.L
     t_eval = np.linspace(0.0, t_end, int(round(t_end * 50)) + 1)
     os.makedirs(out_dir, exist_ok=True)
     runs = {}
@@ -60,53 +90,67 @@ def run(out_dir="out/case2", t_end=20.0, cross_section="ring", method=None, back
         top, bit = spin_speeds(res, eqs, L)
         torque = drive_torque(res, model, top)
         X, Y = lateral_tip(res, model)
-        runs[w] = dict(result=res, top=top, bit=bit, torque=torque, X=X, Y=Y, wall=wall)
+        psi_L = twist_field(res, eqs, [L], L)[0][0]
+        runs[w] = dict(result=res, top=top, bit=bit, torque=torque, X=X, Y=Y, psi=psi_L,
+                       wall=wall)
         write_csv(os.path.join(out_dir, f"spinup_{w:g}.csv"),
                   ["t", "omega_top", "omega_bit", "drive_torque", "x_bit", "y_bit"],
                   zip(res.t, top, bit, torque, X, Y))
 
-    fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    fig, axes = plt.subplots(2, 1, figsize=(8.5, 6), sharex=True, layout="constrained")
     for w, r in runs.items():
-        line, = axes[0].plot(t_eval, r["top"], label=f"ω_sp = {w:g}: z = 0")
+        line, = axes[0].plot(t_eval, r["top"], label=rf"$\omega_{{sp}}$ = {w:g}: z = 0")
         axes[0].plot(t_eval, r["bit"], "--", color=line.get_color(), label="z = L")
         axes[1].plot(t_eval, r["torque"] / 1e3, color=line.get_color())
     axes[0].set_ylabel("angular velocity [rad/s]")
     axes[1].set_ylabel("drive torque [kN·m]")
     axes[1].set_xlabel("time t [s]")
-    axes[0].legend(fontsize=7, ncol=2)
+    # Outside the axes: inside, the legend covered the spin-up curves.
+    axes[0].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     axes[0].set_title(f"Case 2: spin-up ({cross_section} section)")
     save_figure(fig, os.path.join(out_dir, "speeds_torque.png"))
 
-    fig, ax = plt.subplots(figsize=(7, 3.5))
+    fig, ax = plt.subplots(figsize=(8.5, 3.5), layout="constrained")
     for w in (setpoints[0], setpoints[-1]):
-        ax.plot(t_eval, runs[w]["X"] * 1e3, label=f"x(L), ω_sp = {w:g} rad/s")
-        ax.plot(t_eval, runs[w]["Y"] * 1e3, "--", label=f"y(L), ω_sp = {w:g} rad/s")
+        ax.plot(t_eval, runs[w]["X"] * 1e3, label=rf"x(L), $\omega_{{sp}}$ = {w:g} rad/s")
+        ax.plot(t_eval, runs[w]["Y"] * 1e3, "--", label=rf"y(L), $\omega_{{sp}}$ = {w:g} rad/s")
     ax.set_xlabel("time t [s]")
     ax.set_ylabel("lateral position at z = L [mm]")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     save_figure(fig, os.path.join(out_dir, "lateral_bit.png"))
 
-    tail = t_eval >= t_eval[-1] - min(2.0, 0.2 * t_end)
-    twist = {w: float(np.mean(np.interp(t_eval, r["result"].t, r["bit"])[tail]))
-             for w, r in runs.items()}
+    window = min(2.0, 0.2 * t_end)
+    tail = t_eval >= t_eval[-1] - window
+    bit_speed = {w: float(np.mean(np.interp(t_eval, r["result"].t, r["bit"])[tail]))
+                 for w, r in runs.items()}
+    R_f = model.options.get("bottom_damping", 0.0) or 0.0
+    n_r = model.options.get("n_r", 2)
     return dict(
         case="case2", cross_section=cross_section, t_end=t_end, method=method,
-        backend=backend, build_time_s=build_time,
+        backend=backend, build_time_s=build_time, averaging_window_s=window,
         omega_top_end={w: float(r["top"][-1]) for w, r in runs.items()},
-        omega_bit_end=twist,
+        omega_bit_mean=bit_speed,
+        twist_L_mean={w: float(np.mean(r["psi"][tail])) for w, r in runs.items()},
+        # The bottom damping torque -R_f ω(L) at the mean bit speed.
+        twist_L_ritz={w: ritz_twist(section, -R_f * bit_speed[w], n_r) for w in runs},
         steady_torque={w: float(np.mean(r["torque"][tail])) for w, r in runs.items()},
         max_lateral_bit={w: float(np.max(np.hypot(r["X"], r["Y"]))) for w, r in runs.items()},
         t_rt={w: r["wall"] / t_end for w, r in runs.items()}, out_dir=out_dir)
 
 
 def format_summary(s):
+    window = s.get("averaging_window_s", 2.0)
     lines = [f"Case 2 ({s['cross_section']} section, {s['t_end']:g} s per run, "
              f"{s['method']}/{s['backend']}, model built in {s['build_time_s']:.2f} s):",
-             "    ω_sp   ω(0) end   ω(L) end   torque [N·m]   max |lateral(L)| [m]   t_rt"]
+             "    ω_sp   ω(0) end  mean ω(L)  mean ψ(L) [rad]  Ritz ψ(L) [rad]"
+             "   torque [N·m]   max |lateral(L)| [m]   t_rt"]
     for w in s["omega_top_end"]:
-        lines.append(f"  {w:6g}   {s['omega_top_end'][w]:8.4f}   {s['omega_bit_end'][w]:8.4f}"
+        lines.append(f"  {w:6g}   {s['omega_top_end'][w]:8.4f}   {s['omega_bit_mean'][w]:8.4f}"
+                     f"   {s['twist_L_mean'][w]:14.5f}   {s['twist_L_ritz'][w]:14.5f}"
                      f"   {s['steady_torque'][w]:12.1f}   {s['max_lateral_bit'][w]:20.3e}"
                      f"   {s['t_rt'][w]:.4g}")
+    lines.append(f"  (means over the last {window:g} s; Ritz: the static twist under the "
+                 f"bottom damping torque at the mean bit speed)")
     lines.append(f"  figures and tables in {s['out_dir']}/")
     return "\n".join(lines)
 

@@ -3,6 +3,12 @@ changed settings (proportional gain ×10, drive inertia 80 kg·m², bottom
 damping 80 N·m·s/rad; set-point 5 rad/s, physics note 13), with the real-time
 ratio ``t_rt = wall time / simulated time`` of each (physics note 14).
 
+The lateral quantity is the paper's ``u_1e(L)``: the elastic deflection of the
+bit along the axis x₁ of the frame {1} that turns with the string's rigid
+rotation θ (eq. 2), ``u_1e = cos θ (X − x) + sin θ (Y − y)`` with (X, Y) the
+centre line at z = L and (x, y) the rigid translation, both in the inertial
+frame.
+
 Run ``python -m models.case3 [--out DIR] [--t-end T] [--cross-section ring|paper]``.
 """
 
@@ -15,7 +21,7 @@ from .case1 import METHODS
 from .drillstring import build, simulate_case, source_hash
 from .report import case_main, lateral_tip, save_figure, spin_speeds, write_csv
 
-__all__ = ["build", "run", "main", "MODELS", "CASE3_OPTIONS", "source_hash"]
+__all__ = ["build", "run", "main", "MODELS", "CASE3_OPTIONS", "source_hash", "elastic_deflection"]
 
 #: Mode counts (n_x = n_y = n_z, n_r) of the three models.
 MODELS = {18: (4, 2), 14: (3, 1), 12: (2, 2)}
@@ -40,21 +46,21 @@ def run(out_dir="out/case3", t_end=5.0, cross_section="ring", method=None, backe
                                   **{**CASE3_OPTIONS, **options})
         eqs, model = info["equations"], info["model"]
         top, bit = spin_speeds(res, eqs, model.string.section.L)
-        X, _ = lateral_tip(res, model)
-        runs[dof] = dict(t=res.t, top=top, bit=bit, X=X, t_rt=info["t_rt"],
+        u1e = elastic_deflection(res, model)
+        runs[dof] = dict(t=res.t, top=top, bit=bit, u1e=u1e, t_rt=info["t_rt"],
                          build=info["build_time"], nfev=res.nfev)
         backend = info["backend"]
         write_csv(os.path.join(out_dir, f"model_{dof}dof.csv"),
-                  ["t", "omega_top", "omega_bit", "u1e_bit"], zip(res.t, top, bit, X))
+                  ["t", "omega_top", "omega_bit", "u1e_bit"], zip(res.t, top, bit, u1e))
 
-    fig, axes = plt.subplots(3, 1, figsize=(7, 7.5), sharex=True)
+    fig, axes = plt.subplots(3, 1, figsize=(7, 7.5), sharex=True, layout="constrained")
     for dof, r in runs.items():
-        axes[0].plot(r["t"], r["top"], label=f"n_q = {dof}")
+        axes[0].plot(r["t"], r["top"], label=rf"$n_q$ = {dof}")
         axes[1].plot(r["t"], r["bit"])
-        axes[2].plot(r["t"], r["X"] * 1e3)
-    axes[0].set_ylabel("ω₀ [rad/s]")
-    axes[1].set_ylabel("ω_L [rad/s]")
-    axes[2].set_ylabel("u₁ₑ(L) [mm]")
+        axes[2].plot(r["t"], r["u1e"] * 1e3)
+    axes[0].set_ylabel(r"$\omega_0$ [rad/s]")
+    axes[1].set_ylabel(r"$\omega_L$ [rad/s]")
+    axes[2].set_ylabel(r"$u_{1e}(L)$ [mm]")
     axes[2].set_xlabel("time t [s]")
     axes[0].legend(fontsize=8)
     axes[0].set_title(f"Case 3: 18, 14 and 12 DOF ({cross_section} section)")
@@ -65,8 +71,17 @@ def run(out_dir="out/case3", t_end=5.0, cross_section="ring", method=None, backe
                 backend=backend, t_rt={d: r["t_rt"] for d, r in runs.items()},
                 build_time_s={d: r["build"] for d, r in runs.items()},
                 omega_bit_end={d: float(r["bit"][-1]) for d, r in runs.items()},
-                max_u1e={d: float(np.max(np.abs(r["X"]))) for d, r in runs.items()},
+                max_u1e={d: float(np.max(np.abs(r["u1e"]))) for d, r in runs.items()},
                 out_dir=out_dir)
+
+
+def elastic_deflection(result, model, z=None):
+    """``u_1e(z)`` [m] over time: the centre line's deflection at depth ``z``
+    (default the bit) along the axis x₁ of the frame turning with θ."""
+    X, Y = lateral_tip(result, model, z)
+    theta = result["q_string.ds.theta"]
+    x, y = result["q_string.ds.x"], result["q_string.ds.y"]
+    return np.cos(theta) * (X - x) + np.sin(theta) * (Y - y)
 
 
 def format_summary(s):

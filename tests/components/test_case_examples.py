@@ -6,6 +6,7 @@ import os
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -24,6 +25,7 @@ def _run(script, out, *args):
 def test_case1_example_writes_table_and_figures(tmp_path):
     out = _run("drillstring_case1.py", tmp_path, "--t-end", "1.0")
     assert "mean twist at z = L" in out and "t_rt" in out
+    assert "(last 0.2 s)" in out            # the window used: 0.2 t_end for a short run
     for name in ("modal_rms.csv", "twist.csv", "twist.png", "spin.png"):
         assert os.path.getsize(tmp_path / name) > 0
     with open(tmp_path / "modal_rms.csv") as fh:
@@ -40,5 +42,36 @@ def test_case1_example_writes_table_and_figures(tmp_path):
 def test_case2_and_case3_examples_run(tmp_path, script, files):
     out = _run(script, tmp_path, "--t-end", "0.5")
     assert "figures and tables" in out
+    if script == "drillstring_case2.py":
+        assert "mean ω(L)  mean ψ(L) [rad]  Ritz ψ(L) [rad]" in out
+        assert "(means over the last 0.1 s" in out
     for name in files:
         assert os.path.getsize(tmp_path / name) > 0
+
+
+def test_case3_u1e_is_the_deflection_in_the_frame_turning_with_theta(monkeypatch):
+    # The bit deflected 10 mm along inertial y while the string has turned by
+    # 90 degrees about z and moved 1 mm along x: in the turning frame {1} that
+    # is u_1e = 10 mm (and nothing along x_1 from the translation).
+    import numpy as np
+
+    import models.case3 as case3
+    t = np.linspace(0.0, 1.0, 3)
+    states = {"q_string.ds.theta": np.full(3, np.pi / 2), "q_string.ds.x": np.full(3, 1e-3),
+              "q_string.ds.y": np.zeros(3)}
+    monkeypatch.setattr(case3, "lateral_tip",
+                        lambda result, model, z=None: (np.full(3, 1e-3), np.full(3, 1e-2)))
+    u1e = case3.elastic_deflection(states, model=None)
+    np.testing.assert_allclose(u1e, 1e-2, rtol=1e-12)
+    states["q_string.ds.theta"] = np.zeros(3)            # not turned: u_1e = X - x = 0
+    np.testing.assert_allclose(case3.elastic_deflection(states, None), 0.0, atol=1e-18)
+
+
+def test_ritz_twist_of_case2():
+    from components.drillstring import PipeSection
+    from models.case2 import ritz_twist
+    sec = PipeSection()
+    exact = 325.0 * sec.L / (sec.G * sec.I_p)
+    assert ritz_twist(sec, 325.0, 1) == pytest.approx(exact * 8 / np.pi ** 2, rel=1e-14)
+    # The series sum_n 1/(2n-1)^2 tends to pi^2/8: the exact static twist.
+    assert ritz_twist(sec, 325.0, 2000) == pytest.approx(exact, rel=1e-3)
