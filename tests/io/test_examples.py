@@ -21,3 +21,47 @@ def test_example_runs(name, tmp_path):
     assert any(f.endswith(".svg") for f in written)
     assert any(f.endswith(".csv") for f in written)
     assert any(f.endswith(".png") for f in written)
+
+
+def _load_example(name):
+    import importlib.util
+    spec = importlib.util.spec_from_file_location(f"example_{name}",
+                                                  os.path.join(ROOT, "examples", f"{name}.py"))
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_pi_speed_loop_holds_the_set_point_under_load_and_has_the_designed_poles(tmp_path,
+                                                                                capsys):
+    import numpy as np
+
+    from bondgraph import derive_equations
+    from bondgraph.numeric import numeric_model
+    ex = _load_example("dc_motor_pi")
+    ex.main(["--out", str(tmp_path)])
+    assert "final speed 10.0000 rad/s" in capsys.readouterr().out
+    assert {"loop.svg", "states.csv", "speed.png"} <= set(os.listdir(tmp_path))
+    # The loop is linear: the Jacobian of the generated right-hand side has the
+    # roots of the hand-derived characteristic polynomial as eigenvalues.
+    eqs = derive_equations(ex.build())
+    assert eqs.state_names == ("p_La", "p_J", "q_integral")
+    num = numeric_model(eqs)
+    p, u = num.parameter_vector(), np.array([0.0, 0.0])
+    order = [eqs.input_names.index(n) for n in ("omega_sp", "T_load")]
+    A = np.empty((3, 3))
+    for j in range(3):
+        dx = np.zeros(3)
+        dx[j] = 1.0
+        A[:, j] = num.rhs(0.0, dx, u, p) - num.rhs(0.0, np.zeros(3), u, p)
+    La, J, Ra, b, k = ex.LA, ex.J, ex.RA, ex.B, ex.K
+    poly = [La * J, Ra * J + La * b, Ra * b + k * k + k * ex.KP, k * ex.KI]
+    np.testing.assert_allclose(np.sort(np.linalg.eigvals(A).real), np.sort(np.roots(poly).real),
+                               rtol=1e-9)
+    # Steady state under a load torque: the set-point exactly, and the hand-derived
+    # current, voltage and integral (the equilibrium of the generated equations).
+    u = np.empty(2)
+    u[order] = [10.0, 0.02]
+    i, v, q = ex.steady_state(10.0, 0.02)
+    x = np.array([La * i, J * 10.0, q])
+    np.testing.assert_allclose(num.rhs(0.0, x, u, p), 0.0, atol=1e-12)
