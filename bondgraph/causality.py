@@ -17,6 +17,8 @@ constraints that disagree are a *causal conflict*: an error naming the
 elements that imposed them. Nothing here imports numpy or SymPy.
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass, field
 
 import networkx as nx
@@ -24,6 +26,12 @@ import networkx as nx
 from .elements.base import ExactlyOne, Fixed, Free, Gyrate, Preferred, Transfer
 from .elements.twoports import MultiportTF
 from .exceptions import CausalityConflictError
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from .elements.base import Port
+    from .graph import BondGraph, FlatGraph
 
 __all__ = ["assign_causality", "CausalityResult"]
 
@@ -62,11 +70,16 @@ class CausalityResult:
         """The graph version this result was derived from."""
         return self.graph.version
 
-    def port_effort_out(self, port):
-        """True when ``port``'s element sets the effort on its bond."""
+    def port_effort_out(self, port: Port) -> bool:
+        """True when ``port``'s element sets the effort on its bond.
+
+        Parameters
+        ----------
+        port : Port
+        """
         return self.effort_out[port.element.name][port.name]
 
-    def report(self):
+    def report(self) -> str:
         """A readable summary: states, derivative causality, loops, bonds."""
         lines = [f"causality of '{self.graph.name}':",
                  f"  states ({len(self.states)}): {', '.join(self.states) or 'none'}",
@@ -84,8 +97,12 @@ class CausalityResult:
         return self.report()
 
 
-def assign_causality(graph):
+def assign_causality(graph: BondGraph | FlatGraph) -> CausalityResult:
     """Assign causality to every bond of ``graph`` (a BondGraph or FlatGraph).
+
+    Parameters
+    ----------
+    graph : BondGraph or FlatGraph
 
     Returns
     -------

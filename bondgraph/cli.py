@@ -23,6 +23,8 @@ options and its ``source_hash()``, so only the first ``check``, ``equations``
 or ``draw`` of a case builds it.
 """
 
+from __future__ import annotations
+
 import argparse
 import difflib
 import importlib
@@ -35,6 +37,12 @@ import traceback
 
 from .exceptions import BondGraphError, ModelFileError
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable
+    from .graph import BondGraph
+
 __all__ = ["main", "resolve_model", "parse_settings", "did_you_mean"]
 
 
@@ -42,7 +50,7 @@ class _UsageError(Exception):
     """A bad command line (exit status 2)."""
 
 
-def did_you_mean(name, candidates):
+def did_you_mean(name: str, candidates: Iterable[str]) -> str:
     """`` (did you mean 'x'?)`` for the closest of ``candidates`` to ``name``, or ''.
 
     Parameters
@@ -94,10 +102,22 @@ def _is_file_spec(spec):
         or os.path.isfile(spec)
 
 
-def resolve_model(spec, options=None):
-    """The BondGraph named by ``spec``: a model file, a registered case (its
-    ``build(**options)``) or a ``module:function`` factory (called with
-    ``options``)."""
+def resolve_model(spec: str, options: dict | None = None) -> BondGraph:
+    """The BondGraph named by ``spec``.
+
+    Parameters
+    ----------
+    spec : str
+        A model file (``*.json``), a registered case (``"case1"``; its
+        ``build(**options)``, from the model cache after the first call) or a
+        ``module:function`` factory (called with ``options``).
+    options : dict, optional
+        Build options (not for a model file).
+
+    Returns
+    -------
+    BondGraph
+    """
     options = options or {}
     if _is_file_spec(spec) and ":" not in spec.replace(":\\", ""):
         from .export.json_model import load
@@ -241,9 +261,19 @@ def _check_graph(obj, spec):
     return obj
 
 
-def parse_settings(items):
-    """``["t_end=0.5", "mode=fast"]`` -> ``{"t_end": 0.5, "mode": "fast"}``: values
-    are int, float, true/false, none, or else strings."""
+def parse_settings(items: Iterable[str] | None) -> dict:
+    """``["t_end=0.5", "mode=fast"]`` -> ``{"t_end": 0.5, "mode": "fast"}``.
+
+    Parameters
+    ----------
+    items : iterable of str, optional
+        ``name=value`` settings; values are int, float, true/false, none, or
+        else strings.
+
+    Returns
+    -------
+    dict
+    """
     out = {}
     for item in items or ():
         name, sep, text = item.partition("=")
@@ -533,8 +563,19 @@ def _parser():
     return p
 
 
-def main(argv=None):
-    """Run the command line; returns the exit status."""
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line; returns the exit status.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        0 on success, 1 on a library error or causal conflict, 2 on bad arguments.
+    """
     parser = _parser()
     args = parser.parse_args(argv)
     debug = getattr(args, "debug", False)

@@ -36,6 +36,8 @@ variable needs the time derivative of an input, raises
 :class:`~bondgraph.exceptions.UnresolvableError` naming it.
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass, field
 
 import networkx as nx
@@ -46,6 +48,12 @@ from .elements.fields import ICField
 from .elements.storage import _Storage
 from .exceptions import BondGraphError, UnresolvableError
 from .symbols import Input, t as TIME
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from .causality import CausalityResult
+    from .graph import BondGraph, FlatGraph
 
 __all__ = ["StateEquations", "derive_equations"]
 
@@ -79,6 +87,9 @@ class StateEquations:
         ``f_<element>``, ``e_<element>.<port>``; flows inward) and the graph's
         declared outputs.
     causality : CausalityResult
+    bond_values : tuple
+        ``(placeholder, value)`` pairs of the bond variables eliminated while
+        deriving (kept for outputs that refer to them).
     """
     name: str
     time: sympy.Symbol
@@ -118,8 +129,18 @@ class StateEquations:
     def graph_version(self):
         return self.causality.version
 
-    def derivative(self, name):
-        """The right-hand side entry of the state called ``name``."""
+    def derivative(self, name: str) -> sympy.Expr:
+        """The right-hand side entry of the state called ``name``.
+
+        Parameters
+        ----------
+        name : str
+            A state name (``"p_mass"``).
+
+        Returns
+        -------
+        sympy.Expr
+        """
         try:
             return self.rhs[self.state_names.index(name)]
         except ValueError:
@@ -150,7 +171,8 @@ class _PortVars:
     bond: int
 
 
-def derive_equations(graph, causality=None):
+def derive_equations(graph: BondGraph | FlatGraph,
+                     causality: CausalityResult | None = None) -> StateEquations:
     """Derive the state equations of ``graph``.
 
     Parameters

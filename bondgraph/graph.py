@@ -22,6 +22,8 @@ Example
 >>> bg.validate()
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass
 
 from .elements.base import Element, Port, check_name
@@ -32,7 +34,13 @@ __all__ = ["BondGraph", "Bond", "FlatGraph"]
 
 @dataclass(frozen=True)
 class Bond:
-    """A bond from ``tail`` to ``head``: positive power flows tail → head."""
+    """A bond from ``tail`` to ``head``: positive power flows tail → head.
+
+    Attributes
+    ----------
+    tail, head : Port
+        The ports at its ends.
+    """
     tail: Port
     head: Port
 
@@ -62,14 +70,27 @@ class _Unresolved:
 @dataclass(frozen=True)
 class FlatGraph:
     """A flattened snapshot: elements by name (insertion order) and bonds between
-    their ports; sub-model elements are named ``"instance.element"``."""
+    their ports; sub-model elements are named ``"instance.element"``.
+
+    Attributes
+    ----------
+    name : str
+        The graph's name.
+    elements : dict
+        Element name -> element (renamed copies for sub-model elements).
+    bonds : tuple of Bond
+    version : int
+        The :attr:`BondGraph.version` it was taken at.
+    origin : dict
+        Element name -> the sub-model instance path it came from ('' at top level).
+    outputs : dict
+        The graph's declared outputs, name -> expression.
+    """
     name: str
     elements: dict
     bonds: tuple
     version: int
-    #: element name -> the sub-model instance path it came from ('' at top level)
     origin: dict
-    #: the graph's declared outputs
     outputs: dict
 
 
@@ -82,7 +103,7 @@ class BondGraph:
         The model's name (used in reports and generated code).
     """
 
-    def __init__(self, name="model"):
+    def __init__(self, name: str = "model") -> None:
         self.name = check_name(name, "model")
         self._elements = {}
         self._submodels = {}
@@ -93,10 +114,21 @@ class BondGraph:
         self._flat = None
 
     # -- editing --------------------------------------------------------------
-    def add(self, *items, name=None):
+    def add(self, *items: Element | BondGraph, name: str | None = None
+            ) -> Element | BondGraph | tuple:
         """Add elements, or one sub-model (a BondGraph) under ``name``.
 
-        Returns the element (or sub-model) added, or a tuple when several are.
+        Parameters
+        ----------
+        *items : Element or BondGraph
+            Elements, or a single sub-model.
+        name : str, optional
+            The instance name of a sub-model (default its own name).
+
+        Returns
+        -------
+        Element, BondGraph or tuple
+            The element (or sub-model) added, or a tuple when several are.
         """
         if len(items) == 1 and isinstance(items[0], BondGraph):
             sub = items[0]
@@ -122,8 +154,14 @@ class BondGraph:
         if name in self._elements or name in self._submodels:
             raise ValidationError([f"the name '{name}' is already used in '{self.name}'"])
 
-    def remove(self, name):
-        """Remove an element or sub-model and every bond attached to it."""
+    def remove(self, name: str) -> None:
+        """Remove an element or sub-model and every bond attached to it.
+
+        Parameters
+        ----------
+        name : str
+            The element's or sub-model instance's name.
+        """
         if name in self._elements:
             el = self._elements.pop(name)
             self._bonds = [b for b in self._bonds
@@ -139,20 +177,34 @@ class BondGraph:
             raise InvalidPortError(f"'{self.name}' has no element or sub-model '{name}'")
         self._touch()
 
-    def connect(self, tail, head):
+    def connect(self, tail: Port | Element | str, head: Port | Element | str) -> Bond:
         """Bond ``tail`` to ``head`` (positive power from tail to head).
 
-        Ports are Port objects, elements, or strings ``"element"`` /
-        ``"element.port"`` / ``"instance.port"``. An unknown name does not raise
-        here: it is reported, with every other problem, by :meth:`validate`.
+        An unknown name does not raise here: it is reported, with every other
+        problem, by :meth:`validate`.
+
+        Parameters
+        ----------
+        tail, head : Port, Element or str
+            Ports, elements, or strings ``"element"`` / ``"element.port"`` /
+            ``"instance.port"``.
+
+        Returns
+        -------
+        Bond
         """
         bond = Bond(self._resolve(tail), self._resolve(head))
         self._bonds.append(bond)
         self._touch()
         return bond
 
-    def disconnect(self, bond):
-        """Remove a bond returned by :meth:`connect`."""
+    def disconnect(self, bond: Bond) -> None:
+        """Remove a bond returned by :meth:`connect`.
+
+        Parameters
+        ----------
+        bond : Bond
+        """
         try:
             self._bonds.remove(bond)
         except ValueError:
@@ -162,18 +214,34 @@ class BondGraph:
                 p.element._drop_port(p)
         self._touch()
 
-    def expose(self, name, port):
+    def expose(self, name: str, port: Port | str) -> None:
         """Make ``port`` (an internal port, or a junction) reachable from a parent
-        graph as ``"<instance>.<name>"``."""
+        graph as ``"<instance>.<name>"``.
+
+        Parameters
+        ----------
+        name : str
+            The exposed port's name.
+        port : Port or str
+            The internal port (``"element.port"``) or junction it stands for.
+        """
         check_name(name, "exposed port")
         if name in self._exposed:
             raise ValidationError([f"'{self.name}' already exposes a port '{name}'"])
         self._exposed[name] = port if isinstance(port, str) else str(port)
         self._touch()
 
-    def output(self, name, expression):
+    def output(self, name: str, expression: sympy.Expr | float) -> None:
         """Declare a named output: an expression of states, inputs, parameters and
-        time, evaluated along simulated trajectories."""
+        time, evaluated along simulated trajectories.
+
+        Parameters
+        ----------
+        name : str
+            The output's name (``result[name]``).
+        expression : sympy.Expr or number
+            Its value, in the graph's own symbols (e.g. ``bg["J"].state / J``).
+        """
         import sympy
         self._outputs[check_name(name, "output")] = sympy.sympify(expression)
         self._touch()
@@ -273,7 +341,7 @@ class BondGraph:
         return to_svg(self)
 
     # -- validation and flattening -----------------------------------------------
-    def problems(self):
+    def problems(self) -> list[str]:
         """Every structural problem, one line each (empty when valid)."""
         # Unresolvable bond ends are reported together with the dangling and
         # doubly bonded ports of the bonds that did resolve, so that one
@@ -281,13 +349,13 @@ class BondGraph:
         flat, found = self._flatten_collect()
         return found + _structural_problems(flat)
 
-    def validate(self):
+    def validate(self) -> None:
         """Raise :class:`ValidationError` listing every structural problem."""
         found = self.problems()
         if found:
             raise ValidationError(found, header=f"bond graph '{self.name}' is invalid")
 
-    def flatten(self):
+    def flatten(self) -> FlatGraph:
         """A validated :class:`FlatGraph` snapshot of the whole hierarchy."""
         if self._flat is None or self._flat.version != self.version:
             self.validate()

@@ -33,12 +33,20 @@ Examples
 ('p_mass (momentum)', 'q_spring [m]')
 """
 
+from __future__ import annotations
+
 import io
 import os
 
 from matplotlib.figure import Figure
 
 from .exceptions import ParameterError
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from .simulate import SimulationResult
 
 __all__ = ["axis_label", "quantity", "plot", "plot_states", "plot_energy", "save_figure",
            "NotebookFigure"]
@@ -64,8 +72,14 @@ _PREFIXES = (("p_", "momentum"), ("q_", "displacement"), ("e_", "effort"),
              ("f_", "flow"), ("v_", "velocity"))
 
 
-def quantity(name):
-    """The kind of quantity a name stands for (``"momentum"`` for ``p_...``), or ''."""
+def quantity(name: str) -> str:
+    """The kind of quantity a name stands for (``"momentum"`` for ``p_...``), or ''.
+
+    Parameters
+    ----------
+    name : str
+        A state or output name.
+    """
     if name == "H":
         return "energy"
     for prefix, what in _PREFIXES:
@@ -74,8 +88,15 @@ def quantity(name):
     return ""
 
 
-def axis_label(name, units=None):
-    """``"name [unit]"`` when ``units`` has the name, else ``"name (quantity)"``."""
+def axis_label(name: str, units: dict | None = None) -> str:
+    """``"name [unit]"`` when ``units`` has the name, else ``"name (quantity)"``.
+
+    Parameters
+    ----------
+    name : str
+    units : dict, optional
+        Name -> unit.
+    """
     units = units or {}
     if name in units and units[name]:
         return f"{name} [{units[name]}]"
@@ -89,7 +110,9 @@ def _unit_key(name, units):
     return ("quantity", quantity(name) or name)
 
 
-def plot(result, names, units=None, title=None, time_unit="s", path=None, figsize=None):
+def plot(result: SimulationResult, names: str | Sequence[str], units: dict | None = None,
+         title: str | None = None, time_unit: str = "s", path: str | os.PathLike | None = None,
+         figsize: tuple[float, float] | None = None) -> NotebookFigure:
     """Plot named states or outputs of a SimulationResult against time.
 
     Parameters
@@ -143,19 +166,44 @@ def plot(result, names, units=None, title=None, time_unit="s", path=None, figsiz
     return fig
 
 
-def plot_states(result, units=None, title=None, path=None):
-    """Plot every state of ``result`` (see :func:`plot`)."""
+def plot_states(result: SimulationResult, units: dict | None = None, title: str | None = None,
+                path: str | os.PathLike | None = None) -> NotebookFigure:
+    """Plot every state of ``result`` (see :func:`plot`).
+
+    Parameters
+    ----------
+    result, units, title, path
+        As for :func:`plot`.
+    """
     return plot(result, list(result.state_names), units, title, path=path)
 
 
-def plot_energy(result, unit=None, title=None, path=None):
-    """Plot the stored energy ``H`` (see :func:`plot`)."""
+def plot_energy(result: SimulationResult, unit: str | None = None, title: str | None = None,
+                path: str | os.PathLike | None = None) -> NotebookFigure:
+    """Plot the stored energy ``H`` (see :func:`plot`).
+
+    Parameters
+    ----------
+    result, title, path
+        As for :func:`plot`.
+    unit : str, optional
+        The energy's unit (e.g. ``"J"``).
+    """
     return plot(result, ["H"], {"H": unit} if unit else None, title, path=path)
 
 
-def save_figure(fig, path, dpi=150):
+def save_figure(fig: Figure, path: str | os.PathLike, dpi: int = 150) -> str | os.PathLike:
     """Save a matplotlib figure atomically; the format comes from the extension.
-    Returns the path."""
+    Returns the path.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    path : str or path-like
+        ``.png``, ``.pdf``, ``.svg`` or ``.jpg``.
+    dpi : int
+        Resolution [dots per inch].
+    """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from .results import atomic_write
     ext = os.path.splitext(os.fspath(path))[1].lower().lstrip(".")

@@ -17,9 +17,17 @@ Examples
 [0, 1, 2]
 """
 
+from __future__ import annotations
+
 import sys
 
 from .exceptions import MissingDependencyError
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable, Iterator
+    from .simulate import SimulationResult
 
 __all__ = ["simulate", "track", "bar", "DELAY"]
 
@@ -67,9 +75,22 @@ class _Silent:
         return False
 
 
-def bar(total=None, desc=None, progress=None, unit="it"):
+def bar(total: float | None = None, desc: str | None = None, progress: bool | None = None,
+        unit: str = "it") -> object:
     """A progress bar (a tqdm object, or a silent stand-in; see the module docstring).
-    Use as a context manager; call ``update(n)``."""
+    Use as a context manager; call ``update(n)``.
+
+    Parameters
+    ----------
+    total : float, optional
+        The count (or simulated time [s]) at completion.
+    desc : str, optional
+        The bar's label.
+    progress : bool or None
+        True: a bar (tqdm required); False: none; None: a bar on a terminal.
+    unit : str
+        What is counted.
+    """
     tqdm = _tqdm(progress)
     if tqdm is None:
         return _Silent()
@@ -77,8 +98,20 @@ def bar(total=None, desc=None, progress=None, unit="it"):
                 leave=False, dynamic_ncols=True)
 
 
-def track(iterable, desc=None, total=None, progress=None):
-    """Iterate over ``iterable`` (a batch of runs) with a progress bar."""
+def track(iterable: Iterable, desc: str | None = None, total: int | None = None,
+          progress: bool | None = None) -> Iterator:
+    """Iterate over ``iterable`` (a batch of runs) with a progress bar.
+
+    Parameters
+    ----------
+    iterable : iterable
+    desc : str, optional
+        The bar's label.
+    total : int, optional
+        Its length (default ``len(iterable)`` when it has one).
+    progress : bool or None
+        As for :func:`bar`.
+    """
     if total is None and hasattr(iterable, "__len__"):
         total = len(iterable)
     with bar(total, desc, progress, unit="run") as b:
@@ -110,11 +143,17 @@ class _TrackedModel:
         return getattr(self._model, name)
 
 
-def simulate(model, t_span, *args, progress=None, backend="numpy", **kwargs):
+def simulate(model: object, t_span: tuple[float, float], *args,
+             progress: bool | None = None, backend: str = "numpy",
+             **kwargs) -> SimulationResult:
     """:func:`bondgraph.simulate.simulate` with a progress bar over simulated time.
 
-    Arguments are those of :func:`bondgraph.simulate.simulate`, plus
-    ``progress`` (see the module docstring).
+    Parameters
+    ----------
+    model, t_span, *args, backend, **kwargs
+        As for :func:`bondgraph.simulate.simulate`.
+    progress : bool or None
+        As for :func:`bar` (see the module docstring).
     """
     from .simulate import simulate as _simulate
     if _tqdm(progress) is None:

@@ -19,6 +19,8 @@ Examples
 'done'
 """
 
+from __future__ import annotations
+
 import contextlib
 import os
 import tempfile
@@ -27,12 +29,22 @@ import numpy as np
 
 from .exceptions import MissingDependencyError, ModelFileError, ParameterError
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from typing import ContextManager
+
+    import pandas
+    from .simulate import SimulationResult
+
 __all__ = ["atomic_write", "columns", "to_dataframe", "to_csv", "to_npz", "read_csv",
            "read_npz"]
 
 
 @contextlib.contextmanager
-def atomic_write(path, mode="w", encoding=None):
+def atomic_write(path: str | os.PathLike, mode: str = "w",
+                 encoding: str | None = None) -> ContextManager:
     """Open a temporary file next to ``path``; on success it replaces ``path``.
 
     Parameters
@@ -83,7 +95,8 @@ def _file_mode(path):
         return 0o666 & ~mask
 
 
-def columns(result, names=None, energy=False):
+def columns(result: SimulationResult, names: Sequence[str] | None = None,
+            energy: bool = False) -> dict:
     """Time, states and the named outputs of a SimulationResult, as an ordered
     dict of 1-D arrays (``"t"`` first).
 
@@ -109,8 +122,14 @@ def columns(result, names=None, energy=False):
     return out
 
 
-def to_dataframe(result, names=None, energy=False):
+def to_dataframe(result: SimulationResult, names: Sequence[str] | None = None,
+                 energy: bool = False) -> pandas.DataFrame:
     """A pandas DataFrame indexed by time ``t`` with one column per name.
+
+    Parameters
+    ----------
+    result, names, energy
+        As for :func:`columns`.
 
     Raises
     ------
@@ -135,9 +154,17 @@ def _write_csv(fh, header, data):
         fh.write(",".join(repr(float(v)) for v in row) + "\n")
 
 
-def to_csv(result, path, names=None, energy=False):
+def to_csv(result: SimulationResult, path: str | os.PathLike,
+           names: Sequence[str] | None = None, energy: bool = False) -> str | os.PathLike:
     """Write time, states (or ``names``) and optionally ``H`` to a CSV file,
-    atomically; the header row holds the names. Returns the path."""
+    atomically; the header row holds the names. Returns the path.
+
+    Parameters
+    ----------
+    result, names, energy
+        As for :func:`columns`.
+    path : str or path-like
+    """
     cols = columns(result, names, energy)
     for n in cols:
         if "," in n or "\n" in n:
@@ -148,9 +175,17 @@ def to_csv(result, path, names=None, energy=False):
     return path
 
 
-def to_npz(result, path, names=None, energy=False):
+def to_npz(result: SimulationResult, path: str | os.PathLike,
+           names: Sequence[str] | None = None, energy: bool = False) -> str | os.PathLike:
     """Write the columns of :func:`columns` to a NumPy ``.npz`` archive,
-    atomically, plus ``state_names``. Returns the path."""
+    atomically, plus ``state_names``. Returns the path.
+
+    Parameters
+    ----------
+    result, names, energy
+        As for :func:`columns`.
+    path : str or path-like
+    """
     cols = columns(result, names, energy)
     arrays = dict(cols)
     arrays["state_names"] = np.array(result.state_names, dtype=str)
@@ -159,8 +194,13 @@ def to_npz(result, path, names=None, energy=False):
     return path
 
 
-def read_csv(path):
-    """Read a CSV file written by :func:`to_csv` into a dict of arrays."""
+def read_csv(path: str | os.PathLike) -> dict:
+    """Read a CSV file written by :func:`to_csv` into a dict of arrays.
+
+    Parameters
+    ----------
+    path : str or path-like
+    """
     path = os.fspath(path)
     try:
         with open(path, encoding="utf-8") as fh:
@@ -175,7 +215,12 @@ def read_csv(path):
     return {name: data[:, i] for i, name in enumerate(header)}
 
 
-def read_npz(path):
-    """Read an archive written by :func:`to_npz` into a dict of arrays."""
+def read_npz(path: str | os.PathLike) -> dict:
+    """Read an archive written by :func:`to_npz` into a dict of arrays.
+
+    Parameters
+    ----------
+    path : str or path-like
+    """
     with np.load(os.fspath(path), allow_pickle=False) as data:
         return {k: data[k] for k in data.files}

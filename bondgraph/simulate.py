@@ -5,11 +5,18 @@ Solver options pass through unchanged; a failed integration raises
 False); results are indexed by state, output or ``"H"``.
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .exceptions import ParameterError, SimulationError
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
 
 __all__ = ["simulate", "SimulationResult"]
 
@@ -20,6 +27,27 @@ class SimulationResult:
 
     ``result["p_J1"]`` is a state, ``result["H"]`` the stored energy and
     ``result["e_R1"]`` an output, all as arrays over ``result.t``.
+
+    Attributes
+    ----------
+    t : numpy.ndarray
+        Times [s], shape ``(n_t,)``.
+    x : numpy.ndarray
+        States, shape ``(n_states, n_t)``, rows in ``state_names`` order.
+    state_names : tuple of str
+    success : bool
+    message : str
+        The solver's message.
+    nfev : int
+        Right-hand side evaluations.
+    model : NumericModel
+        The model simulated (outputs are evaluated with it).
+    parameters : numpy.ndarray
+        The parameter vector used.
+    inputs : callable
+        ``u(t)``, the input vector function used.
+    solver : object
+        The solver's own result (``solver.path`` tells which loop ran).
     """
     t: np.ndarray
     x: np.ndarray
@@ -59,8 +87,19 @@ class SimulationResult:
                                                    self.parameters))
         return self._cache[name]
 
-    def evaluate(self, names):
-        """Several outputs at once (one generated function for all)."""
+    def evaluate(self, names: Sequence[str]) -> dict:
+        """Several outputs at once (one generated function for all).
+
+        Parameters
+        ----------
+        names : sequence of str
+            States, outputs or ``"H"``.
+
+        Returns
+        -------
+        dict
+            Name -> array over ``t``.
+        """
         todo = [n for n in names if n not in self._cache and n not in self.state_names]
         if todo:
             self._cache.update(self.model.evaluate(todo, self.t, self.x, self.inputs,
@@ -72,16 +111,19 @@ class SimulationResult:
         """Stored energy H along the trajectory."""
         return self["H"]
 
-    def to_dict(self):
+    def to_dict(self) -> dict:
         """States and time as a dict of arrays."""
         out = {"t": self.t}
         out.update({n: self.x[i] for i, n in enumerate(self.state_names)})
         return out
 
 
-def simulate(model, t_span, x0=None, inputs=None, params=None, method="RK45",
-             t_eval=None, rtol=1e-6, atol=1e-9, raise_on_failure=True, backend="numpy",
-             solver="auto", **options):
+def simulate(model: object, t_span: tuple[float, float],
+             x0: dict | Sequence[float] | None = None, inputs: dict | None = None,
+             params: dict | None = None, method: str = "RK45",
+             t_eval: Sequence[float] | None = None,
+             rtol: float = 1e-6, atol: float = 1e-9, raise_on_failure: bool = True,
+             backend: str = "numpy", solver: str = "auto", **options) -> SimulationResult:
     """Integrate a model over ``t_span``.
 
     Parameters

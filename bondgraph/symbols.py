@@ -9,6 +9,8 @@ Everything free in an element's expressions is classified by kind:
   element that created it or at simulation time.
 """
 
+from __future__ import annotations
+
 import math
 import numbers
 
@@ -31,19 +33,46 @@ class Input(sympy.Symbol):
     """
 
 
-def inputs(names):
-    """Create several inputs at once: ``u1, u2 = inputs("u1 u2")``."""
+def inputs(names: str) -> tuple[Input, ...]:
+    """Create several inputs at once: ``u1, u2 = inputs("u1 u2")``.
+
+    Parameters
+    ----------
+    names : str
+        Names separated by spaces or commas.
+
+    Returns
+    -------
+    tuple of Input
+    """
     return tuple(Input(n) for n in names.replace(",", " ").split())
 
 
-def as_parameter(value, symbol_name, element, what, positive=False, nonzero=False):
+def as_parameter(value: float | str | sympy.Expr, symbol_name: str, element: str, what: str, positive: bool = False,
+                 nonzero: bool = False) -> tuple[sympy.Expr, dict]:
     """Turn a user-given parameter into a SymPy expression.
 
     A number becomes a named parameter symbol (``symbol_name``) whose default
     value is recorded, so that a parameter study needs no rebuild; a string
     becomes a symbol of that name; a SymPy expression is taken as it is.
 
-    Returns ``(expression, defaults)``.
+    Parameters
+    ----------
+    value : number, str or sympy.Expr
+        What the user gave (in the element's units).
+    symbol_name : str
+        The parameter symbol's name for a number (``"C_spring"``).
+    element : str
+        The element's name, for error messages.
+    what : str
+        The parameter's role (``"compliance"``), for error messages.
+    positive, nonzero : bool
+        Require a number > 0 / != 0.
+
+    Returns
+    -------
+    (sympy.Expr, dict)
+        The expression and ``{symbol: default}`` for a number (else empty).
     """
     if isinstance(value, sympy.Basic):
         if value.is_number:

@@ -14,10 +14,17 @@ Bottom damping: ``T_f = R_f (θ̇ + ψ̇(L))`` on the *absolute* speed at the bi
 give no steady torque and no steady twist, contradicting its Fig. 6.
 """
 
+from __future__ import annotations
+
 import numpy as np
 
 from bondgraph import R
 from bondgraph.exceptions import ParameterError
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from components.drillstring import DrillString
 
 __all__ = ["add_modal_damping", "add_bottom_damping", "PAPER_RATIOS"]
 
@@ -44,11 +51,20 @@ def _ratios(string, ratios):
     return xi
 
 
-def add_modal_damping(string, ratios=None):
+def add_modal_damping(string: DrillString, ratios: dict | None = None) -> np.ndarray:
     """Add ``R_i`` on every elastic coordinate of ``string`` (named ``zeta_<coord>``).
 
-    ``ratios`` maps ``"x"``, ``"y"``, ``"z"``, ``"psi"`` to a ratio or a sequence
-    of ratios per mode; default :data:`PAPER_RATIOS`.
+    Parameters
+    ----------
+    string : DrillString
+    ratios : dict, optional
+        Maps ``"x"``, ``"y"``, ``"z"``, ``"psi"`` to a damping ratio [-] or a
+        sequence of ratios per mode; default :data:`PAPER_RATIOS`.
+
+    Returns
+    -------
+    numpy.ndarray
+        The damping coefficients of the elastic coordinates, in their order.
     """
     ratios = dict(PAPER_RATIOS if ratios is None else ratios)
     unknown = set(ratios) - {"x", "y", "z", "psi"}
@@ -64,8 +80,22 @@ def add_modal_damping(string, ratios=None):
     return coeffs
 
 
-def add_bottom_damping(string, R_f=65.0, z=None):
-    """Viscous torque ``−R_f (θ̇ + ψ̇(z))`` at the bit (``z = L`` by default)."""
+def add_bottom_damping(string: DrillString, R_f: float = 65.0, z: float | None = None) -> str:
+    """Viscous torque ``−R_f (θ̇ + ψ̇(z))`` at the bit (``z = L`` by default).
+
+    Parameters
+    ----------
+    string : DrillString
+    R_f : float
+        Damping coefficient [N·m·s/rad].
+    z : float, optional
+        Depth [m] (default the bit, ``L``).
+
+    Returns
+    -------
+    str
+        The spin port the damper is bonded to.
+    """
     if not isinstance(R_f, (int, float)) or not np.isfinite(R_f) or R_f < 0:
         raise ParameterError(f"bottom damping: R_f={R_f!r}; expected a number >= 0 "
                              f"[N·m·s/rad]")

@@ -12,10 +12,18 @@ the rigid z-translation is in equilibrium at ``z = 0``::
                                                    └─ Se: −W  (upward)
 """
 
+from __future__ import annotations
+
 import math
 
 from bondgraph import C, R, Se
 from bondgraph.exceptions import ParameterError
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from components.drillstring import DrillString
 
 __all__ = ["add_top_support", "DEFAULT_STIFFNESS", "DEFAULT_DAMPING"]
 
@@ -27,13 +35,31 @@ DEFAULT_STIFFNESS = 1.0e7
 DEFAULT_DAMPING = 1.0e5
 
 
-def add_top_support(string, stiffness=DEFAULT_STIFFNESS, damping=DEFAULT_DAMPING,
-                    hook_load=True, axes=("x", "y", "z")):
+def add_top_support(string: DrillString, stiffness: float = DEFAULT_STIFFNESS,
+                    damping: float = DEFAULT_DAMPING, hook_load: bool = True,
+                    axes: Sequence[str] = ("x", "y", "z")) -> DrillString:
     """Add the top support to a :class:`~components.drillstring.DrillString`.
 
     The elements are added inside the string's sub-model, on the coordinate
     junctions of ``x``, ``y``, ``z`` (the top point is ``r``), named
     ``support_k<axis>``, ``support_c<axis>`` and ``hook``.
+
+    Parameters
+    ----------
+    string : DrillString
+    stiffness : float
+        Spring stiffness per axis [N/m] (0: none).
+    damping : float
+        Damper per axis [N·s/m] (0: none).
+    hook_load : bool
+        Hold the string's weight with a constant force on ``z`` [N].
+    axes : sequence of str
+        Which of ``"x"``, ``"y"``, ``"z"`` are supported.
+
+    Returns
+    -------
+    DrillString
+        ``string``, with the support added.
     """
     for pname, value in (("stiffness", stiffness), ("damping", damping)):
         if not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:

@@ -18,35 +18,74 @@ The forces act at the centre line through ``Γ(z_i, q)`` (eqs. 26, 29) — no
 ``l_c = 0.1 m``, ``k_c = 2.5e6 N/m^{3/2}``.
 """
 
+from __future__ import annotations
+
 import numpy as np
 import sympy
 
 from bondgraph import MSe
 from bondgraph.exceptions import ParameterError
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from components.drillstring import DrillString
+
 __all__ = ["WallContact", "add_wall_contact", "default_contact_depths"]
 
 
-def default_contact_depths(L, first=300.0, count=8):
-    """``count`` depths evenly from ``first`` to ``L`` (the paper's 8 points)."""
+def default_contact_depths(L: float, first: float = 300.0, count: int = 8) -> tuple:
+    """``count`` depths evenly from ``first`` to ``L`` (the paper's 8 points).
+
+    Parameters
+    ----------
+    L : float
+        String length [m].
+    first : float
+        The first depth [m].
+    count : int
+        How many points.
+    """
     return tuple(float(z) for z in np.linspace(first, L, count))
 
 
 class WallContact(MSe):
     """The contact force on one axis at one point: a modulated effort source
     whose effort is the wall's force on the string, an expression of the
-    string's states."""
+    string's states.
+
+    Parameters
+    ----------
+    name : str
+    force : sympy.Expr
+        The force [N], in the string's state symbols.
+    """
     kind = "MSe"
 
     def __init__(self, name, force):
         super().__init__(name, force)
 
 
-def add_wall_contact(string, depths=None, clearance=0.1, stiffness=2.5e6, shape="axis"):
+def add_wall_contact(string: DrillString, depths: Sequence[float] | None = None,
+                     clearance: float = 0.1, stiffness: float = 2.5e6,
+                     shape: str = "axis") -> tuple:
     """Add Hertzian contact at ``depths`` [m] to a DrillString; returns the depths.
 
     Each point gets a 2-axis transformer ``contact<i>`` and two
     :class:`WallContact` sources ``wall<i>_x``, ``wall<i>_y``.
+
+    Parameters
+    ----------
+    string : DrillString
+    depths : sequence of float, optional
+        Contact depths [m]; default :func:`default_contact_depths`.
+    clearance : float
+        Radial clearance ``l_c`` to the wall [m].
+    stiffness : float
+        Hertzian stiffness ``k_c`` [N/m^1.5].
+    shape : {"axis", "radial"}
+        Contact law per axis, or on the radial distance.
     """
     L = string.section.L
     depths = default_contact_depths(L) if depths is None else tuple(depths)

@@ -30,13 +30,15 @@ Examples
 6
 """
 
+from __future__ import annotations
+
 from bondgraph import C, I, BondGraph, One, Zero
 from bondgraph.exceptions import ParameterError
 
 __all__ = ["torsional_chain"]
 
 
-def torsional_chain(N, k=1.0, J=1.0):
+def torsional_chain(N: int, k: float = 1.0, J: float = 1.0) -> BondGraph:
     """A fixed-free torsional chain of ``N`` segments (stiffness ``k``, inertia ``J``).
 
     Parameters

@@ -12,13 +12,26 @@ conflict); :func:`linked` is a hierarchical model (two instances of one
 spring-mass sub-model).
 """
 
+from __future__ import annotations
+
 from bondgraph import C, BondGraph, I, One, R, Se, Zero
 
 __all__ = ["msd", "conflict", "spring_mass", "linked"]
 
 
-def msd(m=1.0, k=4.0, b=0.5, F=1.0):
+def msd(m: float = 1.0, k: float = 4.0, b: float = 0.5, F: float = 1.0) -> BondGraph:
     """Mass-spring-damper driven by a constant force ``F``.
+
+    Parameters
+    ----------
+    m : float
+        Mass [kg].
+    k : float
+        Spring stiffness [N/m].
+    b : float
+        Damping [N·s/m].
+    F : float
+        Force [N].
 
     States ``p_mass`` (momentum) and ``q_spring`` (extension);
     ``dp/dt = F - k q - b p/m``, ``dq/dt = p/m``.
@@ -32,7 +45,7 @@ def msd(m=1.0, k=4.0, b=0.5, F=1.0):
     return bg
 
 
-def conflict():
+def conflict() -> BondGraph:
     """Two effort sources on one 0-junction: causality cannot be assigned."""
     bg = BondGraph("conflict")
     bg.add(Se("E1", 1.0), Se("E2", 2.0), Zero("node"), R("load", 1.0))
@@ -42,9 +55,17 @@ def conflict():
     return bg
 
 
-def spring_mass(m=1.0, k=1.0):
+def spring_mass(m: float = 1.0, k: float = 1.0) -> BondGraph:
     """A sub-model: a mass on a 1-junction, a spring behind it; exposes ``drive``
-    (the mass's velocity junction) and ``tip`` (the spring's far end)."""
+    (the mass's velocity junction) and ``tip`` (the spring's far end).
+
+    Parameters
+    ----------
+    m : float
+        Mass [kg].
+    k : float
+        Spring stiffness [N/m].
+    """
     sub = BondGraph("spring_mass")
     sub.add(One("v"), I("mass", m), Zero("f"), C("spring", 1.0 / k))
     sub.connect("v", "mass")
@@ -55,7 +76,7 @@ def spring_mass(m=1.0, k=1.0):
     return sub
 
 
-def linked():
+def linked() -> BondGraph:
     """Two spring-mass sub-models in series, driven by a force, damped at the tip."""
     bg = BondGraph("linked")
     bg.add(Se("F", 1.0), R("damper", 0.2))

@@ -22,6 +22,8 @@ centre-line position of the bit, the drive's gains and inputs) is stored with
 the equations in a :class:`CaseModel`.
 """
 
+from __future__ import annotations
+
 import hashlib
 import time
 from pathlib import Path
@@ -48,9 +50,17 @@ DEFAULTS = dict(
 )
 
 
-def section_for(cross_section="ring", parameters="geometry"):
+def section_for(cross_section: str | float = "ring", parameters: str = "geometry") -> PipeSection:
     """The pipe section: wall from the diameters (``"geometry"``, default) or the
-    printed Table 1 wall (``"paper_table1"``, physics note 3)."""
+    printed Table 1 wall (``"paper_table1"``, physics note 3).
+
+    Parameters
+    ----------
+    cross_section : {"ring", "paper"} or float
+        The mass distribution (physics note 5), or an eccentricity [m].
+    parameters : {"geometry", "paper_table1"}
+        The wall-thickness preset.
+    """
     if parameters == "geometry":
         return PipeSection(cross_section=cross_section)
     if parameters == "paper_table1":
@@ -58,10 +68,10 @@ def section_for(cross_section="ring", parameters="geometry"):
     raise ParameterError(f"parameters={parameters!r}; expected 'geometry' or 'paper_table1'")
 
 
-def build(**options):
+def build(**options) -> BondGraph:
     """Assemble the drill-string model.
 
-    Options (see :data:`DEFAULTS`): mode counts ``n_x, n_y, n_z, n_r``;
+    ``**options`` (see :data:`DEFAULTS`): mode counts ``n_x, n_y, n_z, n_r``;
     ``cross_section`` ("ring", "paper" or an eccentricity in m); ``rotation``
     ("exact", "taylor"); ``parameters`` ("geometry", "paper_table1");
     ``gravity``, ``contact``, ``damping`` (bool); ``contact_shape`` ("axis",
@@ -101,8 +111,19 @@ def build(**options):
     return model
 
 
-def derive(model):
-    """State equations of a built model, with the time it took."""
+def derive(model: BondGraph) -> tuple:
+    """State equations of a built model, with the time it took.
+
+    Parameters
+    ----------
+    model : BondGraph
+        From :func:`build`.
+
+    Returns
+    -------
+    (StateEquations, float)
+        The equations and the seconds spent.
+    """
     t0 = time.perf_counter()
     eqs = derive_equations(model)
     return eqs, time.perf_counter() - t0
@@ -118,7 +139,7 @@ SOURCE_FILES = ("components/**/*.py", "bondgraph/equations.py", "bondgraph/causa
 _SOURCE_HASH = None
 
 
-def source_hash():
+def source_hash() -> str:
     """SHA-256 (hex, 16 digits) of :data:`SOURCE_FILES`, by path and content."""
     global _SOURCE_HASH
     if _SOURCE_HASH is None:
@@ -132,7 +153,7 @@ def source_hash():
     return _SOURCE_HASH
 
 
-def default_backend():
+def default_backend() -> str:
     """``"compiled"`` when a C compiler is found, else ``"numpy"``.
 
     The compiled backend agrees with numpy to 1e-12 (tests), needs no package
@@ -194,6 +215,17 @@ class CaseModel:
     ``drive.inputs()`` and ``options`` as on the graph of :func:`build`;
     ``graph`` builds the graph itself on first use (seconds: it runs
     ``string_energy``).
+
+    Parameters
+    ----------
+    options : dict
+        The build options.
+    string : object
+        Stands for the string (``section``, ``position(z)``).
+    drive : object or None
+        Stands for the top drive (``gains``, ``inputs()``).
+    graph : BondGraph, optional
+        The graph, when it was built in this process.
     """
 
     def __init__(self, options, string, drive, graph=None):
@@ -231,7 +263,8 @@ def _key_options(o):
     return out
 
 
-def load(backend="auto", use_cache=True, cache_root=None, jacobian="fd1", **options):
+def load(backend: str | bool = "auto", use_cache: bool = True,
+         cache_root: str | None = None, jacobian: str = "fd1", **options) -> tuple:
     """Build (or load from the cache) the drill-string model of ``options``.
 
     Parameters
@@ -310,15 +343,32 @@ def load(backend="auto", use_cache=True, cache_root=None, jacobian="fd1", **opti
 load.last = {}
 
 
-def simulate_case(t_end=20.0, method="RK45", rtol=1e-6, atol=1e-8, t_eval=None,
-                  backend="auto", params=None, use_cache=True, solver="auto", jacobian="fd1",
-                  **options):
+def simulate_case(t_end: float = 20.0, method: str = "RK45", rtol: float = 1e-6,
+                  atol: float = 1e-8, t_eval: np.ndarray | None = None, backend: str = "auto",
+                  params: dict | None = None, use_cache: bool = True, solver: str = "auto",
+                  jacobian: str = "fd1", **options) -> tuple:
     """Load (cached) or build the model and simulate from rest; returns ``(result, info)``.
 
     ``info`` holds the model (a :class:`CaseModel`), equations, numeric model,
     build (or load) and run wall times and the real-time ratio
-    ``t_rt = wall time / simulated time`` (physics note 14). ``backend="auto"``
-    is the compiled backend when a C compiler is found, else numpy.
+    ``t_rt = wall time / simulated time`` (physics note 14).
+
+    Parameters
+    ----------
+    t_end : float
+        Simulated time [s].
+    method, rtol, atol, solver
+        As for :func:`bondgraph.simulate.simulate`.
+    t_eval : array_like, optional
+        Output times [s]; default 50 per second.
+    backend : {"auto", "compiled", "numpy"}
+        ``"auto"``: compiled when a C compiler is found, else numpy.
+    params : dict, optional
+        Parameter values overriding the defaults.
+    use_cache, jacobian
+        As for :func:`load`.
+    **options
+        Build options, as for :func:`build`.
     """
     from bondgraph.simulate import simulate
     t0 = time.perf_counter()

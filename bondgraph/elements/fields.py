@@ -73,7 +73,17 @@ class _Field(Element):
 
 
 class CField(_Field):
-    """Capacitive field with energy ``H(q)``; ``energy=lambda q: ...``."""
+    """Capacitive field with energy ``H(q)``; ``energy=lambda q: ...``.
+
+    Parameters
+    ----------
+    name : str
+    coords : sequence of str
+        The coordinate (port) names; the states are ``q_<name>.<coord>``.
+    energy : callable or sympy.Expr
+        ``H(q)`` [J]: a function of the list of states, or an expression in
+        symbols named as ``coords``.
+    """
     kind = "C-field"
 
     def __init__(self, name, coords, energy):
@@ -98,7 +108,17 @@ class CField(_Field):
 
 
 class IField(_Field):
-    """Inertial field with energy ``H(p)``; ``energy=lambda p: ...``."""
+    """Inertial field with energy ``H(p)``; ``energy=lambda p: ...``.
+
+    Parameters
+    ----------
+    name : str
+    coords : sequence of str
+        The coordinate (port) names; the states are ``p_<name>.<coord>``.
+    energy : callable or sympy.Expr
+        ``H(p)`` [J]: a function of the list of states, or an expression in
+        symbols named as ``coords``.
+    """
     kind = "I-field"
 
     def __init__(self, name, coords, energy):

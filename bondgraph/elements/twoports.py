@@ -42,7 +42,14 @@ class _TwoPort(Element):
 
 
 class TF(_TwoPort):
-    """Transformer: ``f₂ = n f₁``, ``e₁ = n e₂``."""
+    """Transformer: ``f₂ = n f₁``, ``e₁ = n e₂``.
+
+    Parameters
+    ----------
+    name : str
+    modulus : number, str or sympy.Expr
+        ``n`` (flow ratio port 2 / port 1); a number becomes the parameter ``n_<name>``.
+    """
     kind = "TF"
     _prefix = "n"
 
@@ -58,7 +65,14 @@ class TF(_TwoPort):
 
 
 class GY(_TwoPort):
-    """Gyrator: ``e₁ = r f₂``, ``e₂ = r f₁``."""
+    """Gyrator: ``e₁ = r f₂``, ``e₂ = r f₁``.
+
+    Parameters
+    ----------
+    name : str
+    modulus : number, str or sympy.Expr
+        ``r`` (effort per flow, e.g. N·m/A); a number becomes the parameter ``r_<name>``.
+    """
     kind = "GY"
     _prefix = "r"
 
@@ -74,13 +88,27 @@ class GY(_TwoPort):
 
 
 class MTF(TF):
-    """Modulated transformer: ``n`` may depend on states, inputs and time."""
+    """Modulated transformer: ``n`` may depend on states, inputs and time.
+
+    Parameters
+    ----------
+    name : str
+    modulus : number, str or sympy.Expr
+        ``n`` (an expression of states, inputs and time); a number becomes the parameter ``n_<name>``.
+    """
     kind = "MTF"
     modulated = True
 
 
 class MGY(GY):
-    """Modulated gyrator: ``r`` may depend on states, inputs and time."""
+    """Modulated gyrator: ``r`` may depend on states, inputs and time.
+
+    Parameters
+    ----------
+    name : str
+    modulus : number, str or sympy.Expr
+        ``r`` (an expression of states, inputs and time); a number becomes the parameter ``r_<name>``.
+    """
     kind = "MGY"
     modulated = True
 

@@ -47,6 +47,8 @@ Examples
 2
 """
 
+from __future__ import annotations
+
 import math
 import os
 import shlex
@@ -59,6 +61,12 @@ from xml.sax.saxutils import escape, quoteattr
 import networkx as nx
 
 from ..exceptions import BondGraphError, ParameterError
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from ..graph import BondGraph
 
 __all__ = ["to_svg", "draw", "render", "scene", "Scene", "LAYOUTS"]
 
@@ -124,8 +132,27 @@ class _Signal:
 
 @dataclass
 class Scene:
-    """What a drawing shows: nodes with positions, bonds, signal links and
-    sub-model groups (``path -> model name``), in pixels."""
+    """What a drawing shows, laid out, in pixels.
+
+    Attributes
+    ----------
+    name : str
+        The graph's name.
+    nodes : dict
+        Node id -> node (``label``, ``kind``, ``group``, centre ``x``, ``y``, ``size``).
+    bonds : list
+        Bonds (``tail``, ``head``, ``tail_sets``, ``derivative``, ``route``).
+    groups : dict
+        Sub-model instance path -> model name (the clusters).
+    note : str
+        Why causality is not drawn, if it is not.
+    width, height : float
+        Size of the drawing [px].
+    signals : list
+        Signal links (``source``, ``target``, ``route``, ``implicit``).
+    layout : str
+        The layout that was used.
+    """
     name: str
     nodes: dict
     bonds: list
@@ -138,8 +165,15 @@ class Scene:
 
 
 # -- what to draw --------------------------------------------------------------------
-def scene(graph, expand=False, causality=True, layout="auto", signals=None):
-    """The laid-out :class:`Scene` of ``graph`` (see :func:`to_svg`)."""
+def scene(graph: BondGraph, expand: bool = False, causality: bool = True, layout: str = "auto",
+          signals: Sequence | None = None) -> Scene:
+    """The laid-out :class:`Scene` of ``graph``.
+
+    Parameters
+    ----------
+    graph, expand, causality, layout, signals
+        As for :func:`to_svg`.
+    """
     if layout not in LAYOUTS:
         raise ParameterError(f"layout {layout!r}; expected one of {', '.join(LAYOUTS)}")
     sc = _expanded(graph, causality) if expand else _collapsed(graph, causality)
@@ -667,7 +701,8 @@ def _svg_points(points):
     return " ".join(f"{x:.1f},{y:.1f}" for x, y in points)
 
 
-def to_svg(graph, expand=False, causality=True, layout="auto", signals=None):
+def to_svg(graph: BondGraph, expand: bool = False, causality: bool = True,
+           layout: str = "auto", signals: Sequence | None = None) -> str:
     """The SVG text of a drawing of ``graph``.
 
     Parameters
@@ -718,7 +753,9 @@ def _svg(sc):
     return "\n".join(out) + "\n"
 
 
-def draw(graph, path, expand=False, causality=True, layout="auto", dpi=150, signals=None):
+def draw(graph: BondGraph, path: str | os.PathLike, expand: bool = False,
+         causality: bool = True, layout: str = "auto", dpi: int = 150,
+         signals: Sequence | None = None) -> str | os.PathLike:
     """Draw ``graph`` into a file.
 
     Parameters
@@ -747,7 +784,7 @@ def _check_extension(path):
     return ext
 
 
-def render(sc, path, dpi=150):
+def render(sc: Scene, path: str | os.PathLike, dpi: int = 150) -> str | os.PathLike:
     """Write a laid-out :class:`Scene` (from :func:`scene`) into a file.
 
     Parameters

@@ -47,6 +47,8 @@ Examples
 True
 """
 
+from __future__ import annotations
+
 import json
 import os
 
@@ -253,8 +255,12 @@ def _type_name(el):
 
 
 # -- saving -------------------------------------------------------------------------
-def to_dict(graph):
+def to_dict(graph: BondGraph) -> dict:
     """The model-file content of ``graph`` as a JSON-ready dict.
+
+    Parameters
+    ----------
+    graph : BondGraph
 
     Raises
     ------
@@ -344,8 +350,13 @@ def _end_text(end, path, k, bond):
                          f"'{end}': {getattr(end, 'problem', 'unknown port')}")
 
 
-def dumps(graph):
-    """The model file text of ``graph`` (deterministic: sorted keys, two-space indent)."""
+def dumps(graph: BondGraph) -> str:
+    """The model file text of ``graph`` (deterministic: sorted keys, two-space indent).
+
+    Parameters
+    ----------
+    graph : BondGraph
+    """
     return _dump_doc(to_dict(graph))
 
 
@@ -353,9 +364,16 @@ def _dump_doc(doc):
     return json.dumps(doc, sort_keys=True, indent=2, allow_nan=False, ensure_ascii=False) + "\n"
 
 
-def save(graph, path):
+def save(graph: BondGraph, path: str | os.PathLike) -> str | os.PathLike:
     """Write ``graph`` to the model file ``path`` atomically (a temporary file in
-    the same directory, then :func:`os.replace`); returns the path."""
+    the same directory, then :func:`os.replace`); returns the path.
+
+    Parameters
+    ----------
+    graph : BondGraph
+    path : str or path-like
+        The model file (``*.json``).
+    """
     from ..results import atomic_write
     text = dumps(graph)
     with atomic_write(path, "w", encoding="utf-8") as fh:
@@ -364,8 +382,13 @@ def save(graph, path):
 
 
 # -- loading ------------------------------------------------------------------------
-def load(path):
+def load(path: str | os.PathLike) -> BondGraph:
     """Read a model file; returns the BondGraph.
+
+    Parameters
+    ----------
+    path : str or path-like
+        A file written by :func:`save`.
 
     Raises
     ------
@@ -388,8 +411,16 @@ def load(path):
     return loads(text, source=path)
 
 
-def loads(text, source="<string>"):
-    """Parse model file text; see :func:`load`."""
+def loads(text: str, source: str = "<string>") -> BondGraph:
+    """Parse model file text; see :func:`load`.
+
+    Parameters
+    ----------
+    text : str
+        The JSON text.
+    source : str
+        Where it came from, for error messages.
+    """
     try:
         doc = json.loads(text, parse_constant=_reject_constant)
     except json.JSONDecodeError as exc:
@@ -404,8 +435,16 @@ def _reject_constant(name):
     raise ValueError(f"the number {name} is not allowed; expected finite numbers")
 
 
-def from_dict(doc, source="<dict>"):
-    """Build a BondGraph from model-file content (a dict); see :func:`load`."""
+def from_dict(doc: dict, source: str = "<dict>") -> BondGraph:
+    """Build a BondGraph from model-file content (a dict); see :func:`load`.
+
+    Parameters
+    ----------
+    doc : dict
+        As made by :func:`to_dict`.
+    source : str
+        Where it came from, for error messages.
+    """
     where = f"model file '{source}'"
     if not isinstance(doc, dict):
         raise ModelFileError(f"{where}: expected a JSON object at the top level; got "

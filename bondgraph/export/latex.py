@@ -1,14 +1,27 @@
 """LaTeX of state equations: one equation per state, readable symbol names."""
 
+from __future__ import annotations
+
 import re
 
 import sympy
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from ..equations import StateEquations
+
 __all__ = ["to_latex", "latex_name"]
 
 
-def latex_name(name):
-    """``p_J1`` -> ``p_{J1}``; ``q_ds.theta`` -> ``q_{ds.\\theta}``."""
+def latex_name(name: str) -> str:
+    """``p_J1`` -> ``p_{J1}``; ``q_ds.theta`` -> ``q_{ds.\\theta}``.
+
+    Parameters
+    ----------
+    name : str
+        A state, input or parameter name.
+    """
     head, sep, rest = name.partition("_")
     greek = {"theta", "psi", "phi", "omega", "alpha", "beta", "gamma", "delta", "tau",
              "lambda", "mu", "xi", "zeta", "eta", "rho", "sigma", "kappa", "epsilon"}
@@ -22,7 +35,7 @@ def latex_name(name):
     return f"{head}_{{{''.join(parts).replace('_', ',')}}}"
 
 
-def to_latex(eqs, environment="align*"):
+def to_latex(eqs: StateEquations, environment: str = "align*") -> str:
     """LaTeX source for ``eqs``: ``\\dot{x} = f`` per state, with the mass-matrix
     and algebraic stages stated when present.
 

@@ -46,7 +46,14 @@ True
 0
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass, field
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
 
 __all__ = ["layered_layout", "Layout", "segment_crossings"]
 
@@ -69,6 +76,8 @@ class Layout:
         (empty for an edge between adjacent layers).
     width, height : float
         Extent of the boxes [px] (the top-left box corner is at the origin).
+    order : dict
+        Node (dummies included) -> ``(layer, position in it)``.
     """
     position: dict
     layer: dict
@@ -77,9 +86,15 @@ class Layout:
     height: float
     order: dict = field(default_factory=dict, repr=False)
 
-    def segments(self, edges):
-        """The straight pieces of ``edges`` (as given to :func:`layered_layout`),
-        from centre to centre through the bend points."""
+    def segments(self, edges: Sequence[tuple]) -> list:
+        """The straight pieces of ``edges``, from centre to centre through the
+        bend points.
+
+        Parameters
+        ----------
+        edges : sequence of (tail, head)
+            As given to :func:`layered_layout`.
+        """
         out = []
         for k, (u, v) in enumerate(edges):
             pts = [self.position[u], *self.bends[k], self.position[v]]
@@ -87,8 +102,9 @@ class Layout:
         return out
 
 
-def layered_layout(sizes, edges, groups=None, attached=None, gap_x=70.0, gap_y=22.0,
-                   leaf_gap=34.0, sweeps=12):
+def layered_layout(sizes: dict, edges: Sequence[tuple], groups: dict | None = None,
+                   attached: dict | None = None, gap_x: float = 70.0, gap_y: float = 22.0,
+                   leaf_gap: float = 34.0, sweeps: int = 12) -> Layout:
     """Lay out a directed multigraph in layers from left to right.
 
     Parameters
@@ -615,10 +631,14 @@ def _band_clusters(rows, y, ext, groups, gap_y, margin=80.0):
 
 
 # -- measuring ----------------------------------------------------------------------------
-def segment_crossings(segments):
-    """How many pairs of the straight ``segments`` ``((x1, y1), (x2, y2))`` cross
-    properly (touching at an end point, as bonds at a shared node do, is not a
-    crossing)."""
+def segment_crossings(segments: Sequence[tuple]) -> int:
+    """How many pairs of straight segments cross properly (touching at an end
+    point, as bonds at a shared node do, is not a crossing).
+
+    Parameters
+    ----------
+    segments : sequence of ((x1, y1), (x2, y2))
+    """
     def orient(p, q, r):
         v = (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
         return (v > 1e-9) - (v < -1e-9)

@@ -1,6 +1,13 @@
 """Python source of the right-hand side, standalone (imports only math and numpy)."""
 
+from __future__ import annotations
+
 from ..numeric.codegen import python_source
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from ..equations import StateEquations
 
 __all__ = ["to_python"]
 
@@ -42,8 +49,18 @@ def _solve_algebraic(t, x, u, p, _guess=[None]):
 '''
 
 
-def to_python(eqs):
-    """A self-contained Python module defining ``rhs(t, x, u, p)``."""
+def to_python(eqs: StateEquations) -> str:
+    """A self-contained Python module defining ``rhs(t, x, u, p)``.
+
+    Parameters
+    ----------
+    eqs : StateEquations
+
+    Returns
+    -------
+    str
+        The module's source.
+    """
     defaults = ""
     if eqs.defaults:
         defaults = "Default parameters:\n" + "".join(

@@ -5,6 +5,8 @@ Backends are chosen from :data:`BACKENDS`; ``"numpy"`` (generated Python
 source run on ``math``/``numpy``) is always available.
 """
 
+from __future__ import annotations
+
 import math
 import warnings
 
@@ -12,6 +14,12 @@ import numpy as np
 
 from ..exceptions import MissingSymbolError, ParameterError, SimulationError
 from .codegen import python_source
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Sequence
+    from ..equations import StateEquations
 
 __all__ = ["NumericModel", "numeric_model", "BACKENDS"]
 
@@ -92,9 +100,15 @@ class NumericModel:
     arrays ordered as ``state_names``, ``input_names``, ``parameter_names``.
     Use :meth:`parameter_vector`, :meth:`state_vector` and :meth:`input_function`
     to build them from names.
+
+    Parameters
+    ----------
+    eqs : StateEquations
+    backend : str
+        The backend's name, recorded as ``backend`` (this class is the numpy one).
     """
 
-    def __init__(self, eqs, backend="numpy"):
+    def __init__(self, eqs: StateEquations, backend: str = "numpy") -> None:
         self.equations = eqs
         self.backend = backend
         self.state_names = eqs.state_names
@@ -143,24 +157,45 @@ class NumericModel:
                               f"({', '.join(map(str, self.equations.algebraic))}) did not "
                               f"converge at t={t}")
 
-    def velocities(self, t, x, u, p):
-        """Solve ``M v = b`` at one state (empty if the model has no velocities)."""
+    def velocities(self, t: float, x: np.ndarray, u: np.ndarray, p: np.ndarray) -> np.ndarray:
+        """Solve ``M v = b`` at one state (empty if the model has no velocities).
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+        x, u, p : numpy.ndarray
+            State, input and parameter vectors (see the class docstring).
+        """
         if not self.equations.velocities:
             return np.empty(0)
         z = self._solve_algebraic(t, x, u, p) if self.equations.algebraic else None
         M, b = self._ns["stage"](t, x, u, p, z)
         return _solve_spd(M, b)
 
-    def mass_matrix(self, t, x, u, p):
-        """The full (symmetric) mass matrix at one state."""
+    def mass_matrix(self, t: float, x: np.ndarray, u: np.ndarray, p: np.ndarray) -> np.ndarray:
+        """The full (symmetric) mass matrix at one state.
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+        x, u, p : numpy.ndarray
+            State, input and parameter vectors (see the class docstring).
+        """
         z = self._solve_algebraic(t, x, u, p) if self.equations.algebraic else None
         M, _ = self._ns["stage"](t, x, u, p, z)
         return np.triu(M) + np.triu(M, 1).T
 
     # -- names to vectors -------------------------------------------------------
-    def parameter_vector(self, params=None):
-        """Parameter values in order, from the defaults overridden by ``params``
-        (a dict keyed by name or symbol)."""
+    def parameter_vector(self, params: dict | None = None) -> np.ndarray:
+        """Parameter values in order, from the defaults overridden by ``params``.
+
+        Parameters
+        ----------
+        params : dict, optional
+            Values keyed by parameter name or symbol.
+        """
         eqs = self.equations
         values = {s.name: v for s, v in eqs.defaults.items()}
         for k, v in (params or {}).items():
@@ -187,8 +222,14 @@ class NumericModel:
                                      f"expected a finite number")
         return out
 
-    def state_vector(self, x0=None):
-        """Initial state from a dict (missing states are 0), a sequence, or None."""
+    def state_vector(self, x0: dict | Sequence[float] | None = None) -> np.ndarray:
+        """Initial state from a dict (missing states are 0), a sequence, or None.
+
+        Parameters
+        ----------
+        x0 : dict, sequence or None
+            By state name, or in state order; None: all zero.
+        """
         n = len(self.state_names)
         if x0 is None:
             return np.zeros(n)
@@ -207,8 +248,19 @@ class NumericModel:
                                  f"expected {n} ({list(self.state_names)})")
         return out
 
-    def input_function(self, inputs=None):
-        """``u(t)`` from a dict of numbers or functions of time (all inputs needed)."""
+    def input_function(self, inputs: dict | None = None) -> Callable[[float], np.ndarray]:
+        """``u(t)`` from a dict of numbers or functions of time (all inputs needed).
+
+        Parameters
+        ----------
+        inputs : dict, optional
+            Input name -> number or function of time [s].
+
+        Returns
+        -------
+        callable
+            ``u(t)`` -> the input vector.
+        """
         inputs = {getattr(k, "name", k): v for k, v in (inputs or {}).items()}
         unknown = [k for k in inputs if k not in self.input_names]
         if unknown:
@@ -233,8 +285,27 @@ class NumericModel:
         return u
 
     # -- along trajectories ------------------------------------------------------
-    def evaluate(self, names, t, x, u_of_t, p):
-        """Named quantities (``"H"`` or outputs) along a trajectory ``x`` (n, k)."""
+    def evaluate(self, names: Sequence[str], t: np.ndarray, x: np.ndarray,
+                 u_of_t: Callable[[float], np.ndarray], p: np.ndarray) -> dict:
+        """Named quantities (``"H"`` or outputs) along a trajectory ``x`` (n, k).
+
+        Parameters
+        ----------
+        names : sequence of str
+        t : numpy.ndarray
+            Times [s], shape (k,).
+        x : numpy.ndarray
+            States, shape (n, k).
+        u_of_t : callable
+            The input function (from :meth:`input_function`).
+        p : numpy.ndarray
+            The parameter vector.
+
+        Returns
+        -------
+        dict
+            Name -> array of shape (k,).
+        """
         eqs = self.equations
         fn = output_function(eqs, names, self._vector_fns)
         t = np.asarray(t, dtype=float)
@@ -264,8 +335,17 @@ BACKENDS = {"numpy": lambda eqs, **kw: NumericModel(eqs, backend="numpy"),
             "compiled": _compiled_backend}
 
 
-def numeric_model(eqs, backend="numpy", **options):
-    """Make the numeric model of ``eqs`` with the named backend."""
+def numeric_model(eqs: StateEquations, backend: str = "numpy", **options) -> NumericModel:
+    """Make the numeric model of ``eqs`` with the named backend.
+
+    Parameters
+    ----------
+    eqs : StateEquations
+    backend : str
+        A key of :data:`BACKENDS` (``"numpy"``, ``"compiled"``).
+    **options
+        Passed to the backend (e.g. ``use_cache``, ``jacobian`` for ``"compiled"``).
+    """
     if backend not in BACKENDS:
         raise ParameterError(f"unknown backend {backend!r}; expected one of "
                              f"{sorted(BACKENDS)}")
