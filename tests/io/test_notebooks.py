@@ -1,18 +1,19 @@
 """The example notebooks run top to bottom in a Jupyter kernel (so they cannot
 rot); each checks its own numbers (static deflection, Ritz twist) in a cell.
 
-The two notebooks run at the same time, each in its own process and kernel,
-so that the pair costs about as much wall time as the longer one.
+Each notebook runs in its own process and kernel, started in the background
+when collection ends (see ``background.py``), so that they run on the second
+core while the rest of the suite runs.
 """
 
 import json
 import os
-import subprocess
-import sys
 
 import pytest
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+import background
+
+ROOT = background.ROOT
 NOTEBOOKS = ["quickstart.ipynb", "drillstring.ipynb"]
 
 # Executes one notebook (argv[1]) with nbclient in a kernel talking over IPC
@@ -30,23 +31,19 @@ print(json.dumps([[sorted(o.get("data", {})) or o["output_type"] for o in c.outp
 """
 
 
+for _name in NOTEBOOKS:
+    _tmp = background.scratch(_name)
+    background.job(_name, "test_notebooks.py",
+                   ["-c", _RUNNER, os.path.join(ROOT, "examples", _name),
+                    os.path.join(_tmp, "kernel.ipc"), _tmp],
+                   env={"BONDGRAPH_CACHE_DIR": os.path.join(_tmp, "cache")}, cwd=_tmp)
+
+
 @pytest.fixture(scope="module")
-def executed(tmp_path_factory):
+def executed():
     pytest.importorskip("nbclient")
     pytest.importorskip("ipykernel")
-    tmp = tmp_path_factory.mktemp("notebooks")
-    env = dict(os.environ, PYTHONPATH=ROOT + os.pathsep + os.environ.get("PYTHONPATH", ""),
-               BONDGRAPH_CACHE_DIR=str(tmp / "cache"))
-    procs = {name: subprocess.Popen(
-        [sys.executable, "-c", _RUNNER, os.path.join(ROOT, "examples", name),
-         str(tmp / f"{name}.ipc"), str(tmp)],
-        env=env, cwd=str(tmp), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        for name in NOTEBOOKS}
-    out = {}
-    for name, proc in procs.items():
-        stdout, stderr = proc.communicate(timeout=600)
-        out[name] = (proc.returncode, stdout, stderr)
-    return out
+    return {name: background.result(name) for name in NOTEBOOKS}
 
 
 @pytest.mark.parametrize("name", NOTEBOOKS)
