@@ -1,34 +1,39 @@
 """The drill-string case studies run end to end (short horizons) and write
-their figures and tables."""
+their figures and tables. The three runs are background jobs (fresh
+processes, on the second core; see ``tests/background.py``)."""
 
 import csv
 import os
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+import background
+
+ROOT = background.ROOT
+RUNS = {"drillstring_case1.py": "1.0", "drillstring_case2.py": "0.5",
+        "drillstring_case3.py": "0.5"}
+
+for _script, _t_end in RUNS.items():
+    _out = background.scratch(_script)
+    background.job(_script, "test_case_examples.py",
+                   [os.path.join(ROOT, "examples", _script), "--out", _out, "--t-end", _t_end],
+                   env={"BONDGRAPH_CACHE_DIR": os.path.join(_out, "cache")}, cwd=_out)
 
 
-def _run(script, out, *args):
-    env = dict(os.environ, PYTHONPATH=ROOT + os.pathsep + os.environ.get("PYTHONPATH", ""),
-               MPLBACKEND="Agg")
-    proc = subprocess.run([sys.executable, os.path.join(ROOT, "examples", script), "--out",
-                           str(out), *args], capture_output=True, text=True, env=env,
-                          timeout=900)
-    assert proc.returncode == 0, proc.stderr
-    return proc.stdout
+def _run(script):
+    status, out, err = background.result(script)
+    assert status == 0, err
+    return out, background.scratch(script)
 
 
-def test_case1_example_writes_table_and_figures(tmp_path):
-    out = _run("drillstring_case1.py", tmp_path, "--t-end", "1.0")
+def test_case1_example_writes_table_and_figures():
+    out, tmp_path = _run("drillstring_case1.py")
     assert "mean twist at z = L" in out and "t_rt" in out
     assert "(last 0.2 s)" in out            # the window used: 0.2 t_end for a short run
     for name in ("modal_rms.csv", "twist.csv", "twist.png", "spin.png"):
-        assert os.path.getsize(tmp_path / name) > 0
-    with open(tmp_path / "modal_rms.csv") as fh:
+        assert os.path.getsize(os.path.join(tmp_path, name)) > 0
+    with open(os.path.join(tmp_path, "modal_rms.csv")) as fh:
         rows = list(csv.reader(fh))
     assert rows[0] == ["mode", "rms_qx", "rms_qy", "rms_qz", "rms_qpsi"]
     assert len(rows) == 5 and rows[3][4] == "N/A"
@@ -39,15 +44,14 @@ def test_case1_example_writes_table_and_figures(tmp_path):
     ("drillstring_case2.py", ("speeds_torque.png", "lateral_bit.png", "spinup_20.csv")),
     ("drillstring_case3.py", ("models.png", "realtime.csv", "model_12dof.csv")),
 ])
-def test_case2_and_case3_examples_run(tmp_path, script, files):
-    out = _run(script, tmp_path, "--t-end", "0.5")
+def test_case2_and_case3_examples_run(script, files):
+    out, tmp_path = _run(script)
     assert "figures and tables" in out
     if script == "drillstring_case2.py":
         assert "mean ω(L)  mean ψ(L) [rad]  Ritz ψ(L) [rad]" in out
         assert "(means over the last 0.1 s" in out
     for name in files:
-        assert os.path.getsize(tmp_path / name) > 0
-
+        assert os.path.getsize(os.path.join(tmp_path, name)) > 0
 
 def test_case3_u1e_is_the_deflection_in_the_frame_turning_with_theta(monkeypatch):
     # The bit deflected 10 mm along inertial y while the string has turned by

@@ -6,9 +6,6 @@ import sys
 
 import pytest
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import background  # noqa: E402
-
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
@@ -24,13 +21,3 @@ def run_cli(*args, cwd=None, timeout=120):
 def cli():
     return run_cli
 
-
-def pytest_collection_finish(session):
-    """Start the background jobs (docs build, notebooks) of the collected modules."""
-    modules = {os.path.basename(str(item.fspath)) for item in session.items}
-    # Importing the test modules registered their jobs.
-    background.start_for(modules)
-
-
-def pytest_sessionfinish(session):
-    background.stop_all()

@@ -1,27 +1,30 @@
-"""Every gallery example of the core runs on its own, writing into --out."""
+"""Every gallery example of the core runs on its own, writing into --out (as
+background jobs: each a fresh process, on the second core)."""
 
 import os
-import subprocess
-import sys
 
 import pytest
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+import background
+
+ROOT = background.ROOT
 EXAMPLES = ["mass_spring_damper", "dc_motor", "gear_train"]
+
+for _name in EXAMPLES:
+    _out = background.scratch(f"example-{_name}")
+    background.job(f"example-{_name}", "test_examples.py",
+                   [os.path.join(ROOT, "examples", f"{_name}.py"), "--out", _out], cwd=_out,
+                   timeout=120)
 
 
 @pytest.mark.parametrize("name", EXAMPLES)
-def test_example_runs(name, tmp_path):
-    env = dict(os.environ, PYTHONPATH=ROOT, MPLBACKEND="Agg")
-    res = subprocess.run([sys.executable, os.path.join(ROOT, "examples", f"{name}.py"),
-                          "--out", str(tmp_path)], cwd=tmp_path, env=env,
-                         capture_output=True, text=True, timeout=120)
-    assert res.returncode == 0, res.stderr
-    written = os.listdir(tmp_path)
+def test_example_runs(name):
+    status, _, err = background.result(f"example-{name}")
+    assert status == 0, err
+    written = os.listdir(background.scratch(f"example-{name}"))
     assert any(f.endswith(".svg") for f in written)
     assert any(f.endswith(".csv") for f in written)
     assert any(f.endswith(".png") for f in written)
-
 
 def _load_example(name):
     import importlib.util
