@@ -291,7 +291,8 @@ def test_case1_short_run_and_check_then_the_cache(tmp_path, monkeypatch, capsys)
     # The expanded drawing (laid out from the cached graph) fits a page at the
     # drawing's 13 px font: at most 3000 px wide.
     svg = tmp_path / "case1.svg"
-    status, _, err = call(["draw", "case1", "--expand", "-o", str(svg)], capsys)
+    status, _, err = call(["draw", "case1", "--expand", "--layout", "layered", "-o", str(svg)],
+                          capsys)
     assert status == 0, err
     text = svg.read_text()
     width = float(re.search(r'<svg[^>]* width="([\d.]+)"', text).group(1))
