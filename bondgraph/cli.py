@@ -239,9 +239,10 @@ def _known_options(fn):
     return names
 
 
-def _call(fn, options, spec):
+def _call(fn, options, spec, known=None):
     """``fn(**options)``; an option it rejects is a usage error, with a
-    suggestion for a misspelt name."""
+    suggestion for a misspelt name (among ``known``, default the options ``fn``
+    takes)."""
     try:
         return fn(**options)
     except (TypeError, BondGraphError) as exc:
@@ -249,7 +250,7 @@ def _call(fn, options, spec):
         if not options or not (named or (isinstance(exc, TypeError)
                                          and "argument" in str(exc))):
             raise
-        known = _known_options(fn)
+        known = _known_options(fn) if known is None else known
         hints = "".join(did_you_mean(o, known) for o in named if o not in known)
         raise _UsageError(f"{spec}: {exc}{hints}") from None
 
@@ -312,7 +313,9 @@ def _cmd_run(args):
     kwargs = dict(settings)
     if t_end is not None:
         kwargs["t_end"] = t_end
-    summary = _call(lambda **kw: module.run(out, **kw), kwargs, spec)
+    known = _known_options(module.run) | _known_options(getattr(module, "build", None) or
+                                                         module.run) | {"t_end"}
+    summary = _call(lambda **kw: module.run(out, **kw), kwargs, spec, known - {"out_dir"})
     formatter = getattr(module, "format_summary", None)
     if callable(formatter) and isinstance(summary, dict):
         print(formatter(summary))

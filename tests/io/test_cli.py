@@ -252,9 +252,11 @@ def test_misspelt_names_get_a_suggestion(args, hint, capsys):
     assert len(err.strip().splitlines()) == 1 and hint in err
 
 
-def test_a_misspelt_case_option_gets_a_suggestion(capsys):
+@pytest.mark.parametrize("command", ["check", "run"])
+def test_a_misspelt_case_option_gets_a_suggestion(command, tmp_path, capsys):
     # The drill-string build rejects it before building anything.
-    status, _, err = call(["check", "case1", "--set", "n_xx=2"], capsys)
+    extra = ["--out", str(tmp_path)] if command == "run" else []
+    status, _, err = call([command, "case1", "--set", "n_xx=2", *extra], capsys)
     assert status == 2 and "unknown model option(s) ['n_xx']" in err
     assert "did you mean 'n_x'?" in err
 
