@@ -69,6 +69,8 @@ from .symbols import Input, t as TIME
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
+    from collections.abc import Callable, Sequence
+
     from .causality import CausalityResult
     from .graph import BondGraph, FlatGraph
 
@@ -671,7 +673,8 @@ class _Deriver:
         return outputs
 
 
-def tear(nodes, uses, forced=(), key=None):
+def tear(nodes: Sequence, uses: dict, forced: Sequence = (),
+         key: Callable | None = None) -> tuple:
     """Tear an algebraic loop: a few variables to take as unknowns, the rest
     computed from them in sequence.
 

@@ -143,8 +143,15 @@ _ENERGY_CACHE = {}
 _ENERGY_CACHE_SIZE = 4096
 
 
-def law_energy(law, state):
+def law_energy(law: sympy.Expr, state: sympy.Symbol) -> sympy.Expr:
     """``∫₀^state law(s) ds``, integrated once per distinct law.
+
+    Parameters
+    ----------
+    law : sympy.Expr
+        The element's output (effort of a C, flow of an I) in its state.
+    state : sympy.Symbol
+        The state symbol.
 
     ``sympy.integrate`` costs 5–30 ms a law; a model often has many elements
     with the same law and different parameters (``k1*q1**3``, ``k2*q2**3``).

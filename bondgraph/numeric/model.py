@@ -36,13 +36,25 @@ def _solve_spd(M, b):
     return np.linalg.solve(c.T, y)
 
 
-def with_input_derivatives(eqs, inputs):
+def with_input_derivatives(eqs: StateEquations, inputs: dict | None) -> dict:
     """``inputs`` (name -> value) with the derivative inputs the equations use
     (:attr:`StateEquations.input_derivatives`) filled in.
 
     An input given as a pair ``(u, du)`` -- a function of time and its
     derivative (a function or a number) -- supplies both; a constant input
     has the derivative 0. A derivative input named explicitly is kept.
+
+    Parameters
+    ----------
+    eqs : StateEquations
+    inputs : dict or None
+        Input name (or symbol) -> number, function of time [s], or pair
+        ``(u, du)``.
+
+    Returns
+    -------
+    dict
+        By input name.
 
     Raises
     ------
