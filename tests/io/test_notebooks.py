@@ -1,8 +1,8 @@
 """The example notebooks run top to bottom in a Jupyter kernel (so they cannot
 rot); each checks its own numbers (static deflection, Ritz twist) in a cell.
 
-Each notebook runs in its own process and kernel, started in the background
-when collection ends (see ``background.py``), so that they run on the second
+The notebooks run in one background process and kernel, started when
+collection ends (see ``tests/background.py``), so that they run on the second
 core while the rest of the suite runs.
 """
 
@@ -16,41 +16,49 @@ import background
 ROOT = background.ROOT
 NOTEBOOKS = ["quickstart.ipynb", "drillstring.ipynb"]
 
-# Executes one notebook (argv[1]) with nbclient in a kernel talking over IPC
-# (no TCP port), and prints the output types of every code cell as JSON.
+# Executes the notebooks (argv[3:]) with nbclient, one after the other in one
+# kernel talking over IPC (no TCP port), and prints per notebook the output
+# types of every code cell as JSON. Between notebooks the kernel's namespace
+# is reset (%reset -f): each notebook must import what it uses, but the
+# modules imported stay loaded, so the second does not pay for them again.
 _RUNNER = """
 import json, sys
 import nbformat
 from jupyter_client.manager import KernelManager
 from nbclient import NotebookClient
-nb = nbformat.read(sys.argv[1], as_version=4)
-km = KernelManager(kernel_name="python3", transport="ipc", ip=sys.argv[2])
-NotebookClient(nb, km=km, timeout=600, resources={"metadata": {"path": sys.argv[3]}}).execute()
-print(json.dumps([[sorted(o.get("data", {})) or o["output_type"] for o in c.outputs]
-                  for c in nb.cells if c.cell_type == "code"]))
+km = KernelManager(kernel_name="python3", transport="ipc", ip=sys.argv[1])
+km.start_kernel(cwd=sys.argv[2])
+try:
+    out = {}
+    for path in sys.argv[3:]:
+        nb = nbformat.read(path, as_version=4)
+        nb.cells.insert(0, nbformat.v4.new_code_cell("%reset -f"))
+        NotebookClient(nb, km=km, timeout=600).execute()
+        out[path] = [[sorted(o.get("data", {})) or o["output_type"] for o in c.outputs]
+                     for c in nb.cells[1:] if c.cell_type == "code"]
+    print(json.dumps(out))
+finally:
+    km.shutdown_kernel(now=True)
 """
-
-
-for _name in NOTEBOOKS:
-    _tmp = background.scratch(_name)
-    background.job(_name, "test_notebooks.py",
-                   ["-c", _RUNNER, os.path.join(ROOT, "examples", _name),
-                    os.path.join(_tmp, "kernel.ipc"), _tmp],
-                   env={"BONDGRAPH_CACHE_DIR": os.path.join(_tmp, "cache")}, cwd=_tmp)
+_TMP = background.scratch("notebooks")
+background.job("notebooks", "test_notebooks.py",
+               ["-c", _RUNNER, os.path.join(_TMP, "kernel.ipc"), _TMP,
+                *[os.path.join(ROOT, "examples", n) for n in NOTEBOOKS]],
+               env={"BONDGRAPH_CACHE_DIR": os.path.join(_TMP, "cache")}, cwd=_TMP)
 
 
 @pytest.fixture(scope="module")
 def executed():
     pytest.importorskip("nbclient")
     pytest.importorskip("ipykernel")
-    return {name: background.result(name) for name in NOTEBOOKS}
+    status, stdout, stderr = background.result("notebooks")
+    assert status == 0, stderr[-3000:]
+    return json.loads(stdout.strip().splitlines()[-1])
 
 
 @pytest.mark.parametrize("name", NOTEBOOKS)
 def test_notebook_runs_and_shows_its_figures(executed, name):
-    status, stdout, stderr = executed[name]
-    assert status == 0, stderr[-3000:]
-    cells = json.loads(stdout.strip().splitlines()[-1])
+    cells = executed[os.path.join(ROOT, "examples", name)]
     shown = [kind for cell in cells for out in cell for kind in
              (out if isinstance(out, list) else [out])]
     # plot() shows itself as one PNG (no %matplotlib inline); graphs as SVG.
