@@ -65,6 +65,9 @@ class _Silent:
     def update(self, n=1):
         pass
 
+    def set_postfix_str(self, s="", refresh=True):
+        pass
+
     def close(self):
         pass
 
@@ -76,9 +79,9 @@ class _Silent:
 
 
 def bar(total: float | None = None, desc: str | None = None, progress: bool | None = None,
-        unit: str = "it") -> object:
+        unit: str = "it", initial: float = 0) -> object:
     """A progress bar (a tqdm object, or a silent stand-in; see the module docstring).
-    Use as a context manager; call ``update(n)``.
+    Use as a context manager; call ``update(n)`` and ``set_postfix_str(text)``.
 
     Parameters
     ----------
@@ -90,12 +93,14 @@ def bar(total: float | None = None, desc: str | None = None, progress: bool | No
         True: a bar (tqdm required); False: none; None: a bar on a terminal.
     unit : str
         What is counted.
+    initial : float
+        Work done before (a resumed study), not counted in the rate.
     """
     tqdm = _tqdm(progress)
     if tqdm is None:
         return _Silent()
     return tqdm(total=total, desc=desc, unit=unit, delay=0 if progress else DELAY,
-                leave=False, dynamic_ncols=True)
+                leave=False, dynamic_ncols=True, initial=initial)
 
 
 def track(iterable: Iterable, desc: str | None = None, total: int | None = None,
