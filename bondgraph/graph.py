@@ -29,6 +29,11 @@ from dataclasses import dataclass
 from .elements.base import Element, Port, check_name
 from .exceptions import InvalidPortError, ValidationError
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    import sympy
+
 __all__ = ["BondGraph", "Bond", "FlatGraph"]
 
 

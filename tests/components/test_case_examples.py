@@ -60,7 +60,6 @@ def test_case3_u1e_is_the_deflection_in_the_frame_turning_with_theta(monkeypatch
     import numpy as np
 
     import models.case3 as case3
-    t = np.linspace(0.0, 1.0, 3)
     states = {"q_string.ds.theta": np.full(3, np.pi / 2), "q_string.ds.x": np.full(3, 1e-3),
               "q_string.ds.y": np.zeros(3)}
     monkeypatch.setattr(case3, "lateral_tip",

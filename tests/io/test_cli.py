@@ -3,11 +3,10 @@
 import json
 import os
 import re
-import subprocess
-import sys
 
 import pytest
 
+import background
 from bondgraph.cli import main
 from bondgraph.export.json_model import save
 from models.demo import msd
@@ -261,22 +260,26 @@ def test_a_misspelt_case_option_gets_a_suggestion(command, tmp_path, capsys):
     assert "did you mean 'n_x'?" in err
 
 
+# The two Case 1 commands build the 18-DOF model (seconds each): they run as
+# background jobs (tests/background.py), each in its own cache.
+_CASE1 = {"run": ["run", "case1", "--set", "t_end=0.5", "--out",
+                  os.path.join(background.scratch("cli-run-case1"), "out")],
+          "check": ["check", "case1"]}
+for _k, _argv in _CASE1.items():
+    background.job(f"cli-{_k}-case1", "test_cli.py", ["-m", "bondgraph", *_argv],
+                   env={"BONDGRAPH_CACHE_DIR": os.path.join(
+                       background.scratch(f"cli-{_k}-case1"), "cache")}, timeout=300)
+
+
 @pytest.mark.skipif(not HAS_CASE1, reason="models/case1.py not written yet")
 def test_case1_short_run_and_check_then_the_cache(tmp_path, monkeypatch, capsys):
-    # The two commands run concurrently: each builds the 18-DOF model (seconds).
-    cache = str(tmp_path / "cache")
-    env = dict(os.environ, PYTHONPATH=ROOT, MPLBACKEND="Agg", BONDGRAPH_CACHE_DIR=cache)
-    commands = {"run": ["run", "case1", "--set", "t_end=0.5", "--out", str(tmp_path / "run")],
-                "check": ["check", "case1"]}
-    procs = {k: subprocess.Popen([sys.executable, "-m", "bondgraph", *argv], cwd=ROOT, env=env,
-                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-             for k, argv in commands.items()}
-    results = {k: (p.communicate(timeout=300), p.returncode) for k, p in procs.items()}
-    for k, ((out, err), status) in results.items():
+    results = {k: background.result(f"cli-{k}-case1") for k in _CASE1}
+    for k, (status, out, err) in results.items():
         assert status == 0, (k, err)
-    assert os.listdir(tmp_path / "run")
-    first = results["check"][0][0]
+    assert os.listdir(_CASE1["run"][-1])
+    first = results["check"][1]
     assert "states (" in first and "conflicts: none" in first
+    cache = os.path.join(background.scratch("cli-check-case1"), "cache")
 
     # The check kept the graph and its report in the cache: later commands
     # (here in this process) do not build the model.
