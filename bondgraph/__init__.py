@@ -11,6 +11,11 @@ The pipeline, one module per stage::
 
 import os as _os
 
+from . import _interrupt
+
+# Ctrl-C while the command line imports NumPy and SymPy: one line, status 130.
+_interrupt.install()
+
 # SymPy memoises expression construction in an LRU cache of 1000 entries by
 # default. Graphs with hundreds of states overflow it, and the derivation then
 # grows faster than linearly (400-state chain, graph to numeric RHS: 0.42 s with
@@ -19,13 +24,15 @@ import os as _os
 # sympy; a SYMPY_CACHE_SIZE set by the user always wins.
 _os.environ.setdefault("SYMPY_CACHE_SIZE", "100000")
 
+from .cached import CachedBuild, cached_build
 from .causality import CausalityResult, assign_causality
 from .elements import (GY, MGY, MTF, TF, C, CField, Element, I, ICField, IField, MSe, MSf,
-                       MultiportTF, One, Port, R, Se, Sf, Zero)
+                       MultiportTF, One, Port, R, RField, Se, Sf, StickSlip, Zero)
 from .equations import StateEquations, derive_equations
 from .exceptions import (BondGraphError, CacheError, CausalityConflictError, InvalidPortError,
                          MissingSymbolError, ParameterError, SimulationError,
                          UnresolvableError, ValidationError)
+from .delay import Delayed
 from .graph import Bond, BondGraph
 from .simulate import SimulationResult, simulate
 from .symbols import Input, inputs, t
@@ -44,10 +51,11 @@ def __getattr__(name):
     raise AttributeError(f"module 'bondgraph' has no attribute {name!r}")
 
 __all__ = [
-    "BondGraph", "Bond", "Port", "Element", "Se", "Sf", "MSe", "MSf", "R", "C", "I",
-    "CField", "IField", "ICField", "TF", "GY", "MTF", "MGY", "MultiportTF", "Zero", "One",
+    "BondGraph", "Bond", "Port", "Element", "Se", "Sf", "MSe", "MSf", "R", "RField", "StickSlip",
+    "C", "I", "CField", "IField", "ICField", "TF", "GY", "MTF", "MGY", "MultiportTF", "Zero", "One",
     "assign_causality", "CausalityResult", "derive_equations", "StateEquations",
-    "Input", "inputs", "t", "simulate", "SimulationResult", "linearize", "equilibrium",
+    "Input", "inputs", "t", "Delayed", "simulate", "SimulationResult", "linearize",
+    "equilibrium", "cached_build", "CachedBuild",
     "BondGraphError", "ValidationError", "InvalidPortError", "ParameterError",
     "CausalityConflictError", "UnresolvableError", "MissingSymbolError", "SimulationError",
     "CacheError",

@@ -14,19 +14,15 @@ Bottom damping: ``T_f = R_f (θ̇ + ψ̇(L))`` on the *absolute* speed at the bi
 give no steady torque and no steady twist, contradicting its Fig. 6.
 """
 
-from __future__ import annotations
-
 import numpy as np
 
-from bondgraph import R
+import sympy
+
+from bondgraph import R, RField
 from bondgraph.exceptions import ParameterError
 
-from typing import TYPE_CHECKING
-
-if TYPE_CHECKING:
-    from components.drillstring import DrillString
-
-__all__ = ["add_modal_damping", "add_bottom_damping", "PAPER_RATIOS"]
+__all__ = ["add_modal_damping", "add_bottom_damping", "add_fluid_damping", "PAPER_RATIOS",
+           "BOTTOM_DAMPING_ON"]
 
 #: Damping ratios of the paper's simulations.
 PAPER_RATIOS = {"x": 0.01, "y": 0.01, "z": 0.1, "psi": (0.1, 0.2)}
@@ -51,20 +47,11 @@ def _ratios(string, ratios):
     return xi
 
 
-def add_modal_damping(string: DrillString, ratios: dict | None = None) -> np.ndarray:
+def add_modal_damping(string, ratios=None):
     """Add ``R_i`` on every elastic coordinate of ``string`` (named ``zeta_<coord>``).
 
-    Parameters
-    ----------
-    string : DrillString
-    ratios : dict, optional
-        Maps ``"x"``, ``"y"``, ``"z"``, ``"psi"`` to a damping ratio [-] or a
-        sequence of ratios per mode; default :data:`PAPER_RATIOS`.
-
-    Returns
-    -------
-    numpy.ndarray
-        The damping coefficients of the elastic coordinates, in their order.
+    ``ratios`` maps ``"x"``, ``"y"``, ``"z"``, ``"psi"`` to a ratio or a sequence
+    of ratios per mode; default :data:`PAPER_RATIOS`.
     """
     ratios = dict(PAPER_RATIOS if ratios is None else ratios)
     unknown = set(ratios) - {"x", "y", "z", "psi"}
@@ -80,27 +67,63 @@ def add_modal_damping(string: DrillString, ratios: dict | None = None) -> np.nda
     return coeffs
 
 
-def add_bottom_damping(string: DrillString, R_f: float = 65.0, z: float | None = None) -> str:
+#: What the bottom damping acts on (physics note 9).
+BOTTOM_DAMPING_ON = ("absolute", "twist_rate")
+
+
+def add_bottom_damping(string, R_f=65.0, z=None, on="absolute"):
     """Viscous torque ``−R_f (θ̇ + ψ̇(z))`` at the bit (``z = L`` by default).
 
-    Parameters
-    ----------
-    string : DrillString
-    R_f : float
-        Damping coefficient [N·m·s/rad].
-    z : float, optional
-        Depth [m] (default the bit, ``L``).
-
-    Returns
-    -------
-    str
-        The spin port the damper is bonded to.
+    ``on="twist_rate"`` is the paper's literal reading, ``T_f = R_f ψ̇(z)`` on the
+    twist rate alone (physics note 9): it carries no torque in steady rotation, so
+    the string settles with no twist, which contradicts the paper's Fig. 6.
     """
     if not isinstance(R_f, (int, float)) or not np.isfinite(R_f) or R_f < 0:
         raise ParameterError(f"bottom damping: R_f={R_f!r}; expected a number >= 0 "
                              f"[N·m·s/rad]")
-    z = string.section.L if z is None else z
-    port = string.add_spin("bit", z)
+    if on not in BOTTOM_DAMPING_ON:
+        raise ParameterError(f"bottom damping: on={on!r}; expected one of "
+                             f"{BOTTOM_DAMPING_ON}")
+    z = string.layout.L if z is None else z
+    if on == "absolute":
+        port = string.add_spin("bit", z)
+    else:
+        row = sympy.Matrix(string.spin_rate_row(z))
+        row[3] = 0                       # the twist rate alone, without theta_dot
+        port = string._transformer("bit", row, ["bit"], ["spin"])[0]
     string.add(R("bottom_damping", float(R_f)))
     string.connect(port, "bottom_damping")
     return port
+
+
+def add_fluid_damping(string, torsional=None, lateral=None):
+    """Viscous damping of the drilling fluid along the string (note D5).
+
+    ``torsional`` [N m s/rad per m] acts on the absolute spin rate
+    ``theta_dot + psi_dot(z)`` and ``lateral`` [N s/m per m] on the centre line's
+    velocity in the inertial (non-rotating) frame, each a number or one per
+    section; by default the string layout's ``mud.torsional_damping`` and
+    ``mud.lateral_damping``. One R-field ``fluid`` with the Rayleigh function
+    ``1/2 qdot^T D(q) qdot`` (:meth:`StringEnergy.distributed_form`) on every
+    coordinate it involves. Returns the R-field's name, or None if both are 0.
+    """
+    mud = string.layout.mud
+    torsional = mud.torsional_damping if torsional is None else torsional
+    lateral = mud.lateral_damping if lateral is None else lateral
+    for pname, value in (("torsional", torsional), ("lateral", lateral)):
+        arr = np.atleast_1d(np.asarray(value, dtype=float))
+        if np.any(~np.isfinite(arr)) or np.any(arr < 0):
+            raise ParameterError(f"fluid damping: {pname}={value!r}; expected numbers >= 0")
+    if not np.any(np.asarray(torsional, dtype=float)) and \
+            not np.any(np.asarray(lateral, dtype=float)):
+        return None
+    D = string.energy.distributed_form(lateral=lateral, polar=torsional)
+    used = [j for j in range(D.shape[0]) if any(D[j, k] != 0 for k in range(D.shape[1]))]
+    coords = [string.coords[j] for j in used]
+    Dq = D.extract(used, used).xreplace(string._to_state)
+    field = RField("fluid", coords,
+                   dissipation=lambda f: (sympy.Matrix(f).T * Dq * sympy.Matrix(f))[0, 0] / 2)
+    string.add(field)
+    for c in coords:
+        string.connect(f"j_{c}", f"fluid.{c}")
+    return "fluid"

@@ -29,14 +29,18 @@ __all__ = ["build", "run", "main", "SETPOINTS", "source_hash", "ritz_twist"]
 SETPOINTS = (4.0, 8.0, 16.0, 20.0)
 
 
-def ritz_twist(section, torque, n_r):
+def ritz_twist(section, torque, n_r, index="corrected"):
     """Static twist ``ψ(L)`` [rad] of the fixed-free string under a torque at the bit.
 
-    The Ritz solution with ``n_r`` sine modes ``sin((2n - 1) π z / 2L)``::
+    The Ritz solution with ``n_r`` sine modes ``sin(γ_n z / L)``, each with
+    ``Z_n(1)² = 1`` and ``∫ Z_n² ds = 1/2``::
 
-        ψ(L) = T L / (G I_p) · 8/π² · Σ_{n=1}^{n_r} 1/(2n - 1)²
+        ψ(L) = T L / (G I_p) · Σ_n 2 / γ_n²
 
-    which tends to the exact ``T L / (G I_p)`` as ``n_r`` grows.
+    With the corrected index, ``γ_n = (2n - 1) π/2``, the sum is
+    ``8/π² Σ 1/(2n - 1)²``, which tends to the exact ``T L / (G I_p)`` as
+    ``n_r`` grows; the paper's printed index ``γ_n = (2n + 1) π/2`` misses
+    the fundamental (physics note 1).
 
     Parameters
     ----------
@@ -46,13 +50,16 @@ def ritz_twist(section, torque, n_r):
         Torque at z = L [N·m], positive about +z.
     n_r : int
         Number of torsion modes.
+    index : {"corrected", "paper"}
+        The mode index (the model option ``mode_index``).
 
     Returns
     -------
     float
     """
-    series = sum(1.0 / (2 * n - 1) ** 2 for n in range(1, int(n_r) + 1))
-    return float(torque * section.L / (section.G * section.I_p) * 8 / np.pi ** 2 * series)
+    from components.drillstring.modes import sine_wavenumbers
+    series = float(np.sum(2.0 / sine_wavenumbers(int(n_r), index) ** 2))
+    return float(torque * section.L / (section.G * section.I_p) * series)
 
 
 def drive_torque(result, model, top_speed):
@@ -87,10 +94,10 @@ def run(out_dir="out/case2", t_end=20.0, cross_section="ring", method=None, back
         res = simulate(num, (0.0, t_end), params={"f_drive.setpoint": w}, method=method,
                        rtol=1e-6, atol=1e-8, t_eval=t_eval)
         wall = time.perf_counter() - t1
-        top, bit = spin_speeds(res, eqs, L)
+        top, bit = spin_speeds(res, eqs, L, model.options.get("mode_index", "corrected"))
         torque = drive_torque(res, model, top)
         X, Y = lateral_tip(res, model)
-        psi_L = twist_field(res, eqs, [L], L)[0][0]
+        psi_L = twist_field(res, eqs, [L], L, model.options.get("mode_index", "corrected"))[0][0]
         runs[w] = dict(result=res, top=top, bit=bit, torque=torque, X=X, Y=Y, psi=psi_L,
                        wall=wall)
         write_csv(os.path.join(out_dir, f"spinup_{w:g}.csv"),
@@ -124,15 +131,18 @@ def run(out_dir="out/case2", t_end=20.0, cross_section="ring", method=None, back
     bit_speed = {w: float(np.mean(np.interp(t_eval, r["result"].t, r["bit"])[tail]))
                  for w, r in runs.items()}
     R_f = model.options.get("bottom_damping", 0.0) or 0.0
-    n_r = model.options.get("n_r", 2)
+    n_r, index = model.options.get("n_r", 2), model.options.get("mode_index", "corrected")
+    # The bottom damping torque -R_f ω(L) at the mean bit speed; on the twist
+    # rate alone (bottom_damping_on="twist_rate") it vanishes at steady state.
+    if model.options.get("bottom_damping_on", "absolute") != "absolute":
+        R_f = 0.0
     return dict(
         case="case2", cross_section=cross_section, t_end=t_end, method=method,
         backend=backend, build_time_s=build_time, averaging_window_s=window,
         omega_top_end={w: float(r["top"][-1]) for w, r in runs.items()},
         omega_bit_mean=bit_speed,
         twist_L_mean={w: float(np.mean(r["psi"][tail])) for w, r in runs.items()},
-        # The bottom damping torque -R_f ω(L) at the mean bit speed.
-        twist_L_ritz={w: ritz_twist(section, -R_f * bit_speed[w], n_r) for w in runs},
+        twist_L_ritz={w: ritz_twist(section, -R_f * bit_speed[w], n_r, index) for w in runs},
         steady_torque={w: float(np.mean(r["torque"][tail])) for w, r in runs.items()},
         max_lateral_bit={w: float(np.max(np.hypot(r["X"], r["Y"]))) for w, r in runs.items()},
         t_rt={w: r["wall"] / t_end for w, r in runs.items()}, out_dir=out_dir)

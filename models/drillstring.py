@@ -10,27 +10,24 @@ and the benchmarks::
 and :func:`simulate_case`, which builds, derives, makes the numeric model and
 integrates from rest (physics note 13).
 
-:func:`load` is the cached path: the state equations are pickled in the model
-cache (:func:`bondgraph.numeric.cache.cached_model`) under a key of the build
-options, the library version and a SHA-256 of the source files they are
-derived by (the components, the core's derivation and this module), so that
-editing the library invalidates them; the compiled library is cached by the
-compiled backend under a key derived from the same key. A warm start runs
+:func:`load` is the cached path, through the core's
+:func:`bondgraph.cached.cached_build`: the key holds the build options
+and the source of the components, this module and the core; a warm start runs
 neither :func:`string_energy`, :func:`derive_equations`, code generation nor
 the compiler. What post-processing needs from the graph (the section, the
 centre-line position of the bit, the drive's gains and inputs) is stored with
-the equations in a :class:`CaseModel`.
+the equations as the build's payload, a :class:`CaseModel`.
 """
 
 from __future__ import annotations
 
-import hashlib
+import math
 import time
-from pathlib import Path
 
 import numpy as np
 
 from bondgraph import BondGraph, derive_equations
+from bondgraph.cached import default_backend
 from bondgraph.exceptions import ParameterError
 from components.damping import add_bottom_damping, add_modal_damping
 from components.drillstring import DrillString, PipeSection
@@ -46,7 +43,7 @@ DEFAULTS = dict(
     n_x=4, n_y=4, n_z=4, n_r=2, cross_section="ring", rotation="exact", parameters="geometry",
     gravity=True, contact=True, contact_shape="axis", damping=True, bottom_damping=65.0,
     setpoint=5.0, K_factor=1.0, I_td=90.0, coupling=None, quad_nodes=None, drive=True,
-    support=True,
+    support=True, mode_index="corrected", bottom_damping_on="absolute",
 )
 
 
@@ -80,7 +77,10 @@ def build(**options) -> BondGraph:
     the proportional gain K = 10 ζ_d); ``I_td`` [kg·m²]; ``coupling`` (None:
     rigid; else a stiffness [N·m/rad]); ``quad_nodes``; ``drive`` and
     ``support`` (bool) leave out the top drive or the top support, for studies
-    of the free string.
+    of the free string. Two readings of the paper as printed (defaults are
+    the corrected ones): ``mode_index="paper"`` (axial and torsional shapes
+    ``sin((2n+1) pi s/2)``, physics note 1) and ``bottom_damping_on="twist_rate"``
+    (the bottom damping on ``psi_dot(L)`` alone, physics note 9).
     """
     unknown = set(options) - set(DEFAULTS)
     if unknown:
@@ -91,13 +91,13 @@ def build(**options) -> BondGraph:
     model = BondGraph("drillstring")
     string = DrillString("string", section, n_x=o["n_x"], n_y=o["n_y"], n_z=o["n_z"],
                          n_r=o["n_r"], rotation=o["rotation"], quad_nodes=o["quad_nodes"],
-                         gravity=o["gravity"])
+                         gravity=o["gravity"], mode_index=o["mode_index"])
     if o["support"]:
         add_top_support(string, hook_load=o["gravity"])
     if o["damping"]:
         add_modal_damping(string)
     if o["bottom_damping"]:
-        add_bottom_damping(string, o["bottom_damping"])
+        add_bottom_damping(string, o["bottom_damping"], on=o["bottom_damping_on"])
     if o["contact"]:
         add_wall_contact(string, shape=o["contact_shape"])
     model.add(string, name="string")
@@ -130,38 +130,15 @@ def derive(model: BondGraph) -> tuple:
 
 
 # -- the cached path -------------------------------------------------------------------
-_ROOT = Path(__file__).resolve().parent.parent
-#: Source files the equations are derived by (relative to the project root);
-#: their SHA-256 is part of the cache key, so editing any invalidates it.
-SOURCE_FILES = ("components/**/*.py", "bondgraph/equations.py", "bondgraph/causality.py",
-                "bondgraph/graph.py", "bondgraph/symbols.py", "bondgraph/elements/*.py",
-                "models/drillstring.py")
-_SOURCE_HASH = None
+#: What the equations are built by besides this module and the core (hashed
+#: into the cache key, so editing any of it invalidates the cached builds).
+SOURCES = ("components",)
 
 
 def source_hash() -> str:
-    """SHA-256 (hex, 16 digits) of :data:`SOURCE_FILES`, by path and content."""
-    global _SOURCE_HASH
-    if _SOURCE_HASH is None:
-        h = hashlib.sha256()
-        files = sorted({f for pattern in SOURCE_FILES for f in _ROOT.glob(pattern)
-                        if f.is_file()})
-        for f in files:
-            h.update(str(f.relative_to(_ROOT)).encode() + b"\0")
-            h.update(f.read_bytes() + b"\0")
-        _SOURCE_HASH = h.hexdigest()[:16]
-    return _SOURCE_HASH
-
-
-def default_backend() -> str:
-    """``"compiled"`` when a C compiler is found, else ``"numpy"``.
-
-    The compiled backend agrees with numpy to 1e-12 (tests), needs no package
-    beyond the standard library, and is 10-1000x faster per simulated second;
-    without a compiler nothing is lost but speed, and no warning is given.
-    """
-    from bondgraph.numeric.compiled import find_compiler
-    return "compiled" if find_compiler() is not None else "numpy"
+    """SHA-256 (hex, 16 digits) of the sources the cached equations depend on."""
+    from bondgraph.cached import source_hash as core_hash
+    return core_hash(SOURCES + (__name__,))
 
 
 def _resolve_backend(backend):
@@ -295,52 +272,34 @@ def load(backend: str | bool = "auto", use_cache: bool = True,
         else built on demand. ``load.last`` holds ``from_cache`` (equations),
         ``library_from_cache`` and the seconds spent per stage.
     """
-    from bondgraph import __version__
-    from bondgraph.numeric import numeric_model
-    from bondgraph.numeric.cache import cached_model, digest
+    from bondgraph.cached import cached_build
     unknown = set(options) - set(DEFAULTS)
     if unknown:
         raise ParameterError(f"unknown model option(s) {sorted(unknown)}; expected some of "
                              f"{sorted(DEFAULTS)}")
     o = {**DEFAULTS, **options}
-    backend = _resolve_backend(backend)
-    times = {}
-    t0 = time.perf_counter()
-    key_parts = ("models.drillstring", 1, __version__, source_hash(), _key_options(o))
-
-    def build_payload():
-        t = time.perf_counter()
-        graph = build(**o)
-        times["graph"] = time.perf_counter() - t
-        t = time.perf_counter()
-        eqs = derive_equations(graph)
-        times["derive"] = time.perf_counter() - t
-        return dict(equations=eqs, case=CaseModel.from_graph(graph, o))
-
-    payload = cached_model(key_parts, build_payload, root=cache_root, use_cache=use_cache)
-    hit = cached_model.last_hit
-    eqs, case = payload["equations"], payload["case"]
-    if hit and case.drive is not None and callable(o["setpoint"]) \
+    got = cached_build(build, o, name=f"{__name__}.build", sources=SOURCES + (__name__,),
+                       backend=_resolve_backend(backend),
+                       payload=lambda graph: CaseModel.from_graph(graph, o),
+                       key_options=_key_options(o), use_cache=use_cache,
+                       cache_root=cache_root, numeric_options=dict(jacobian=jacobian)
+                       if _resolve_backend(backend) == "compiled" else None)
+    case, eqs = got.payload, got.equations
+    if got.from_cache and case.drive is not None and callable(o["setpoint"]) \
             and not hasattr(o["setpoint"], "free_symbols"):
         case.drive.setpoint_function = o["setpoint"]
     case.options = dict(o)
-    times["equations"] = time.perf_counter() - t0
-    t1 = time.perf_counter()
-    kw = {}
-    if backend == "compiled":
-        kw = dict(use_cache=use_cache, cache_root=cache_root, jacobian=jacobian)
-        if use_cache:
-            kw["structure_key"] = digest("models.drillstring", key_parts)
-    num = numeric_model(eqs, backend=backend, **kw) if backend is not False else None
-    times["numeric"] = time.perf_counter() - t1
-    build_info = getattr(num, "build", None)
-    load.last = dict(from_cache=hit, backend=getattr(num, "backend", backend),
-                     library_from_cache=getattr(build_info, "from_cache", None),
-                     seconds=times, total=time.perf_counter() - t0)
-    return case, eqs, num
+    load.last = dict(from_cache=got.from_cache, backend=got.backend,
+                     library_from_cache=got.library_from_cache, seconds=dict(got.seconds),
+                     total=got.total)
+    return case, eqs, got.numeric
 
 
 load.last = {}
+
+
+#: Most output points :func:`simulate_case` makes by itself (50 per simulated second).
+MAX_OUTPUT_POINTS = 1_000_000
 
 
 def simulate_case(t_end: float = 20.0, method: str = "RK45", rtol: float = 1e-6,
@@ -371,6 +330,12 @@ def simulate_case(t_end: float = 20.0, method: str = "RK45", rtol: float = 1e-6,
         Build options, as for :func:`build`.
     """
     from bondgraph.simulate import simulate
+    if isinstance(t_end, bool) or not isinstance(t_end, (int, float)) \
+            or not math.isfinite(t_end) or t_end <= 0:
+        raise ParameterError(f"t_end = {t_end!r}; expected a finite time > 0 in seconds")
+    if t_eval is None and t_end * 50 > MAX_OUTPUT_POINTS:
+        raise ParameterError(f"t_end = {t_end:g} s gives {int(t_end * 50)} output points at "
+                             f"50 per second; at most {MAX_OUTPUT_POINTS}: give t_eval")
     t0 = time.perf_counter()
     model, eqs, num = load(backend=backend, use_cache=use_cache, jacobian=jacobian,
                            **options)

@@ -41,8 +41,11 @@ def job(name, module, argv, env=None, cwd=None, timeout=900):
 
 def _run(name):
     _, argv, env, cwd, timeout = _JOBS[name]
+    # A private model cache and signing key per job, unless the job names its own.
+    private = {"BONDGRAPH_CACHE_DIR": os.path.join(scratch(name), "cache"),
+               "BONDGRAPH_CACHE_KEY": os.path.join(scratch(name), "cache.key")}
     full = dict(os.environ, PYTHONPATH=ROOT + os.pathsep + os.environ.get("PYTHONPATH", ""),
-                MPLBACKEND="Agg", **env)
+                MPLBACKEND="Agg", **{**private, **env})
     try:
         proc = subprocess.Popen([sys.executable, *argv], cwd=cwd or ROOT, env=full,
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)

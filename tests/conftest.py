@@ -1,14 +1,39 @@
-"""Suite-wide hooks: the background jobs of ``tests/background.py``.
+"""Suite-wide fixtures and hooks.
 
-The modules that collect background results run last, so that by the time
-they ask, the jobs have had the whole suite's time on the second core.
+Every test builds into one private model cache (shared by the session, so a
+model compiled by one test is reused by the next), never the user's, signed
+with a key of the session's. Session scope: module-scoped fixtures that build
+models run after it.
+
+The background jobs of ``tests/background.py`` (docs build, notebooks,
+example scripts) are queued when collection ends; the modules that collect
+their results run last, so that by the time they ask, the jobs have had the
+whole suite's time on the second core.
 """
 
 import os
 import sys
 
+import pytest
+
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import background  # noqa: E402
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _private_cache(tmp_path_factory):
+    root = tmp_path_factory.getbasetemp() / "bondgraph-cache"
+    # The key that signs cache entries: private to the session too.
+    settings = {"BONDGRAPH_CACHE_DIR": str(root),
+                "BONDGRAPH_CACHE_KEY": str(tmp_path_factory.getbasetemp() / "cache.key")}
+    old = {k: os.environ.get(k) for k in settings}
+    os.environ.update(settings)
+    yield root
+    for k, v in old.items():
+        if v is None:
+            os.environ.pop(k, None)
+        else:
+            os.environ[k] = v
 
 
 def _module(item):
@@ -21,8 +46,8 @@ def pytest_collection_modifyitems(session, config, items):
 
 
 def pytest_collection_finish(session):
-    """Queue the background jobs (docs, notebooks, example scripts) of the
-    collected test modules; importing those modules registered them."""
+    """Queue the background jobs of the collected test modules; importing
+    those modules registered them."""
     background.start_for([_module(item) for item in session.items])
 
 

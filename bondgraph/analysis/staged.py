@@ -46,7 +46,10 @@ KNOWN_FIELDS = frozenset({
     "bond_values",
     # {u: u̇}: both are ordinary inputs; linearised as independent inputs (B has a
     # column for u̇), and an FMU takes u̇ as an input variable of its own.
-    "input_derivatives"})
+    "input_derivatives",
+    # {parameter: ((element, what, rule), ...)}: checks of parameter values, not a
+    # stage of the equations.
+    "constraints"})
 
 
 def check_supported(eqs, what):

@@ -19,6 +19,7 @@ Python (no numpy model of the right-hand side is built); models with algebraic
 unknowns, and the mass matrix, use the numpy model, built lazily on first use.
 """
 
+import atexit
 import ctypes
 import hashlib
 import os
@@ -32,7 +33,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from ..exceptions import BondGraphError, ParameterError, SimulationError
+from ..exceptions import BondGraphError, CacheError, ParameterError, SimulationError
 from . import cache as _cache
 from .ccode import c_source
 from .batch import BATCH_C
@@ -152,15 +153,16 @@ def build_library(eqs, cflags=DEFAULT_CFLAGS, use_cache=True, cache_root=None,
                                          "cflags": list(cflags)}, cache_root)
                 return SimpleNamespace(path=path, source=source, from_cache=False,
                                        key=key, build_time=elapsed)
-            except OSError as exc:
-                warnings.warn(f"cannot write the model cache ({exc}); set "
-                              f"BONDGRAPH_CACHE_DIR to a writable directory",
-                              _cache.CacheWarning, stacklevel=3)
-        # Uncached: keep the library in a private directory for this process.
+            except (OSError, CacheError) as exc:
+                _cache.warn_once(f"cannot write the model cache ({exc}); set "
+                                 f"BONDGRAPH_CACHE_DIR to a writable directory")
+        # Uncached: a private copy, removed as soon as CompiledModel has opened it
+        # (the mapping outlives the file), or at exit if it never is.
         keep = Path(tempfile.mkdtemp(prefix="bondgraph-lib-")) / "model.so"
+        atexit.register(shutil.rmtree, keep.parent, True)
         shutil.copy(built, keep)
     return SimpleNamespace(path=keep, source=source, from_cache=False, key=key,
-                           build_time=elapsed)
+                           build_time=elapsed, temporary=True)
 
 
 _dbl, _vp = ctypes.c_double, ctypes.c_void_p
@@ -189,7 +191,11 @@ class CompiledModel(NumericModel):
         self.parameter_names = eqs.parameter_names
         self.build = build
         self._numpy = None
-        self._lib = lib = ctypes.CDLL(str(build.path))
+        try:
+            self._lib = lib = ctypes.CDLL(str(build.path))
+        finally:
+            if getattr(build, "temporary", False):
+                shutil.rmtree(Path(build.path).parent, ignore_errors=True)
         sig = [_dbl, _vp, _vp, _vp, _vp, _vp]
         for name in ("bg_rhs", "bg_jacobian"):
             fn = getattr(lib, name)
@@ -206,6 +212,20 @@ class CompiledModel(NumericModel):
             self._c_vel.argtypes, self._c_vel.restype = sig, ctypes.c_int
         except AttributeError:          # no velocities (or an older library)
             self._c_vel = None
+        ns, nd = len(eqs.switching), len(eqs.delays)
+        if ns or nd:
+            lib.bg_internals.argtypes, lib.bg_internals.restype = \
+                [_dbl, _vp, _vp, _vp, _vp, _vp, _vp], ctypes.c_int
+            lib.bg_internals_many.argtypes = [ctypes.c_long] + [_vp] * 7
+            lib.bg_internals_many.restype = ctypes.c_int
+        if nd:
+            hsig = [_dbl, _vp, _vp, _vp]
+            for name in ("bg_history_reset", "bg_history_overran"):
+                fn = getattr(lib, name)
+                fn.argtypes, fn.restype = hsig, ctypes.c_int
+            lib.bg_history_push.argtypes = hsig + [_vp]
+            lib.bg_history_push.restype = ctypes.c_int
+        self._s_buf, self._h_buf = np.zeros(max(ns, 1)), np.zeros(max(nd, 1))
         self._output_fns = {}
         self._n = len(eqs.states)
         # Newton warm start of the algebraic unknowns, shared by all calls.
@@ -230,10 +250,16 @@ class CompiledModel(NumericModel):
             raise SimulationError("the mass matrix is not positive definite at this state "
                                   "(the model left its physical range?)")
         if rc == 2:
+            from .model import algebraic_description
             raise SimulationError(
-                f"'{self.equations.name}': Newton on the algebraic loop "
-                f"({', '.join(map(str, self.equations.algebraic))}) did not converge at "
-                f"t={t}")
+                f"'{self.equations.name}': Newton on "
+                f"{algebraic_description(self.equations)} did not converge, or found no "
+                f"real solution, at t = {t:g}", t=t)
+        if rc == 3:
+            raise SimulationError(
+                f"'{self.equations.name}': the stick-slip efforts of "
+                f"{[sw.element for sw in self.equations.switching]} are not determined at "
+                f"t={t} (their flows do not respond to them independently)")
         raise SimulationError(f"'{self.equations.name}': the compiled right-hand side "
                               f"returned error code {rc} at t={t}")
 
@@ -427,16 +453,76 @@ class CompiledModel(NumericModel):
                 self._check(sol.rhs_code, sol.t_last)
             except SimulationError as exc:
                 raise SimulationError(f"simulating '{self.equations.name}' failed at "
-                                      f"t = {sol.t_last:g}: {exc}") from None
+                                      f"t = {sol.t_last:g}: {exc}", status=-2,
+                                      t=sol.t_last) from None
         message = STATUS_MESSAGES.get(status, f"status {status}")
+        nonfinite = (int(sol.bad_state), float(sol.t_bad)) if sol.bad_state >= 0 else None
         return SimpleNamespace(t=t, y=y, nfev=int(sol.nfev), njev=int(sol.njev),
                                nlu=int(sol.nlu), nsteps=int(sol.nsteps),
                                nrejected=int(sol.nrejected), status=int(status),
                                message=message, success=status >= 0, t_last=sol.t_last,
-                               path=f"C {method}")
+                               path=f"C {method}", nonfinite=nonfinite)
+
+    # -- switching efforts and history values -------------------------------------
+    def _vectors(self, x, u, p):
+        return (np.ascontiguousarray(x, dtype=np.float64),
+                np.ascontiguousarray(u if np.size(u) else np.zeros(1), dtype=np.float64),
+                np.ascontiguousarray(p, dtype=np.float64))
+
+    def internals(self, t, x, u, p):
+        eqs = self.equations
+        if not (eqs.switching or eqs.delays):
+            return NumericModel.internals(self.numpy_model, t, x, u, p)
+        x, u, p = self._vectors(x, u, p)
+        rc = self._lib.bg_internals(float(t), _ptr(x), _ptr(u), _ptr(p), self._zp,
+                                    _ptr(self._s_buf), _ptr(self._h_buf))
+        if rc:
+            self._check(rc, t)
+        z = np.empty(0) if not eqs.algebraic else self._z[:len(eqs.algebraic)].copy()
+        v = self.velocities(t, x, u, p)
+        return (z, v, self._s_buf[:len(eqs.switching)].copy(),
+                self._h_buf[:len(eqs.delays)].copy())
+
+    def internals_along(self, t, x, u_of_t, p):
+        eqs = self.equations
+        ns, nd = len(eqs.switching), len(eqs.delays)
+        t = np.ascontiguousarray(t, dtype=np.float64)
+        k = t.size
+        if not (ns or nd):
+            return np.empty((0, k)), np.empty((0, k))
+        xs = np.ascontiguousarray(np.asarray(x, dtype=float).T)
+        us = (np.ascontiguousarray(np.array([u_of_t(ti) for ti in t]), dtype=np.float64)
+              if eqs.inputs else np.zeros((k, 1)))
+        S, H = np.empty((k, max(ns, 1))), np.empty((k, max(nd, 1)))
+        p = np.ascontiguousarray(p, dtype=np.float64)
+        rc = self._lib.bg_internals_many(k, _ptr(t), _ptr(xs), _ptr(us), _ptr(p), self._zp,
+                                         _ptr(S), _ptr(H))
+        if rc:
+            self._check(rc, float("nan"))
+        return S[:, :ns].T.copy(), H[:, :nd].T.copy()
+
+    def history_reset(self, t0, x0, u0, p):
+        if self.equations.delays:
+            x, u, p = self._vectors(x0, u0, p)
+            rc = self._lib.bg_history_reset(float(t0), _ptr(x), _ptr(u), _ptr(p))
+            if rc:
+                self._check(rc, t0)
+
+    def history_push(self, t, x, u, p, dx=None):
+        if self.equations.delays:
+            dx = self.rhs(t, x, u, p) if dx is None else np.ascontiguousarray(dx, dtype=float)
+            x, u, p = self._vectors(x, u, p)
+            if self._lib.bg_history_push(float(t), _ptr(x), _ptr(u), _ptr(p), _ptr(dx)):
+                raise SimulationError("out of memory while recording the history")
+
+    def history_overran(self, t, x, u, p):
+        if not self.equations.delays:
+            return False
+        x, u, p = self._vectors(x, u, p)
+        return bool(self._lib.bg_history_overran(float(t), _ptr(x), _ptr(u), _ptr(p)))
 
     # -- along trajectories -----------------------------------------------------------
-    def evaluate(self, names, t, x, u_of_t, p):
+    def evaluate(self, names, t, x, u_of_t, p, internals=None):
         """Named quantities (``"H"`` or outputs) along a trajectory ``x`` (n, k).
 
         The velocities come from the compiled ``bg_velocities`` (one C call per
@@ -446,7 +532,7 @@ class CompiledModel(NumericModel):
         """
         eqs = self.equations
         if eqs.algebraic or (eqs.velocities and self._c_vel is None):
-            return self.numpy_model.evaluate(names, t, x, u_of_t, p)
+            return self.numpy_model.evaluate(names, t, x, u_of_t, p, internals)
         from .model import apply_outputs, output_function
         fn = output_function(eqs, names, self._output_fns)
         t = np.asarray(t, dtype=float)
@@ -466,7 +552,10 @@ class CompiledModel(NumericModel):
                     self._check(rc, float(t[j]))
             V = vs.T
         Z = np.empty((0, k))
-        return apply_outputs(fn, names, t, x, U, p, V, Z)
+        if internals is None and (eqs.switching or eqs.delays):
+            internals = self.internals_along(t, x, u_of_t, p)
+        S, H = internals if internals is not None else (None, None)
+        return apply_outputs(fn, names, t, x, U, p, V, Z, S, H)
 
     def velocities(self, t, x, u, p):
         """Solve ``M v = b`` at one state (compiled when possible)."""

@@ -21,10 +21,16 @@ if TYPE_CHECKING:
     from collections.abc import Callable, Sequence
     from ..equations import StateEquations
 
-__all__ = ["NumericModel", "numeric_model", "BACKENDS", "with_input_derivatives"]
+__all__ = ["NumericModel", "numeric_model", "BACKENDS", "with_input_derivatives",
+           "algebraic_description"]
 
 
 def _solve_spd(M, b):
+    return _solve_spd_factor(M, b)[0]
+
+
+def _solve_spd_factor(M, b):
+    """``(M^{-1} b, L)`` with ``L`` the Cholesky factor (``M = L L^T``)."""
     # Only the upper triangle is filled by the generated code.
     M = np.triu(M) + np.triu(M, 1).T
     try:
@@ -33,7 +39,7 @@ def _solve_spd(M, b):
         raise SimulationError("the mass matrix is not positive definite at this state "
                               "(the model left its physical range?)") from None
     y = np.linalg.solve(c, b)
-    return np.linalg.solve(c.T, y)
+    return np.linalg.solve(c.T, y), c
 
 
 def with_input_derivatives(eqs: StateEquations, inputs: dict | None) -> dict:
@@ -86,6 +92,7 @@ def with_input_derivatives(eqs: StateEquations, inputs: dict | None) -> dict:
 def _scalar_namespace():
     ns = {name: getattr(math, name) for name in dir(math) if not name.startswith("_")}
     ns.update(abs=abs, empty=np.empty, zeros=np.zeros, _solve_spd=_solve_spd,
+              _solve_spd_factor=_solve_spd_factor,
               heaviside=lambda x: 1.0 if x > 0 else (0.5 if x == 0 else 0.0),
               sign=lambda x: math.copysign(1.0, x) if x != 0 else 0.0,
               Max=max, Min=min, inf=math.inf, nan=math.nan)
@@ -101,6 +108,24 @@ def _vector_namespace():
               log10=np.log10, heaviside=lambda x: np.heaviside(x, 0.5), inf=np.inf,
               nan=np.nan, Max=np.maximum, Min=np.minimum, fabs=np.abs)
     return ns
+
+
+def algebraic_description(eqs):
+    """The algebraic unknowns of ``eqs`` for a message: the elements of the causal
+    loops they close, else the bonds they belong to."""
+    loops = getattr(eqs.causality, "loops", ())
+    if loops:
+        text = "; ".join("{" + ", ".join(loop) + "}" for loop in loops)
+        return f"the algebraic loop{'s' if len(loops) > 1 else ''} through {text}"
+    bonds = []
+    for z in eqs.algebraic:
+        kind, k = z.name[:1], z.name[1:]
+        if kind in "ef" and k.isdigit() and int(k) < len(eqs.bond_values):
+            tail, head = eqs.bond_values[int(k)][:2]
+            bonds.append(f"the {'effort' if kind == 'e' else 'flow'} on bond {tail} → {head}")
+        else:
+            bonds.append(str(z))
+    return "the implicit law (" + "; ".join(bonds) + ")"
 
 
 def output_function(eqs, names, cache):
@@ -124,18 +149,22 @@ def output_function(eqs, names, cache):
     return cache[key]
 
 
-def apply_outputs(fn, names, t, x, U, p, V, Z):
+def apply_outputs(fn, names, t, x, U, p, V, Z, S=None, H=None):
     """Evaluate a generated output function along a trajectory: vectorised when
-    its expressions allow (no Piecewise), else point by point."""
+    its expressions allow (no Piecewise), else point by point. ``S`` and ``H``
+    hold the switching efforts and history values at each point."""
     k = t.size
+    S = np.empty((0, k)) if S is None else S
+    H = np.empty((0, k)) if H is None else H
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         try:
-            res = fn(t, x, U, p, V, Z)
+            res = fn(t, x, U, p, V, Z, S, H)
         except (TypeError, ValueError):
             res = None
     if res is None:
-        cols = [fn(t[j], x[:, j], U[:, j], p, V[:, j], Z[:, j]) for j in range(k)]
+        cols = [fn(t[j], x[:, j], U[:, j], p, V[:, j], Z[:, j], S[:, j], H[:, j])
+                for j in range(k)]
         res = {n: np.array([c[n] for c in cols], dtype=float) for n in names}
     return {n: np.broadcast_to(np.asarray(res[n], dtype=float), (k,)).copy() for n in names}
 
@@ -169,6 +198,17 @@ class NumericModel:
             ns["_solve_algebraic"] = self._solve_algebraic
         if eqs.velocities:
             self._compile(python_source(eqs, "stage"), ns)
+        if eqs.switching:
+            self._compile(python_source(eqs, "switch_parts"), ns)
+            ns["_switch"] = self._switch
+            self._tau = np.zeros(len(eqs.switching))
+        if eqs.delays:
+            for what in ("delay_query", "delay_sample", "delay_initial"):
+                self._compile(python_source(eqs, what), ns)
+            ns["_history_values"] = self._history_values
+            from .history import History
+            self.history = History(len(eqs.delays))
+            self._h = np.zeros(len(eqs.delays))
         self._compile(python_source(eqs, "rhs"), ns)
         self._ns = ns
         self.rhs = ns["rhs"]
@@ -189,20 +229,112 @@ class NumericModel:
         residual = self._ns["residual"]
         z = self._z_guess.copy()
         for _ in range(50):
-            g, J = residual(z, t, x, u, p)
+            try:
+                g, J = residual(z, t, x, u, p)
+            except (ValueError, ArithmeticError) as exc:     # math domain error, ...
+                raise self._no_root(z, t, str(exc)) from None
+            g, J = np.asarray(g, dtype=float), np.asarray(J, dtype=float)
+            if not (np.isfinite(g).all() and np.isfinite(J).all()):
+                raise self._no_root(z, t, "its residual is not finite there")
             try:
                 dz = np.linalg.solve(J, -g)
             except np.linalg.LinAlgError:
                 raise SimulationError(
-                    f"'{self.equations.name}': the Jacobian of the algebraic loop is singular "
-                    f"at t={t}") from None
+                    f"'{self.equations.name}': the Jacobian of "
+                    f"{algebraic_description(self.equations)} is singular at t = {t:g}",
+                    t=t) from None
             z = z + dz
             if np.all(np.abs(dz) <= 1e-12 * (1 + np.abs(z))):
                 self._z_guess = z
                 return z
-        raise SimulationError(f"'{self.equations.name}': Newton on the algebraic loop "
-                              f"({', '.join(map(str, self.equations.algebraic))}) did not "
-                              f"converge at t={t}")
+        raise SimulationError(f"'{self.equations.name}': Newton on "
+                              f"{algebraic_description(self.equations)} did not converge at "
+                              f"t = {t:g}", t=t)
+
+    def _no_root(self, z, t, why):
+        return SimulationError(f"'{self.equations.name}': "
+                               f"{algebraic_description(self.equations)} has no real "
+                               f"solution near z = {[float(v) for v in z]} at t = {t:g} "
+                               f"({why})", t=t)
+
+    # -- switching efforts and history values ----------------------------------
+    def _switch(self, t, x, u, p, z, v, h, factor, dx0):
+        from .switching import solve_switching
+        phi, phit, slip, stat, band, R, Fx, Fv, W = self._ns["switch_parts"](t, x, u, p, z,
+                                                                             v, h)
+
+        def msolve(B):
+            y = np.linalg.solve(factor, B)
+            return np.linalg.solve(factor.T, y)
+        tau = solve_switching(phi, phit, slip, stat, band, R, Fx, Fv, W, dx0, msolve,
+                              [sw.element for sw in self.equations.switching])
+        self._tau = tau
+        return dx0 + R @ tau
+
+    def _history_values(self, t, x, u, p):
+        query = self._ns["delay_query"](t, x, u, p)
+        h = np.array([self.history.lookup(k, a) for k, a in enumerate(query)])
+        self._h = h
+        return h
+
+    def history_reset(self, t0, x0, u0, p):
+        """Start the history at ``(t0, x0)`` (models with delayed values)."""
+        eqs = self.equations
+        if not eqs.delays:
+            return
+        # Before the first record every lookup returns the initial value, so the
+        # rates at the start are well defined.
+        self.history.reset_empty()
+        zeros = np.zeros(len(eqs.states))
+        a, y, _, _ = self._ns["delay_sample"](t0, x0, u0, p, zeros)
+        self.history.reset(t0, a, y, np.zeros_like(a), np.zeros_like(y),
+                           self._ns["delay_initial"](p))
+        dx = self.rhs(t0, x0, u0, p)
+        a, y, ad, yd = self._ns["delay_sample"](t0, x0, u0, p, dx)
+        self.history.reset(t0, a, y, ad, yd, self._ns["delay_initial"](p))
+
+    def history_push(self, t, x, u, p, dx=None):
+        """Record an accepted step's end (models with delayed values)."""
+        if not self.equations.delays:
+            return
+        if dx is None:
+            dx = self.rhs(t, x, u, p)
+        self.history.push(t, *self._ns["delay_sample"](t, x, u, p, dx))
+
+    def history_overran(self, t, x, u, p):
+        """Whether a look-up at ``(t, x)`` lies beyond the recorded history."""
+        if not self.equations.delays:
+            return False
+        return self.history.overran(self._ns["delay_query"](t, x, u, p))
+
+    def internals_along(self, t, x, u_of_t, p):
+        """Switching efforts and history values ``(S, H)`` at the points of a
+        trajectory (arrays (m, k) and (n_d, k)), computed while the history of
+        that trajectory is still the one recorded."""
+        eqs = self.equations
+        k = np.size(t)
+        S = np.empty((len(eqs.switching), k))
+        H = np.empty((len(eqs.delays), k))
+        if eqs.switching or eqs.delays:
+            for j in range(k):
+                _, _, S[:, j], H[:, j] = self.internals(t[j], x[:, j], u_of_t(t[j]), p)
+        return S, H
+
+    def internals(self, t, x, u, p):
+        """``(z, v, s, h)`` at one state: algebraic unknowns, velocities,
+        switching efforts and history values (empty arrays where the model has
+        none), as the right-hand side computes them."""
+        eqs = self.equations
+        if eqs.switching or eqs.delays:
+            self.rhs(t, x, u, p)
+        z = self._solve_algebraic(t, x, u, p) if eqs.algebraic else np.empty(0)
+        v = np.empty(0)
+        if eqs.velocities:
+            M, b = self._ns["stage"](t, x, u, p, z if eqs.algebraic else None)
+            v = _solve_spd(M, b)
+        s = self._tau.copy() if eqs.switching else np.empty(0)
+        h = self._h.copy() if eqs.delays else np.empty(0)
+        return z, v, s, h
 
     def velocities(self, t: float, x: np.ndarray, u: np.ndarray, p: np.ndarray) -> np.ndarray:
         """Solve ``M v = b`` at one state (empty if the model has no velocities).
@@ -267,6 +399,14 @@ class NumericModel:
             if not np.isfinite(out[i]):
                 raise ParameterError(f"'{eqs.name}': parameter '{n}' = {values[n]!r}; "
                                      f"expected a finite number")
+            # The element constructors' checks, for values given here too.
+            for element, what, rule in getattr(eqs, "constraints", {}).get(n, ()):
+                if (out[i] <= 0) if rule == "positive" else (out[i] == 0):
+                    wanted = "positive" if rule == "positive" else "non-zero"
+                    raise ParameterError(
+                        f"'{eqs.name}': parameter '{n}' = {values[n]!r} ({what} of element "
+                        f"'{element}'); expected a {wanted} number, as the element's "
+                        f"constructor does")
         return out
 
     def state_vector(self, x0: dict | Sequence[float] | None = None) -> np.ndarray:
@@ -288,11 +428,16 @@ class NumericModel:
                     raise MissingSymbolError(f"'{self.equations.name}' has no state '{key}'; "
                                              f"its states are {list(self.state_names)}")
                 out[self.state_names.index(key)] = float(v)
-            return out
-        out = np.asarray(x0, dtype=float).reshape(-1)
-        if out.shape != (n,):
-            raise ParameterError(f"'{self.equations.name}': x0 has {out.size} entries; "
-                                 f"expected {n} ({list(self.state_names)})")
+        else:
+            out = np.asarray(x0, dtype=float).reshape(-1)
+            if out.shape != (n,):
+                raise ParameterError(f"'{self.equations.name}': x0 has {out.size} entries; "
+                                     f"expected {n} ({list(self.state_names)})")
+        bad = np.flatnonzero(~np.isfinite(out))
+        if bad.size:
+            raise ParameterError(f"'{self.equations.name}': the initial value of state "
+                                 f"'{self.state_names[bad[0]]}' is {out[bad[0]]}; expected a "
+                                 f"finite number")
         return out
 
     def input_function(self, inputs: dict | None = None) -> Callable[[float], np.ndarray]:
@@ -326,6 +471,11 @@ class NumericModel:
                                      f"inputs={{name: value}}{hint}")
         consts = np.array([0.0 if callable(inputs[n]) else float(inputs[n])
                            for n in self.input_names])
+        bad = [n for n, c in zip(self.input_names, consts) if not np.isfinite(c)]
+        if bad:
+            raise ParameterError(f"'{self.equations.name}': input '{bad[0]}' = "
+                                 f"{inputs[bad[0]]!r}; expected a finite number or a function "
+                                 f"of time")
         funcs = [(i, inputs[n]) for i, n in enumerate(self.input_names) if callable(inputs[n])]
         if not funcs:
             return lambda t: consts
@@ -339,7 +489,8 @@ class NumericModel:
 
     # -- along trajectories ------------------------------------------------------
     def evaluate(self, names: Sequence[str], t: np.ndarray, x: np.ndarray,
-                 u_of_t: Callable[[float], np.ndarray], p: np.ndarray) -> dict:
+                 u_of_t: Callable[[float], np.ndarray], p: np.ndarray,
+                 internals: tuple | None = None) -> dict:
         """Named quantities (``"H"`` or outputs) along a trajectory ``x`` (n, k).
 
         Parameters
@@ -353,6 +504,9 @@ class NumericModel:
             The input function (from :meth:`input_function`).
         p : numpy.ndarray
             The parameter vector.
+        internals : tuple, optional
+            ``(S, H)`` from :meth:`internals_along` when the model has
+            switching efforts or history values.
 
         Returns
         -------
@@ -366,15 +520,14 @@ class NumericModel:
         U = np.array([u_of_t(ti) for ti in t]).T if eqs.inputs else np.empty((0, k))
         V = np.empty((len(eqs.velocities), k))
         Z = np.empty((len(eqs.algebraic), k))
-        if eqs.velocities or eqs.algebraic:
+        S = np.empty((len(eqs.switching), k))
+        H = np.empty((len(eqs.delays), k))
+        if eqs.velocities or eqs.algebraic or eqs.switching or eqs.delays:
             for j in range(k):
-                if eqs.algebraic:
-                    Z[:, j] = self._solve_algebraic(t[j], x[:, j], U[:, j], p)
-                if eqs.velocities:
-                    M, b = self._ns["stage"](t[j], x[:, j], U[:, j], p,
-                                             Z[:, j] if eqs.algebraic else None)
-                    V[:, j] = _solve_spd(M, b)
-        return apply_outputs(fn, names, t, x, U, p, V, Z)
+                Z[:, j], V[:, j], S[:, j], H[:, j] = self.internals(t[j], x[:, j], U[:, j], p)
+        if internals is not None:
+            S, H = internals
+        return apply_outputs(fn, names, t, x, U, p, V, Z, S, H)
 
 
 def _compiled_backend(eqs, **options):

@@ -12,7 +12,7 @@ import background
 
 ROOT = background.ROOT
 RUNS = {"drillstring_case1.py": "1.0", "drillstring_case2.py": "0.5",
-        "drillstring_case3.py": "0.5"}
+        "drillstring_case3.py": "0.5", "drilling_stick_slip.py": "30"}
 
 for _script, _t_end in RUNS.items():
     _out = background.scratch(_script)
@@ -52,6 +52,16 @@ def test_case2_and_case3_examples_run(script, files):
         assert "(means over the last 0.1 s" in out
     for name in files:
         assert os.path.getsize(os.path.join(tmp_path, name)) > 0
+
+
+def test_drilling_example_sticks_at_40_rpm_and_not_at_200():
+    import re
+    out, tmp_path = _run("drilling_stick_slip.py")
+    sev = {float(m.group(1)): float(m.group(2))
+           for m in re.finditer(r"^\s*(\d+) rpm:.*severity ([0-9.]+)", out, re.M)}
+    assert sev[40.0] >= 1.0 and sev[200.0] < 0.1
+    assert os.path.getsize(os.path.join(tmp_path, "stick_slip.png")) > 0
+
 
 def test_case3_u1e_is_the_deflection_in_the_frame_turning_with_theta(monkeypatch):
     # The bit deflected 10 mm along inertial y while the string has turned by
