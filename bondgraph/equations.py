@@ -100,6 +100,15 @@ class SwitchingEffort:
     the effort while sliding, ``static`` the largest magnitude while
     sticking and ``band`` the speed band (see
     :mod:`bondgraph.elements.friction`).
+
+    Attributes
+    ----------
+    element : str
+        The stick-slip element's name.
+    symbol : sympy.Symbol
+        Its effort, as it enters the rates.
+    flow, slip, static, band : sympy.Expr
+        As above.
     """
     element: str
     symbol: sympy.Symbol
@@ -113,7 +122,15 @@ class SwitchingEffort:
 class DelayedValue:
     """A history value: ``expr`` when ``along`` was ``along(t) - lag`` (see
     :mod:`bondgraph.delay`). ``expr`` and ``along`` are expressions of time,
-    states and parameters; ``lag`` and ``initial`` of parameters."""
+    states and parameters; ``lag`` and ``initial`` of parameters.
+
+    Attributes
+    ----------
+    symbol : sympy.Symbol
+        The history value, as it enters the rates.
+    expr, lag, along, initial : sympy.Expr
+        As above.
+    """
     symbol: sympy.Symbol
     expr: sympy.Expr
     lag: sympy.Expr
@@ -161,6 +178,10 @@ class StateEquations:
         Stick-slip efforts solved at every evaluation (empty for most models).
     delays : tuple of DelayedValue
         History values looked up at every evaluation (empty for most models).
+    constraints : dict
+        Parameter name -> ``((element, what, "positive" or "nonzero"), ...)``:
+        the checks of the elements' constructors, made again on values given
+        later.
     """
     name: str
     time: sympy.Symbol
@@ -178,8 +199,6 @@ class StateEquations:
     outputs: dict
     causality: object
     bond_values: tuple = field(repr=False, default=())
-    #: Parameter name -> ((element, what, "positive" or "nonzero"), ...): the
-    #: checks of the elements' constructors, made again on values given later.
     constraints: dict = field(repr=False, default_factory=dict)
     input_derivatives: dict = field(default_factory=dict)
     switching: tuple = ()

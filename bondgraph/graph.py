@@ -240,9 +240,13 @@ class BondGraph:
         self._exposed[name] = port if isinstance(port, str) else str(port)
         self._touch()
 
-    def output(self, name: str, expression: sympy.Expr | float) -> None:
+    def output(self, name: str, expression: sympy.Expr | str) -> None:
         """Declare a named output: an expression of states, inputs, parameters and
         time, evaluated along simulated trajectories.
+
+        The expression is a SymPy expression or text in the model-file syntax
+        (:func:`~bondgraph.symbols.as_expression`). Names that results already
+        use (``H``, ``t``, a state, a port's ``e_``/``f_``) are refused.
 
         Parameters
         ----------
@@ -250,10 +254,6 @@ class BondGraph:
             The output's name (``result[name]``).
         expression : sympy.Expr or str
             Its value, in the graph's own symbols (e.g. ``bg["J"].state / J``).
-
-        The expression is a SymPy expression or text in the model-file syntax
-        (:func:`~bondgraph.symbols.as_expression`). Names that results already
-        use (``H``, ``t``, a state, a port's ``e_``/``f_``) are refused.
         """
         from .symbols import as_expression
         check_name(name, "output")

@@ -48,6 +48,9 @@ class SimulationResult:
         ``u(t)``, the input vector function used.
     solver : object
         The solver's own result (``solver.path`` tells which loop ran).
+    internals : tuple or None
+        ``(S, H)``: switching efforts and history values along the trajectory,
+        for models that have them.
     """
     t: np.ndarray
     x: np.ndarray
@@ -59,7 +62,6 @@ class SimulationResult:
     parameters: np.ndarray = field(repr=False)
     inputs: object = field(repr=False)
     solver: object = field(repr=False, default=None)
-    #: (S, H): switching efforts and history values at ``t`` (models with them).
     internals: object = field(repr=False, default=None)
     _cache: dict = field(repr=False, default_factory=dict)
 

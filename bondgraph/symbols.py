@@ -175,15 +175,20 @@ def _number_parameter(value, symbol_name, element, what, positive, nonzero):
     return sym, {sym: float(value)}
 
 
-def as_expression(value, where):
+def as_expression(value: sympy.Basic | float | str, where: str) -> sympy.Basic:
     """A user-given expression as a SymPy object.
 
     SymPy objects are taken as they are and numbers become SymPy numbers; a
     string is read by the model-file parser
     (:func:`bondgraph.export.expr_parser.parse_expression`: never evaluated as
     code, ``t`` is time, ``E`` and ``pi`` the constants), so that text means
-    the same in the Python API and in model files. ``where`` names the owner
-    in the ParameterError raised for anything else.
+    the same in the Python API and in model files.
+
+    Parameters
+    ----------
+    value : sympy.Basic, number or str
+    where : str
+        Names the owner in the ParameterError raised for anything else.
     """
     if isinstance(value, sympy.Basic):
         return value

@@ -14,12 +14,20 @@ Bottom damping: ``T_f = R_f (θ̇ + ψ̇(L))`` on the *absolute* speed at the bi
 give no steady torque and no steady twist, contradicting its Fig. 6.
 """
 
+from __future__ import annotations
+
 import numpy as np
 
 import sympy
 
 from bondgraph import R, RField
 from bondgraph.exceptions import ParameterError
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from components.drillstring import DrillString
 
 __all__ = ["add_modal_damping", "add_bottom_damping", "add_fluid_damping", "PAPER_RATIOS",
            "BOTTOM_DAMPING_ON"]
@@ -47,11 +55,20 @@ def _ratios(string, ratios):
     return xi
 
 
-def add_modal_damping(string, ratios=None):
+def add_modal_damping(string: DrillString, ratios: dict | None = None) -> np.ndarray:
     """Add ``R_i`` on every elastic coordinate of ``string`` (named ``zeta_<coord>``).
 
-    ``ratios`` maps ``"x"``, ``"y"``, ``"z"``, ``"psi"`` to a ratio or a sequence
-    of ratios per mode; default :data:`PAPER_RATIOS`.
+    Parameters
+    ----------
+    string : DrillString
+    ratios : dict, optional
+        Maps ``"x"``, ``"y"``, ``"z"``, ``"psi"`` to a damping ratio [-] or a
+        sequence of ratios per mode; default :data:`PAPER_RATIOS`.
+
+    Returns
+    -------
+    numpy.ndarray
+        The damping coefficients of the elastic coordinates, in their order.
     """
     ratios = dict(PAPER_RATIOS if ratios is None else ratios)
     unknown = set(ratios) - {"x", "y", "z", "psi"}
@@ -71,12 +88,28 @@ def add_modal_damping(string, ratios=None):
 BOTTOM_DAMPING_ON = ("absolute", "twist_rate")
 
 
-def add_bottom_damping(string, R_f=65.0, z=None, on="absolute"):
+def add_bottom_damping(string: DrillString, R_f: float = 65.0, z: float | None = None,
+                       on: str = "absolute") -> object:
     """Viscous torque ``−R_f (θ̇ + ψ̇(z))`` at the bit (``z = L`` by default).
 
     ``on="twist_rate"`` is the paper's literal reading, ``T_f = R_f ψ̇(z)`` on the
     twist rate alone (physics note 9): it carries no torque in steady rotation, so
     the string settles with no twist, which contradicts the paper's Fig. 6.
+
+    Parameters
+    ----------
+    string : DrillString
+    R_f : float
+        Damping coefficient [N·m·s/rad].
+    z : float, optional
+        Depth [m] (default the bit, ``L``).
+    on : {"absolute", "twist_rate"}
+        What the torque acts on (:data:`BOTTOM_DAMPING_ON`).
+
+    Returns
+    -------
+    Port
+        The port the damper is bonded to.
     """
     if not isinstance(R_f, (int, float)) or not np.isfinite(R_f) or R_f < 0:
         raise ParameterError(f"bottom damping: R_f={R_f!r}; expected a number >= 0 "
@@ -96,7 +129,8 @@ def add_bottom_damping(string, R_f=65.0, z=None, on="absolute"):
     return port
 
 
-def add_fluid_damping(string, torsional=None, lateral=None):
+def add_fluid_damping(string: DrillString, torsional: float | Sequence[float] | None = None,
+                      lateral: float | Sequence[float] | None = None) -> str | None:
     """Viscous damping of the drilling fluid along the string (note D5).
 
     ``torsional`` [N m s/rad per m] acts on the absolute spin rate
@@ -106,6 +140,14 @@ def add_fluid_damping(string, torsional=None, lateral=None):
     ``mud.lateral_damping``. One R-field ``fluid`` with the Rayleigh function
     ``1/2 qdot^T D(q) qdot`` (:meth:`StringEnergy.distributed_form`) on every
     coordinate it involves. Returns the R-field's name, or None if both are 0.
+
+    Parameters
+    ----------
+    string : DrillString
+    torsional : float or sequence of float, optional
+        [N·m·s/rad per m], one for all sections or one each.
+    lateral : float or sequence of float, optional
+        [N·s/m per m], likewise.
     """
     mud = string.layout.mud
     torsional = mud.torsional_damping if torsional is None else torsional

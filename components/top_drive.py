@@ -28,6 +28,8 @@ impedance ``ζ_d = I_p √(Gρ)`` [N·m·s/rad], ``K_i = 5 I_td``, ``t_d = 0.1 s
 (not given in the paper; stated here as a default).
 """
 
+from __future__ import annotations
+
 import math
 import numbers
 
@@ -37,12 +39,24 @@ from bondgraph import C, I, R, TF, BondGraph, One, Sf, Zero
 from bondgraph.exceptions import ParameterError
 from bondgraph.symbols import Input, t
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from components.drillstring import PipeSection
+
 __all__ = ["TopDrive", "characteristic_impedance"]
 
 
-def characteristic_impedance(section):
+def characteristic_impedance(section: PipeSection) -> float:
     """``ζ_d = I_p √(G ρ)`` [N·m·s/rad] of a pipe section (paper, after eq. 38); of
-    the top section for a layout of several (the pipe the top drive sees)."""
+    the top section for a layout of several (the pipe the top drive sees).
+
+    Parameters
+    ----------
+    section : PipeSection
+        Gives ``I_p`` [m⁴], ``G`` [Pa] and ``ρ`` [kg/m³]; for a string layout of
+        several sections, its top section is used.
+    """
     section = getattr(section, "sections", (section,))[0]
     return section.I_p * math.sqrt(section.G * section.rho)
 
@@ -131,7 +145,7 @@ class TopDrive(BondGraph):
         _check_number(name, "setpoint", setpoint, False)
         return float(setpoint)
 
-    def inputs(self):
+    def inputs(self) -> dict:
         """Input values for :func:`bondgraph.simulate` (the set-point function, if any)."""
         return {"omega_sp": self.setpoint_function} if self.setpoint_function else {}
 

@@ -18,33 +18,60 @@ The forces act at the centre line through ``Γ(z_i, q)`` (eqs. 26, 29) — no
 ``l_c = 0.1 m``, ``k_c = 2.5e6 N/m^{3/2}``.
 """
 
+from __future__ import annotations
+
 import numpy as np
 import sympy
 
 from bondgraph import MSe, RField
 from bondgraph.exceptions import ParameterError
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from components.drillstring import DrillString
+
 __all__ = ["WallContact", "add_wall_contact", "default_contact_depths", "contact_forces",
            "wall_friction"]
 
 
-def default_contact_depths(L, first=300.0, count=8):
-    """``count`` depths evenly from ``first`` to ``L`` (the paper's 8 points)."""
+def default_contact_depths(L: float, first: float = 300.0, count: int = 8) -> tuple:
+    """``count`` depths evenly from ``first`` to ``L`` (the paper's 8 points).
+
+    Parameters
+    ----------
+    L : float
+        String length [m].
+    first : float
+        The first depth [m].
+    count : int
+        How many points.
+    """
     return tuple(float(z) for z in np.linspace(first, L, count))
 
 
 class WallContact(MSe):
     """The contact force on one axis at one point: a modulated effort source
     whose effort is the wall's force on the string, an expression of the
-    string's states."""
+    string's states.
+
+    Parameters
+    ----------
+    name : str
+    force : sympy.Expr
+        The force [N], in the string's state symbols.
+    """
     kind = "MSe"
 
     def __init__(self, name, force):
         super().__init__(name, force)
 
 
-def add_wall_contact(string, depths=None, clearance=0.1, stiffness=2.5e6, shape="axis",
-                     friction=0.0, regularisation=0.01, radius=None):
+def add_wall_contact(string: DrillString, depths: Sequence[float] | None = None,
+                     clearance: float | Sequence[float] = 0.1, stiffness: float = 2.5e6,
+                     shape: str = "axis", friction: float = 0.0, regularisation: float = 0.01,
+                     radius: float | Sequence[float] | None = None) -> tuple:
     """Add Hertzian contact at ``depths`` [m] to a DrillString; returns the depths.
 
     Each point gets a 2-axis transformer ``contact<i>`` and two
@@ -52,6 +79,7 @@ def add_wall_contact(string, depths=None, clearance=0.1, stiffness=2.5e6, shape=
 
     Parameters
     ----------
+    string : DrillString
     depths : sequence of float, optional
         Contact stations [m], any depths in any section; default the paper's 8
         points from 300 m to L.
@@ -114,9 +142,21 @@ def add_wall_contact(string, depths=None, clearance=0.1, stiffness=2.5e6, shape=
     return depths
 
 
-def contact_forces(X, Y, clearance, stiffness, shape="radial"):
+def contact_forces(X: sympy.Expr, Y: sympy.Expr, clearance: float, stiffness: float,
+                   shape: str = "radial") -> tuple:
     """The wall's Hertzian force ``(F_x, F_y)`` on a centre line at ``(X, Y)``
-    (expressions), for a square (``"axis"``) or round (``"radial"``) hole."""
+    (expressions), for a square (``"axis"``) or round (``"radial"``) hole.
+
+    Parameters
+    ----------
+    X, Y : sympy.Expr
+        The centre line's position [m] in the inertial frame.
+    clearance : float
+        Radial clearance ``l_c`` [m].
+    stiffness : float
+        Hertz constant ``k_c`` [N/m^1.5].
+    shape : {"radial", "axis"}
+    """
     k, lc = sympy.Float(stiffness), sympy.Float(clearance)
     if shape == "axis":
         fx = -k * sympy.Max(0, X - lc) ** 1.5 + k * sympy.Max(0, -X - lc) ** 1.5
@@ -127,7 +167,9 @@ def contact_forces(X, Y, clearance, stiffness, shape="radial"):
     return -normal / r * X, -normal / r * Y
 
 
-def wall_friction(name, X, Y, clearance, stiffness, radius, friction, regularisation):
+def wall_friction(name: str, X: sympy.Expr, Y: sympy.Expr, clearance: float,
+                  stiffness: float, radius: float, friction: float,
+                  regularisation: float) -> RField:
     """The R-field of the wall friction at a contact (see :func:`add_wall_contact`),
     with ports ``x``, ``y`` (the centre line's velocity) and ``spin`` (the spin
     rate there).
@@ -136,6 +178,21 @@ def wall_friction(name, X, Y, clearance, stiffness, radius, friction, regularisa
     the field): the power it absorbs is ``mu F_n v_t^2 / sqrt(v_t^2 + v_eps^2)
     >= 0``. The coefficient and the regularisation speed are the parameters
     ``mu_wall`` and ``veps_wall``, shared by every station.
+
+    Parameters
+    ----------
+    name : str
+        The R-field's name.
+    X, Y : sympy.Expr
+        The centre line's position [m].
+    clearance, stiffness
+        As for :func:`contact_forces`.
+    radius : float
+        Outer radius ``r_o`` [m] (the lever of the friction torque).
+    friction : float
+        Coulomb coefficient ``mu_w``.
+    regularisation : float
+        ``v_eps`` [m/s].
     """
     r = sympy.sqrt(X ** 2 + Y ** 2 + sympy.Float(1e-300))
     normal = sympy.Float(stiffness) * sympy.Max(0, r - sympy.Float(clearance)) ** 1.5

@@ -103,7 +103,7 @@ class C(_Storage):
     Parameters
     ----------
     name : str
-    c : number, symbol or expression, optional
+    c : number, str or sympy.Expr, optional
         Compliance (1/stiffness); linear law ``e = q/c``.
     energy, law : callable, optional
         ``H(q)`` or ``e(q)`` for a nonlinear element.
@@ -128,7 +128,7 @@ class I(_Storage):
     Parameters
     ----------
     name : str
-    m : number, symbol or expression, optional
+    m : number, str or sympy.Expr, optional
         Inertance (mass, moment of inertia, inductance); ``f = p/m``.
     energy, law : callable, optional
         ``H(p)`` or ``f(p)`` for a nonlinear element.

@@ -110,9 +110,14 @@ def _vector_namespace():
     return ns
 
 
-def algebraic_description(eqs):
+def algebraic_description(eqs: StateEquations) -> str:
     """The algebraic unknowns of ``eqs`` for a message: the elements of the causal
-    loops they close, else the bonds they belong to."""
+    loops they close, else the bonds they belong to.
+
+    Parameters
+    ----------
+    eqs : StateEquations
+    """
     loops = getattr(eqs.causality, "loops", ())
     if loops:
         text = "; ".join("{" + ", ".join(loop) + "}" for loop in loops)
@@ -277,8 +282,16 @@ class NumericModel:
         self._h = h
         return h
 
-    def history_reset(self, t0, x0, u0, p):
-        """Start the history at ``(t0, x0)`` (models with delayed values)."""
+    def history_reset(self, t0: float, x0: np.ndarray, u0: np.ndarray, p: np.ndarray) -> None:
+        """Start the history at ``(t0, x0)`` (models with delayed values).
+
+        Parameters
+        ----------
+        t0 : float
+            Start time [s].
+        x0, u0, p : numpy.ndarray
+            Initial state, inputs at ``t0`` and parameter vector.
+        """
         eqs = self.equations
         if not eqs.delays:
             return
@@ -293,24 +306,56 @@ class NumericModel:
         a, y, ad, yd = self._ns["delay_sample"](t0, x0, u0, p, dx)
         self.history.reset(t0, a, y, ad, yd, self._ns["delay_initial"](p))
 
-    def history_push(self, t, x, u, p, dx=None):
-        """Record an accepted step's end (models with delayed values)."""
+    def history_push(self, t: float, x: np.ndarray, u: np.ndarray, p: np.ndarray,
+                     dx: np.ndarray | None = None) -> None:
+        """Record an accepted step's end (models with delayed values).
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+        x, u, p : numpy.ndarray
+            State, input and parameter vectors.
+        dx : numpy.ndarray, optional
+            The rates there (computed if not given).
+        """
         if not self.equations.delays:
             return
         if dx is None:
             dx = self.rhs(t, x, u, p)
         self.history.push(t, *self._ns["delay_sample"](t, x, u, p, dx))
 
-    def history_overran(self, t, x, u, p):
-        """Whether a look-up at ``(t, x)`` lies beyond the recorded history."""
+    def history_overran(self, t: float, x: np.ndarray, u: np.ndarray, p: np.ndarray) -> bool:
+        """Whether a look-up at ``(t, x)`` lies beyond the recorded history.
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+        x, u, p : numpy.ndarray
+            State, input and parameter vectors.
+        """
         if not self.equations.delays:
             return False
         return self.history.overran(self._ns["delay_query"](t, x, u, p))
 
-    def internals_along(self, t, x, u_of_t, p):
+    def internals_along(self, t: np.ndarray, x: np.ndarray,
+                        u_of_t: Callable[[float], np.ndarray], p: np.ndarray) -> tuple:
         """Switching efforts and history values ``(S, H)`` at the points of a
         trajectory (arrays (m, k) and (n_d, k)), computed while the history of
-        that trajectory is still the one recorded."""
+        that trajectory is still the one recorded.
+
+        Parameters
+        ----------
+        t : numpy.ndarray
+            Times [s], shape (k,).
+        x : numpy.ndarray
+            States, shape (n, k).
+        u_of_t : callable
+            The input function.
+        p : numpy.ndarray
+            The parameter vector.
+        """
         eqs = self.equations
         k = np.size(t)
         S = np.empty((len(eqs.switching), k))
@@ -320,10 +365,18 @@ class NumericModel:
                 _, _, S[:, j], H[:, j] = self.internals(t[j], x[:, j], u_of_t(t[j]), p)
         return S, H
 
-    def internals(self, t, x, u, p):
+    def internals(self, t: float, x: np.ndarray, u: np.ndarray, p: np.ndarray) -> tuple:
         """``(z, v, s, h)`` at one state: algebraic unknowns, velocities,
         switching efforts and history values (empty arrays where the model has
-        none), as the right-hand side computes them."""
+        none), as the right-hand side computes them.
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+        x, u, p : numpy.ndarray
+            State, input and parameter vectors.
+        """
         eqs = self.equations
         if eqs.switching or eqs.delays:
             self.rhs(t, x, u, p)

@@ -286,6 +286,9 @@ def test_case1_short_run_and_check_then_the_cache(tmp_path, monkeypatch, capsys)
     import models.drillstring
     from bondgraph.exceptions import ParameterError
     monkeypatch.setenv("BONDGRAPH_CACHE_DIR", cache)
+    # The check's entries are signed with its job's key (tests/background.py).
+    monkeypatch.setenv("BONDGRAPH_CACHE_KEY",
+                       os.path.join(background.scratch("cli-check-case1"), "cache.key"))
 
     def no_build(**options):
         raise ParameterError("the graph was rebuilt instead of read from the cache")
