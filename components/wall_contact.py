@@ -142,6 +142,12 @@ def add_wall_contact(string: DrillString, depths: Sequence[float] | None = None,
     return depths
 
 
+def _penetration(d):
+    # Unevaluated: SymPy would compare 0 with the long position expression
+    # (70 ms a law), which never simplifies.
+    return sympy.Max(0, d, evaluate=False)
+
+
 def contact_forces(X: sympy.Expr, Y: sympy.Expr, clearance: float, stiffness: float,
                    shape: str = "radial") -> tuple:
     """The wall's Hertzian force ``(F_x, F_y)`` on a centre line at ``(X, Y)``
@@ -159,11 +165,11 @@ def contact_forces(X: sympy.Expr, Y: sympy.Expr, clearance: float, stiffness: fl
     """
     k, lc = sympy.Float(stiffness), sympy.Float(clearance)
     if shape == "axis":
-        fx = -k * sympy.Max(0, X - lc) ** 1.5 + k * sympy.Max(0, -X - lc) ** 1.5
-        fy = -k * sympy.Max(0, Y - lc) ** 1.5 + k * sympy.Max(0, -Y - lc) ** 1.5
+        fx = -k * _penetration(X - lc) ** 1.5 + k * _penetration(-X - lc) ** 1.5
+        fy = -k * _penetration(Y - lc) ** 1.5 + k * _penetration(-Y - lc) ** 1.5
         return fx, fy
     r = sympy.sqrt(X ** 2 + Y ** 2 + sympy.Float(1e-300))
-    normal = k * sympy.Max(0, r - lc) ** 1.5
+    normal = k * _penetration(r - lc) ** 1.5
     return -normal / r * X, -normal / r * Y
 
 
@@ -195,7 +201,7 @@ def wall_friction(name: str, X: sympy.Expr, Y: sympy.Expr, clearance: float,
         ``v_eps`` [m/s].
     """
     r = sympy.sqrt(X ** 2 + Y ** 2 + sympy.Float(1e-300))
-    normal = sympy.Float(stiffness) * sympy.Max(0, r - sympy.Float(clearance)) ** 1.5
+    normal = sympy.Float(stiffness) * _penetration(r - sympy.Float(clearance)) ** 1.5
     r_o, mu, v_eps = radius, friction, regularisation
     mu_s, veps = sympy.Symbol("mu_wall"), sympy.Symbol("veps_wall")
 

@@ -1,8 +1,9 @@
-"""The numeric model: compiled functions of one StateEquations, and the
+"""The numeric model: generated functions of one StateEquations, and the
 bookkeeping that turns names into vectors (parameters, inputs, states).
 
-Backends are chosen from :data:`BACKENDS`; ``"numpy"`` (generated Python
-source run on ``math``/``numpy``) is always available.
+This is the ``"numpy"`` backend (generated Python source run on
+``math``/``numpy``), always available; :mod:`bondgraph.numeric.backends`
+chooses backends by name.
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ if TYPE_CHECKING:
     from collections.abc import Callable, Sequence
     from ..equations import StateEquations
 
-__all__ = ["NumericModel", "numeric_model", "BACKENDS", "with_input_derivatives",
+__all__ = ["NumericModel", "output_function", "apply_outputs", "with_input_derivatives",
            "algebraic_description"]
 
 
@@ -133,9 +134,18 @@ def algebraic_description(eqs: StateEquations) -> str:
     return "the implicit law (" + "; ".join(bonds) + ")"
 
 
-def output_function(eqs, names, cache):
+def output_function(eqs: StateEquations, names: Sequence[str], cache: dict) -> Callable:
     """The generated, vectorised function of ``"H"`` and named outputs, kept in
-    ``cache`` by the tuple of names."""
+    ``cache`` by the tuple of names.
+
+    Parameters
+    ----------
+    eqs : StateEquations
+    names : sequence of str
+        ``"H"`` and output names.
+    cache : dict
+        Where generated functions are kept (per model).
+    """
     key = tuple(names)
     if key not in cache:
         exprs = {}
@@ -154,10 +164,27 @@ def output_function(eqs, names, cache):
     return cache[key]
 
 
-def apply_outputs(fn, names, t, x, U, p, V, Z, S=None, H=None):
+def apply_outputs(fn: Callable, names: Sequence[str], t: np.ndarray, x: np.ndarray,
+                  U: np.ndarray, p: np.ndarray, V: np.ndarray, Z: np.ndarray,
+                  S: np.ndarray | None = None, H: np.ndarray | None = None) -> dict:
     """Evaluate a generated output function along a trajectory: vectorised when
-    its expressions allow (no Piecewise), else point by point. ``S`` and ``H``
-    hold the switching efforts and history values at each point."""
+    its expressions allow (no Piecewise), else point by point.
+
+    Parameters
+    ----------
+    fn : callable
+        From :func:`output_function`.
+    names : sequence of str
+    t : numpy.ndarray
+        Times [s], shape (k,).
+    x, U, V, Z : numpy.ndarray
+        States, inputs, velocities and algebraic unknowns at each point
+        (one column per time).
+    p : numpy.ndarray
+        The parameter vector.
+    S, H : numpy.ndarray, optional
+        The switching efforts and history values at each point.
+    """
     k = t.size
     S = np.empty((0, k)) if S is None else S
     H = np.empty((0, k)) if H is None else H
@@ -581,31 +608,3 @@ class NumericModel:
         if internals is not None:
             S, H = internals
         return apply_outputs(fn, names, t, x, U, p, V, Z, S, H)
-
-
-def _compiled_backend(eqs, **options):
-    # Imported on use: the compiled backend needs a C compiler, numpy does not.
-    from .compiled import compiled_model
-    return compiled_model(eqs, **options)
-
-
-#: Backends by name: a factory taking (eqs) and returning a NumericModel-like object.
-BACKENDS = {"numpy": lambda eqs, **kw: NumericModel(eqs, backend="numpy"),
-            "compiled": _compiled_backend}
-
-
-def numeric_model(eqs: StateEquations, backend: str = "numpy", **options) -> NumericModel:
-    """Make the numeric model of ``eqs`` with the named backend.
-
-    Parameters
-    ----------
-    eqs : StateEquations
-    backend : str
-        A key of :data:`BACKENDS` (``"numpy"``, ``"compiled"``).
-    **options
-        Passed to the backend (e.g. ``use_cache``, ``jacobian`` for ``"compiled"``).
-    """
-    if backend not in BACKENDS:
-        raise ParameterError(f"unknown backend {backend!r}; expected one of "
-                             f"{sorted(BACKENDS)}")
-    return BACKENDS[backend](eqs, **options)

@@ -24,7 +24,7 @@ PUBLIC = ["bondgraph.graph", "bondgraph.causality", "bondgraph.equations", "bond
           "bondgraph.results", "bondgraph.plotting", "bondgraph.progress", "bondgraph.symbols",
           "bondgraph.cli", "bondgraph.export.latex", "bondgraph.export.python",
           "bondgraph.export.json_model", "bondgraph.export.draw", "bondgraph.export.layout",
-          "bondgraph.numeric.model", "bondgraph.elements.storage",
+          "bondgraph.numeric.model", "bondgraph.numeric.backends", "bondgraph.elements.storage",
           "bondgraph.elements.fields", "bondgraph.elements.twoports", "models.drillstring",
           "models.chains", "models.demo", "components.top_drive", "components.damping",
           "components.wall_contact", "components.top_support"]
