@@ -64,6 +64,8 @@ equations and a record of how to compute it:
   integrator records.
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass, field
 
 import networkx as nx
@@ -79,6 +81,14 @@ from .exceptions import BondGraphError, ParameterError, UnresolvableError
 from .names import check_equation_names
 from .symbols import Input, t as TIME
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Sequence
+
+    from .causality import CausalityResult
+    from .graph import BondGraph, FlatGraph
+
 __all__ = ["StateEquations", "derive_equations", "tear", "SwitchingEffort", "DelayedValue"]
 
 
@@ -91,6 +101,15 @@ class SwitchingEffort:
     the effort while sliding, ``static`` the largest magnitude while
     sticking and ``band`` the speed band (see
     :mod:`bondgraph.elements.friction`).
+
+    Attributes
+    ----------
+    element : str
+        The stick-slip element's name.
+    symbol : sympy.Symbol
+        Its effort, as it enters the rates.
+    flow, slip, static, band : sympy.Expr
+        As above.
     """
     element: str
     symbol: sympy.Symbol
@@ -104,7 +123,15 @@ class SwitchingEffort:
 class DelayedValue:
     """A history value: ``expr`` when ``along`` was ``along(t) - lag`` (see
     :mod:`bondgraph.delay`). ``expr`` and ``along`` are expressions of time,
-    states and parameters; ``lag`` and ``initial`` of parameters."""
+    states and parameters; ``lag`` and ``initial`` of parameters.
+
+    Attributes
+    ----------
+    symbol : sympy.Symbol
+        The history value, as it enters the rates.
+    expr, lag, along, initial : sympy.Expr
+        As above.
+    """
     symbol: sympy.Symbol
     expr: sympy.Expr
     lag: sympy.Expr
@@ -152,6 +179,10 @@ class StateEquations:
         Stick-slip efforts solved at every evaluation (empty for most models).
     delays : tuple of DelayedValue
         History values looked up at every evaluation (empty for most models).
+    constraints : dict
+        Parameter name -> ``((element, what, "positive" or "nonzero"), ...)``:
+        the checks of the elements' constructors, made again on values given
+        later.
     """
     name: str
     time: sympy.Symbol
@@ -169,8 +200,6 @@ class StateEquations:
     outputs: dict
     causality: object
     bond_values: tuple = field(repr=False, default=())
-    #: Parameter name -> ((element, what, "positive" or "nonzero"), ...): the
-    #: checks of the elements' constructors, made again on values given later.
     constraints: dict = field(repr=False, default_factory=dict)
     input_derivatives: dict = field(default_factory=dict)
     switching: tuple = ()
@@ -197,8 +226,18 @@ class StateEquations:
     def graph_version(self):
         return self.causality.version
 
-    def derivative(self, name):
-        """The right-hand side entry of the state called ``name``."""
+    def derivative(self, name: str) -> sympy.Expr:
+        """The right-hand side entry of the state called ``name``.
+
+        Parameters
+        ----------
+        name : str
+            A state name (``"p_mass"``).
+
+        Returns
+        -------
+        sympy.Expr
+        """
         try:
             return self.rhs[self.state_names.index(name)]
         except ValueError:
@@ -229,7 +268,8 @@ class _PortVars:
     bond: int
 
 
-def derive_equations(graph, causality=None):
+def derive_equations(graph: BondGraph | FlatGraph,
+                     causality: CausalityResult | None = None) -> StateEquations:
     """Derive the state equations of ``graph``.
 
     Parameters
@@ -841,7 +881,8 @@ class _Deriver:
         return outputs
 
 
-def tear(nodes, uses, forced=(), key=None):
+def tear(nodes: Sequence, uses: dict, forced: Sequence = (),
+         key: Callable | None = None) -> tuple:
     """Tear an algebraic loop: a few variables to take as unknowns, the rest
     computed from them in sequence.
 

@@ -22,17 +22,30 @@ Example
 >>> bg.validate()
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass
 
 from .elements.base import Element, Port, check_name
 from .exceptions import InvalidPortError, ValidationError
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    import sympy
 
 __all__ = ["BondGraph", "Bond", "Link", "FlatGraph"]
 
 
 @dataclass(frozen=True)
 class Bond:
-    """A bond from ``tail`` to ``head``: positive power flows tail → head."""
+    """A bond from ``tail`` to ``head``: positive power flows tail → head.
+
+    Attributes
+    ----------
+    tail, head : Port
+        The ports at its ends.
+    """
     tail: Port
     head: Port
 
@@ -87,14 +100,27 @@ class _Unresolved:
 @dataclass(frozen=True)
 class FlatGraph:
     """A flattened snapshot: elements by name (insertion order) and bonds between
-    their ports; sub-model elements are named ``"instance.element"``."""
+    their ports; sub-model elements are named ``"instance.element"``.
+
+    Attributes
+    ----------
+    name : str
+        The graph's name.
+    elements : dict
+        Element name -> element (renamed copies for sub-model elements).
+    bonds : tuple of Bond
+    version : int
+        The :attr:`BondGraph.version` it was taken at.
+    origin : dict
+        Element name -> the sub-model instance path it came from ('' at top level).
+    outputs : dict
+        The graph's declared outputs, name -> expression.
+    """
     name: str
     elements: dict
     bonds: tuple
     version: int
-    #: element name -> the sub-model instance path it came from ('' at top level)
     origin: dict
-    #: the graph's declared outputs
     outputs: dict
     #: signal links, ``Link((source element, port), (target element, port))``
     links: tuple = ()
@@ -109,7 +135,7 @@ class BondGraph:
         The model's name (used in reports and generated code).
     """
 
-    def __init__(self, name="model"):
+    def __init__(self, name: str = "model") -> None:
         self.name = check_name(name, "model")
         self._elements = {}
         self._submodels = {}
@@ -121,10 +147,21 @@ class BondGraph:
         self._flat = None
 
     # -- editing --------------------------------------------------------------
-    def add(self, *items, name=None):
+    def add(self, *items: Element | BondGraph, name: str | None = None
+            ) -> Element | BondGraph | tuple:
         """Add elements, or one sub-model (a BondGraph) under ``name``.
 
-        Returns the element (or sub-model) added, or a tuple when several are.
+        Parameters
+        ----------
+        *items : Element or BondGraph
+            Elements, or a single sub-model.
+        name : str, optional
+            The instance name of a sub-model (default its own name).
+
+        Returns
+        -------
+        Element, BondGraph or tuple
+            The element (or sub-model) added, or a tuple when several are.
         """
         if len(items) == 1 and isinstance(items[0], BondGraph):
             sub = items[0]
@@ -150,8 +187,14 @@ class BondGraph:
         if name in self._elements or name in self._submodels:
             raise ValidationError([f"the name '{name}' is already used in '{self.name}'"])
 
-    def remove(self, name):
-        """Remove an element or sub-model and every bond attached to it."""
+    def remove(self, name: str) -> None:
+        """Remove an element or sub-model and every bond attached to it.
+
+        Parameters
+        ----------
+        name : str
+            The element's or sub-model instance's name.
+        """
         if name in self._elements:
             el = self._elements.pop(name)
             gone = [b for b in self._bonds if _owner(b.tail) is el or _owner(b.head) is el]
@@ -177,30 +220,57 @@ class BondGraph:
                     p.element._drop_port(p)
         self._touch()
 
-    def connect(self, tail, head):
+    def connect(self, tail: Port | Element | str, head: Port | Element | str) -> Bond:
         """Bond ``tail`` to ``head`` (positive power from tail to head).
 
-        Ports are Port objects, elements, or strings ``"element"`` /
-        ``"element.port"`` / ``"instance.port"``. An unknown name does not raise
-        here: it is reported, with every other problem, by :meth:`validate`.
+        An unknown name does not raise here: it is reported, with every other
+        problem, by :meth:`validate`.
+
+        Parameters
+        ----------
+        tail, head : Port, Element or str
+            Ports, elements, or strings ``"element"`` / ``"element.port"`` /
+            ``"instance.port"``.
+
+        Returns
+        -------
+        Bond
         """
         bond = Bond(self._resolve(tail), self._resolve(head))
         self._bonds.append(bond)
         self._touch()
         return bond
 
-    def link(self, source, target):
-        """Link the signal output ``source`` to the signal input ``target``
-        (strings ``"element.port"`` or ``"instance.port"`` for a sub-model's
-        exposed signal port; an element with one output may be named alone).
-        Problems are reported by :meth:`validate`, with every other one."""
+    def link(self, source: str | Element, target: str | Element) -> Link:
+        """Link the signal output ``source`` to the signal input ``target``.
+
+        Problems (an unknown element, a port that is not a signal output or
+        input) are reported by :meth:`validate`, with every other one.
+
+        Parameters
+        ----------
+        source : str or Element
+            ``"element.port"``, ``"instance.port"`` for a sub-model's exposed
+            signal port, or an element with one signal output named alone.
+        target : str or Element
+            A signal input, named the same way.
+
+        Returns
+        -------
+        Link
+        """
         lk = Link(self._resolve_signal(source, "output"), self._resolve_signal(target, "input"))
         self._links.append(lk)
         self._touch()
         return lk
 
-    def unlink(self, link):
-        """Remove a link returned by :meth:`link`."""
+    def unlink(self, link: Link) -> None:
+        """Remove a link returned by :meth:`link`.
+
+        Parameters
+        ----------
+        link : Link
+        """
         try:
             self._links.remove(link)
         except ValueError:
@@ -234,8 +304,13 @@ class BondGraph:
         return _Unresolved(spec, f"unknown element '{head}' in '{spec}'; "
                                  f"'{self.name}' has {known or 'no elements'}")
 
-    def disconnect(self, bond):
-        """Remove a bond returned by :meth:`connect`."""
+    def disconnect(self, bond: Bond) -> None:
+        """Remove a bond returned by :meth:`connect`.
+
+        Parameters
+        ----------
+        bond : Bond
+        """
         try:
             self._bonds.remove(bond)
         except ValueError:
@@ -245,22 +320,37 @@ class BondGraph:
                 p.element._drop_port(p)
         self._touch()
 
-    def expose(self, name, port):
+    def expose(self, name: str, port: Port | str) -> None:
         """Make ``port`` (an internal port, or a junction) reachable from a parent
-        graph as ``"<instance>.<name>"``."""
+        graph as ``"<instance>.<name>"``.
+
+        Parameters
+        ----------
+        name : str
+            The exposed port's name.
+        port : Port or str
+            The internal port (``"element.port"``) or junction it stands for.
+        """
         check_name(name, "exposed port")
         if name in self._exposed:
             raise ValidationError([f"'{self.name}' already exposes a port '{name}'"])
         self._exposed[name] = port if isinstance(port, str) else str(port)
         self._touch()
 
-    def output(self, name, expression):
+    def output(self, name: str, expression: sympy.Expr | str) -> None:
         """Declare a named output: an expression of states, inputs, parameters and
         time, evaluated along simulated trajectories.
 
         The expression is a SymPy expression or text in the model-file syntax
         (:func:`~bondgraph.symbols.as_expression`). Names that results already
         use (``H``, ``t``, a state, a port's ``e_``/``f_``) are refused.
+
+        Parameters
+        ----------
+        name : str
+            The output's name (``result[name]``).
+        expression : sympy.Expr or str
+            Its value, in the graph's own symbols (e.g. ``bg["J"].state / J``).
         """
         from .symbols import as_expression
         check_name(name, "output")
@@ -371,7 +461,7 @@ class BondGraph:
         return to_svg(self)
 
     # -- validation and flattening -----------------------------------------------
-    def problems(self):
+    def problems(self) -> list[str]:
         """Every structural problem, one line each (empty when valid)."""
         # Unresolvable bond ends are reported together with the dangling and
         # doubly bonded ports of the bonds that did resolve, so that one
@@ -381,13 +471,13 @@ class BondGraph:
         # bond: that is the unresolved end's problem, reported once.
         return found + _structural_problems(flat, junction_ports=not found)
 
-    def validate(self):
+    def validate(self) -> None:
         """Raise :class:`ValidationError` listing every structural problem."""
         found = self.problems()
         if found:
             raise ValidationError(found, header=f"bond graph '{self.name}' is invalid")
 
-    def flatten(self):
+    def flatten(self) -> FlatGraph:
         """A validated :class:`FlatGraph` snapshot of the whole hierarchy."""
         if self._flat is None or self._flat.version != self.version:
             # One flattening serves both the validation and the snapshot: each

@@ -5,11 +5,18 @@ Solver options pass through unchanged; a failed integration raises
 False); results are indexed by state, output or ``"H"``.
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .exceptions import ParameterError, SimulationError
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
 
 __all__ = ["simulate", "SimulationResult"]
 
@@ -20,6 +27,30 @@ class SimulationResult:
 
     ``result["p_J1"]`` is a state, ``result["H"]`` the stored energy and
     ``result["e_R1"]`` an output, all as arrays over ``result.t``.
+
+    Attributes
+    ----------
+    t : numpy.ndarray
+        Times [s], shape ``(n_t,)``.
+    x : numpy.ndarray
+        States, shape ``(n_states, n_t)``, rows in ``state_names`` order.
+    state_names : tuple of str
+    success : bool
+    message : str
+        The solver's message.
+    nfev : int
+        Right-hand side evaluations.
+    model : NumericModel
+        The model simulated (outputs are evaluated with it).
+    parameters : numpy.ndarray
+        The parameter vector used.
+    inputs : callable
+        ``u(t)``, the input vector function used.
+    solver : object
+        The solver's own result (``solver.path`` tells which loop ran).
+    internals : tuple or None
+        ``(S, H)``: switching efforts and history values along the trajectory,
+        for models that have them.
     """
     t: np.ndarray
     x: np.ndarray
@@ -31,9 +62,26 @@ class SimulationResult:
     parameters: np.ndarray = field(repr=False)
     inputs: object = field(repr=False)
     solver: object = field(repr=False, default=None)
-    #: (S, H): switching efforts and history values at ``t`` (models with them).
     internals: object = field(repr=False, default=None)
     _cache: dict = field(repr=False, default_factory=dict)
+
+    def __repr__(self):
+        # Short: a notebook shows this for a bare ``result``; the arrays are
+        # one attribute away.
+        eqs = getattr(self.model, "equations", None)
+        name = getattr(eqs, "name", "?")
+        shown = ", ".join(self.state_names[:6])
+        if len(self.state_names) > 6:
+            shown += f", ... ({len(self.state_names) - 6} more)"
+        n_out = len(getattr(eqs, "outputs", None) or ())
+        out = f"; {n_out} outputs (bond variables and declared)" if n_out else ""
+        span = f"t = {self.t[0]:g} .. {self.t[-1]:g} s" if self.t.size else "no time points"
+        path = getattr(self.solver, "path", "")
+        status = "success" if self.success else f"failed: {self.message}"
+        return (f"<SimulationResult of '{name}': {span} ({self.t.size} points); "
+                f"x {self.x.shape[0]}x{self.x.shape[1] if self.x.ndim > 1 else 0}: "
+                f"{shown}{out}; {status}, {self.nfev} RHS evaluations"
+                f"{f' ({path})' if path else ''}>")
 
     def __getitem__(self, name):
         if name in self.state_names:
@@ -43,8 +91,19 @@ class SimulationResult:
                                                    self.parameters, **self._extra()))
         return self._cache[name]
 
-    def evaluate(self, names):
-        """Several outputs at once (one generated function for all)."""
+    def evaluate(self, names: Sequence[str]) -> dict:
+        """Several outputs at once (one generated function for all).
+
+        Parameters
+        ----------
+        names : sequence of str
+            States, outputs or ``"H"``.
+
+        Returns
+        -------
+        dict
+            Name -> array over ``t``.
+        """
         todo = [n for n in names if n not in self._cache and n not in self.state_names]
         if todo:
             self._cache.update(self.model.evaluate(todo, self.t, self.x, self.inputs,
@@ -59,16 +118,19 @@ class SimulationResult:
         """Stored energy H along the trajectory."""
         return self["H"]
 
-    def to_dict(self):
+    def to_dict(self) -> dict:
         """States and time as a dict of arrays."""
         out = {"t": self.t}
         out.update({n: self.x[i] for i, n in enumerate(self.state_names)})
         return out
 
 
-def simulate(model, t_span, x0=None, inputs=None, params=None, method="RK45",
-             t_eval=None, rtol=1e-6, atol=1e-9, raise_on_failure=True, backend="numpy",
-             solver="auto", **options):
+def simulate(model: object, t_span: tuple[float, float],
+             x0: dict | Sequence[float] | None = None, inputs: dict | None = None,
+             params: dict | None = None, method: str = "RK45",
+             t_eval: Sequence[float] | None = None,
+             rtol: float = 1e-6, atol: float = 1e-9, raise_on_failure: bool = True,
+             backend: str = "numpy", solver: str = "auto", **options) -> SimulationResult:
     """Integrate a model over ``t_span``.
 
     Parameters

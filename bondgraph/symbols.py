@@ -9,6 +9,8 @@ Everything free in an element's expressions is classified by kind:
   element that created it or at simulation time.
 """
 
+from __future__ import annotations
+
 import math
 import numbers
 
@@ -98,19 +100,46 @@ class Input(sympy.Symbol):
         return args, kwargs
 
 
-def inputs(names):
-    """Create several inputs at once: ``u1, u2 = inputs("u1 u2")``."""
+def inputs(names: str) -> tuple[Input, ...]:
+    """Create several inputs at once: ``u1, u2 = inputs("u1 u2")``.
+
+    Parameters
+    ----------
+    names : str
+        Names separated by spaces or commas.
+
+    Returns
+    -------
+    tuple of Input
+    """
     return tuple(Input(n) for n in names.replace(",", " ").split())
 
 
-def as_parameter(value, symbol_name, element, what, positive=False, nonzero=False):
+def as_parameter(value: float | str | sympy.Expr, symbol_name: str, element: str, what: str, positive: bool = False,
+                 nonzero: bool = False) -> tuple[sympy.Expr, dict]:
     """Turn a user-given parameter into a SymPy expression.
 
     A number becomes a named parameter symbol (``symbol_name``) whose default
     value is recorded, so that a parameter study needs no rebuild; a string
     becomes a symbol of that name; a SymPy expression is taken as it is.
 
-    Returns ``(expression, defaults)``.
+    Parameters
+    ----------
+    value : number, str or sympy.Expr
+        What the user gave (in the element's units).
+    symbol_name : str
+        The parameter symbol's name for a number (``"C_spring"``).
+    element : str
+        The element's name, for error messages.
+    what : str
+        The parameter's role (``"compliance"``), for error messages.
+    positive, nonzero : bool
+        Require a number > 0 / != 0.
+
+    Returns
+    -------
+    (sympy.Expr, dict)
+        The expression and ``{symbol: default}`` for a number (else empty).
     """
     if isinstance(value, sympy.Basic):
         if value.is_number:
@@ -146,15 +175,20 @@ def _number_parameter(value, symbol_name, element, what, positive, nonzero):
     return sym, {sym: float(value)}
 
 
-def as_expression(value, where):
+def as_expression(value: sympy.Basic | float | str, where: str) -> sympy.Basic:
     """A user-given expression as a SymPy object.
 
     SymPy objects are taken as they are and numbers become SymPy numbers; a
     string is read by the model-file parser
     (:func:`bondgraph.export.expr_parser.parse_expression`: never evaluated as
     code, ``t`` is time, ``E`` and ``pi`` the constants), so that text means
-    the same in the Python API and in model files. ``where`` names the owner
-    in the ParameterError raised for anything else.
+    the same in the Python API and in model files.
+
+    Parameters
+    ----------
+    value : sympy.Basic, number or str
+    where : str
+        Names the owner in the ParameterError raised for anything else.
     """
     if isinstance(value, sympy.Basic):
         return value

@@ -12,13 +12,26 @@ conflict); :func:`linked` is a hierarchical model (two instances of one
 spring-mass sub-model).
 """
 
+from __future__ import annotations
+
 from bondgraph import GY, C, BondGraph, I, One, R, Se, Zero
 
 __all__ = ["msd", "dc_motor", "conflict", "spring_mass", "linked"]
 
 
-def msd(m=1.0, k=4.0, b=0.5, F=1.0):
+def msd(m: float = 1.0, k: float = 4.0, b: float = 0.5, F: float = 1.0) -> BondGraph:
     """Mass-spring-damper driven by a constant force ``F``.
+
+    Parameters
+    ----------
+    m : float
+        Mass [kg].
+    k : float
+        Spring stiffness [N/m].
+    b : float
+        Damping [N·s/m].
+    F : float
+        Force [N].
 
     States ``p_mass`` (momentum) and ``q_spring`` (extension);
     ``dp/dt = F - k q - b p/m``, ``dq/dt = p/m``.
@@ -32,7 +45,8 @@ def msd(m=1.0, k=4.0, b=0.5, F=1.0):
     return bg
 
 
-def dc_motor(V=12.0, Ra=1.0, La=0.5, k=0.05, J=0.01, b=0.001):
+def dc_motor(V: float | None = 12.0, Ra: float = 1.0, La: float = 0.5, k: float = 0.05,
+             J: float = 0.01, b: float = 0.001) -> BondGraph:
     """DC motor: an electrical and a mechanical 1-junction coupled by a gyrator::
 
         Se:V ⇀ 1:i ⇀ GY:k ⇀ 1:w ⇀ I:J        (rotor inertia)
@@ -46,6 +60,21 @@ def dc_motor(V=12.0, Ra=1.0, La=0.5, k=0.05, J=0.01, b=0.001):
 
     ``V=None`` makes the voltage the input ``V``. Outputs ``omega`` [rad/s]
     and ``current`` [A].
+
+    Parameters
+    ----------
+    V : float or None
+        Supply voltage [V]; None: the input ``V``.
+    Ra : float
+        Armature resistance [Ω].
+    La : float
+        Armature inductance [H].
+    k : float
+        Motor constant [N·m/A = V·s/rad].
+    J : float
+        Rotor inertia [kg·m²].
+    b : float
+        Bearing friction [N·m·s/rad].
     """
     bg = BondGraph("dc_motor")
     bg.add(Se("V", V), One("i"), R("Ra", Ra), I("La", La), GY("k", k), One("w"),
@@ -62,7 +91,7 @@ def dc_motor(V=12.0, Ra=1.0, La=0.5, k=0.05, J=0.01, b=0.001):
     return bg
 
 
-def conflict():
+def conflict() -> BondGraph:
     """Two effort sources on one 0-junction: causality cannot be assigned."""
     bg = BondGraph("conflict")
     bg.add(Se("E1", 1.0), Se("E2", 2.0), Zero("node"), R("load", 1.0))
@@ -72,9 +101,17 @@ def conflict():
     return bg
 
 
-def spring_mass(m=1.0, k=1.0):
+def spring_mass(m: float = 1.0, k: float = 1.0) -> BondGraph:
     """A sub-model: a mass on a 1-junction, a spring behind it; exposes ``drive``
-    (the mass's velocity junction) and ``tip`` (the spring's far end)."""
+    (the mass's velocity junction) and ``tip`` (the spring's far end).
+
+    Parameters
+    ----------
+    m : float
+        Mass [kg].
+    k : float
+        Spring stiffness [N/m].
+    """
     sub = BondGraph("spring_mass")
     sub.add(One("v"), I("mass", m), Zero("f"), C("spring", 1.0 / k))
     sub.connect("v", "mass")
@@ -85,7 +122,7 @@ def spring_mass(m=1.0, k=1.0):
     return sub
 
 
-def linked():
+def linked() -> BondGraph:
     """Two spring-mass sub-models in series, driven by a force, damped at the tip."""
     bg = BondGraph("linked")
     bg.add(Se("F", 1.0), R("damper", 0.2))

@@ -19,6 +19,8 @@ centre-line position of the bit, the drive's gains and inputs) is stored with
 the equations as the build's payload, a :class:`CaseModel`.
 """
 
+from __future__ import annotations
+
 import math
 import time
 
@@ -45,9 +47,17 @@ DEFAULTS = dict(
 )
 
 
-def section_for(cross_section="ring", parameters="geometry"):
+def section_for(cross_section: str | float = "ring", parameters: str = "geometry") -> PipeSection:
     """The pipe section: wall from the diameters (``"geometry"``, default) or the
-    printed Table 1 wall (``"paper_table1"``, physics note 3)."""
+    printed Table 1 wall (``"paper_table1"``, physics note 3).
+
+    Parameters
+    ----------
+    cross_section : {"ring", "paper"} or float
+        The mass distribution (physics note 5), or an eccentricity [m].
+    parameters : {"geometry", "paper_table1"}
+        The wall-thickness preset.
+    """
     if parameters == "geometry":
         return PipeSection(cross_section=cross_section)
     if parameters == "paper_table1":
@@ -55,10 +65,10 @@ def section_for(cross_section="ring", parameters="geometry"):
     raise ParameterError(f"parameters={parameters!r}; expected 'geometry' or 'paper_table1'")
 
 
-def build(**options):
+def build(**options) -> BondGraph:
     """Assemble the drill-string model.
 
-    Options (see :data:`DEFAULTS`): mode counts ``n_x, n_y, n_z, n_r``;
+    ``**options`` (see :data:`DEFAULTS`): mode counts ``n_x, n_y, n_z, n_r``;
     ``cross_section`` ("ring", "paper" or an eccentricity in m); ``rotation``
     ("exact", "taylor"); ``parameters`` ("geometry", "paper_table1");
     ``gravity``, ``contact``, ``damping`` (bool); ``contact_shape`` ("axis",
@@ -101,8 +111,19 @@ def build(**options):
     return model
 
 
-def derive(model):
-    """State equations of a built model, with the time it took."""
+def derive(model: BondGraph) -> tuple:
+    """State equations of a built model, with the time it took.
+
+    Parameters
+    ----------
+    model : BondGraph
+        From :func:`build`.
+
+    Returns
+    -------
+    (StateEquations, float)
+        The equations and the seconds spent.
+    """
     t0 = time.perf_counter()
     eqs = derive_equations(model)
     return eqs, time.perf_counter() - t0
@@ -114,7 +135,7 @@ def derive(model):
 SOURCES = ("components",)
 
 
-def source_hash():
+def source_hash() -> str:
     """SHA-256 (hex, 16 digits) of the sources the cached equations depend on."""
     from bondgraph.cached import source_hash as core_hash
     return core_hash(SOURCES + (__name__,))
@@ -171,6 +192,17 @@ class CaseModel:
     ``drive.inputs()`` and ``options`` as on the graph of :func:`build`;
     ``graph`` builds the graph itself on first use (seconds: it runs
     ``string_energy``).
+
+    Parameters
+    ----------
+    options : dict
+        The build options.
+    string : object
+        Stands for the string (``section``, ``position(z)``).
+    drive : object or None
+        Stands for the top drive (``gains``, ``inputs()``).
+    graph : BondGraph, optional
+        The graph, when it was built in this process.
     """
 
     def __init__(self, options, string, drive, graph=None):
@@ -208,7 +240,8 @@ def _key_options(o):
     return out
 
 
-def load(backend="auto", use_cache=True, cache_root=None, jacobian="fd1", **options):
+def load(backend: str | bool = "auto", use_cache: bool = True,
+         cache_root: str | None = None, jacobian: str = "fd1", **options) -> tuple:
     """Build (or load from the cache) the drill-string model of ``options``.
 
     Parameters
@@ -269,15 +302,32 @@ load.last = {}
 MAX_OUTPUT_POINTS = 1_000_000
 
 
-def simulate_case(t_end=20.0, method="RK45", rtol=1e-6, atol=1e-8, t_eval=None,
-                  backend="auto", params=None, use_cache=True, solver="auto", jacobian="fd1",
-                  **options):
+def simulate_case(t_end: float = 20.0, method: str = "RK45", rtol: float = 1e-6,
+                  atol: float = 1e-8, t_eval: np.ndarray | None = None, backend: str = "auto",
+                  params: dict | None = None, use_cache: bool = True, solver: str = "auto",
+                  jacobian: str = "fd1", **options) -> tuple:
     """Load (cached) or build the model and simulate from rest; returns ``(result, info)``.
 
     ``info`` holds the model (a :class:`CaseModel`), equations, numeric model,
     build (or load) and run wall times and the real-time ratio
-    ``t_rt = wall time / simulated time`` (physics note 14). ``backend="auto"``
-    is the compiled backend when a C compiler is found, else numpy.
+    ``t_rt = wall time / simulated time`` (physics note 14).
+
+    Parameters
+    ----------
+    t_end : float
+        Simulated time [s].
+    method, rtol, atol, solver
+        As for :func:`bondgraph.simulate.simulate`.
+    t_eval : array_like, optional
+        Output times [s]; default 50 per second.
+    backend : {"auto", "compiled", "numpy"}
+        ``"auto"``: compiled when a C compiler is found, else numpy.
+    params : dict, optional
+        Parameter values overriding the defaults.
+    use_cache, jacobian
+        As for :func:`load`.
+    **options
+        Build options, as for :func:`build`.
     """
     from bondgraph.simulate import simulate
     if isinstance(t_end, bool) or not isinstance(t_end, (int, float)) \

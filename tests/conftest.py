@@ -1,11 +1,23 @@
-"""Every test builds into one private model cache (shared by the session, so a
+"""Suite-wide fixtures and hooks.
+
+Every test builds into one private model cache (shared by the session, so a
 model compiled by one test is reused by the next), never the user's, signed
-with a key of the session's. Session
-scope: module-scoped fixtures that build models run after it."""
+with a key of the session's. Session scope: module-scoped fixtures that build
+models run after it.
+
+The background jobs of ``tests/background.py`` (docs build, notebooks,
+example scripts) are queued when collection ends; the modules that collect
+their results run last, so that by the time they ask, the jobs have had the
+whole suite's time on the second core.
+"""
 
 import os
+import sys
 
 import pytest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import background  # noqa: E402
 
 
 @pytest.fixture(scope="session", autouse=True)
@@ -22,3 +34,22 @@ def _private_cache(tmp_path_factory):
             os.environ.pop(k, None)
         else:
             os.environ[k] = v
+
+
+def _module(item):
+    return os.path.basename(str(item.fspath))
+
+
+def pytest_collection_modifyitems(session, config, items):
+    late = background.modules()
+    items.sort(key=lambda item: _module(item) in late)      # stable: order kept otherwise
+
+
+def pytest_collection_finish(session):
+    """Queue the background jobs of the collected test modules; importing
+    those modules registered them."""
+    background.start_for([_module(item) for item in session.items])
+
+
+def pytest_sessionfinish(session):
+    background.stop_all()

@@ -103,7 +103,7 @@ class C(_Storage):
     Parameters
     ----------
     name : str
-    c : number, symbol or expression, optional
+    c : number, str or sympy.Expr, optional
         Compliance (1/stiffness); linear law ``e = q/c``.
     energy, law : callable, optional
         ``H(q)`` or ``e(q)`` for a nonlinear element.
@@ -128,7 +128,7 @@ class I(_Storage):
     Parameters
     ----------
     name : str
-    m : number, symbol or expression, optional
+    m : number, str or sympy.Expr, optional
         Inertance (mass, moment of inertia, inductance); ``f = p/m``.
     energy, law : callable, optional
         ``H(p)`` or ``f(p)`` for a nonlinear element.
@@ -151,8 +151,15 @@ _ENERGY_CACHE = {}
 _ENERGY_CACHE_SIZE = 4096
 
 
-def law_energy(law, state):
+def law_energy(law: sympy.Expr, state: sympy.Symbol) -> sympy.Expr:
     """``∫₀^state law(s) ds``, integrated once per distinct law.
+
+    Parameters
+    ----------
+    law : sympy.Expr
+        The element's output (effort of a C, flow of an I) in its state.
+    state : sympy.Symbol
+        The state symbol.
 
     ``sympy.integrate`` costs 5–30 ms a law; a model often has many elements
     with the same law and different parameters (``k1*q1**3``, ``k2*q2**3``).

@@ -6,6 +6,8 @@ This is the ``"numpy"`` backend (generated Python source run on
 chooses backends by name.
 """
 
+from __future__ import annotations
+
 import math
 import warnings
 
@@ -13,6 +15,12 @@ import numpy as np
 
 from ..exceptions import MissingSymbolError, ParameterError, SimulationError
 from .codegen import python_source
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Sequence
+    from ..equations import StateEquations
 
 __all__ = ["NumericModel", "output_function", "apply_outputs", "with_input_derivatives",
            "algebraic_description"]
@@ -35,13 +43,25 @@ def _solve_spd_factor(M, b):
     return np.linalg.solve(c.T, y), c
 
 
-def with_input_derivatives(eqs, inputs):
+def with_input_derivatives(eqs: StateEquations, inputs: dict | None) -> dict:
     """``inputs`` (name -> value) with the derivative inputs the equations use
     (:attr:`StateEquations.input_derivatives`) filled in.
 
     An input given as a pair ``(u, du)`` -- a function of time and its
     derivative (a function or a number) -- supplies both; a constant input
     has the derivative 0. A derivative input named explicitly is kept.
+
+    Parameters
+    ----------
+    eqs : StateEquations
+    inputs : dict or None
+        Input name (or symbol) -> number, function of time [s], or pair
+        ``(u, du)``.
+
+    Returns
+    -------
+    dict
+        By input name.
 
     Raises
     ------
@@ -91,9 +111,14 @@ def _vector_namespace():
     return ns
 
 
-def algebraic_description(eqs):
+def algebraic_description(eqs: StateEquations) -> str:
     """The algebraic unknowns of ``eqs`` for a message: the elements of the causal
-    loops they close, else the bonds they belong to."""
+    loops they close, else the bonds they belong to.
+
+    Parameters
+    ----------
+    eqs : StateEquations
+    """
     loops = getattr(eqs.causality, "loops", ())
     if loops:
         text = "; ".join("{" + ", ".join(loop) + "}" for loop in loops)
@@ -109,9 +134,18 @@ def algebraic_description(eqs):
     return "the implicit law (" + "; ".join(bonds) + ")"
 
 
-def output_function(eqs, names, cache):
+def output_function(eqs: StateEquations, names: Sequence[str], cache: dict) -> Callable:
     """The generated, vectorised function of ``"H"`` and named outputs, kept in
-    ``cache`` by the tuple of names."""
+    ``cache`` by the tuple of names.
+
+    Parameters
+    ----------
+    eqs : StateEquations
+    names : sequence of str
+        ``"H"`` and output names.
+    cache : dict
+        Where generated functions are kept (per model).
+    """
     key = tuple(names)
     if key not in cache:
         exprs = {}
@@ -130,10 +164,27 @@ def output_function(eqs, names, cache):
     return cache[key]
 
 
-def apply_outputs(fn, names, t, x, U, p, V, Z, S=None, H=None):
+def apply_outputs(fn: Callable, names: Sequence[str], t: np.ndarray, x: np.ndarray,
+                  U: np.ndarray, p: np.ndarray, V: np.ndarray, Z: np.ndarray,
+                  S: np.ndarray | None = None, H: np.ndarray | None = None) -> dict:
     """Evaluate a generated output function along a trajectory: vectorised when
-    its expressions allow (no Piecewise), else point by point. ``S`` and ``H``
-    hold the switching efforts and history values at each point."""
+    its expressions allow (no Piecewise), else point by point.
+
+    Parameters
+    ----------
+    fn : callable
+        From :func:`output_function`.
+    names : sequence of str
+    t : numpy.ndarray
+        Times [s], shape (k,).
+    x, U, V, Z : numpy.ndarray
+        States, inputs, velocities and algebraic unknowns at each point
+        (one column per time).
+    p : numpy.ndarray
+        The parameter vector.
+    S, H : numpy.ndarray, optional
+        The switching efforts and history values at each point.
+    """
     k = t.size
     S = np.empty((0, k)) if S is None else S
     H = np.empty((0, k)) if H is None else H
@@ -157,9 +208,15 @@ class NumericModel:
     arrays ordered as ``state_names``, ``input_names``, ``parameter_names``.
     Use :meth:`parameter_vector`, :meth:`state_vector` and :meth:`input_function`
     to build them from names.
+
+    Parameters
+    ----------
+    eqs : StateEquations
+    backend : str
+        The backend's name, recorded as ``backend`` (this class is the numpy one).
     """
 
-    def __init__(self, eqs, backend="numpy"):
+    def __init__(self, eqs: StateEquations, backend: str = "numpy") -> None:
         self.equations = eqs
         self.backend = backend
         self.state_names = eqs.state_names
@@ -252,8 +309,16 @@ class NumericModel:
         self._h = h
         return h
 
-    def history_reset(self, t0, x0, u0, p):
-        """Start the history at ``(t0, x0)`` (models with delayed values)."""
+    def history_reset(self, t0: float, x0: np.ndarray, u0: np.ndarray, p: np.ndarray) -> None:
+        """Start the history at ``(t0, x0)`` (models with delayed values).
+
+        Parameters
+        ----------
+        t0 : float
+            Start time [s].
+        x0, u0, p : numpy.ndarray
+            Initial state, inputs at ``t0`` and parameter vector.
+        """
         eqs = self.equations
         if not eqs.delays:
             return
@@ -268,24 +333,56 @@ class NumericModel:
         a, y, ad, yd = self._ns["delay_sample"](t0, x0, u0, p, dx)
         self.history.reset(t0, a, y, ad, yd, self._ns["delay_initial"](p))
 
-    def history_push(self, t, x, u, p, dx=None):
-        """Record an accepted step's end (models with delayed values)."""
+    def history_push(self, t: float, x: np.ndarray, u: np.ndarray, p: np.ndarray,
+                     dx: np.ndarray | None = None) -> None:
+        """Record an accepted step's end (models with delayed values).
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+        x, u, p : numpy.ndarray
+            State, input and parameter vectors.
+        dx : numpy.ndarray, optional
+            The rates there (computed if not given).
+        """
         if not self.equations.delays:
             return
         if dx is None:
             dx = self.rhs(t, x, u, p)
         self.history.push(t, *self._ns["delay_sample"](t, x, u, p, dx))
 
-    def history_overran(self, t, x, u, p):
-        """Whether a look-up at ``(t, x)`` lies beyond the recorded history."""
+    def history_overran(self, t: float, x: np.ndarray, u: np.ndarray, p: np.ndarray) -> bool:
+        """Whether a look-up at ``(t, x)`` lies beyond the recorded history.
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+        x, u, p : numpy.ndarray
+            State, input and parameter vectors.
+        """
         if not self.equations.delays:
             return False
         return self.history.overran(self._ns["delay_query"](t, x, u, p))
 
-    def internals_along(self, t, x, u_of_t, p):
+    def internals_along(self, t: np.ndarray, x: np.ndarray,
+                        u_of_t: Callable[[float], np.ndarray], p: np.ndarray) -> tuple:
         """Switching efforts and history values ``(S, H)`` at the points of a
         trajectory (arrays (m, k) and (n_d, k)), computed while the history of
-        that trajectory is still the one recorded."""
+        that trajectory is still the one recorded.
+
+        Parameters
+        ----------
+        t : numpy.ndarray
+            Times [s], shape (k,).
+        x : numpy.ndarray
+            States, shape (n, k).
+        u_of_t : callable
+            The input function.
+        p : numpy.ndarray
+            The parameter vector.
+        """
         eqs = self.equations
         k = np.size(t)
         S = np.empty((len(eqs.switching), k))
@@ -295,10 +392,18 @@ class NumericModel:
                 _, _, S[:, j], H[:, j] = self.internals(t[j], x[:, j], u_of_t(t[j]), p)
         return S, H
 
-    def internals(self, t, x, u, p):
+    def internals(self, t: float, x: np.ndarray, u: np.ndarray, p: np.ndarray) -> tuple:
         """``(z, v, s, h)`` at one state: algebraic unknowns, velocities,
         switching efforts and history values (empty arrays where the model has
-        none), as the right-hand side computes them."""
+        none), as the right-hand side computes them.
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+        x, u, p : numpy.ndarray
+            State, input and parameter vectors.
+        """
         eqs = self.equations
         if eqs.switching or eqs.delays:
             self.rhs(t, x, u, p)
@@ -311,24 +416,45 @@ class NumericModel:
         h = self._h.copy() if eqs.delays else np.empty(0)
         return z, v, s, h
 
-    def velocities(self, t, x, u, p):
-        """Solve ``M v = b`` at one state (empty if the model has no velocities)."""
+    def velocities(self, t: float, x: np.ndarray, u: np.ndarray, p: np.ndarray) -> np.ndarray:
+        """Solve ``M v = b`` at one state (empty if the model has no velocities).
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+        x, u, p : numpy.ndarray
+            State, input and parameter vectors (see the class docstring).
+        """
         if not self.equations.velocities:
             return np.empty(0)
         z = self._solve_algebraic(t, x, u, p) if self.equations.algebraic else None
         M, b = self._ns["stage"](t, x, u, p, z)
         return _solve_spd(M, b)
 
-    def mass_matrix(self, t, x, u, p):
-        """The full (symmetric) mass matrix at one state."""
+    def mass_matrix(self, t: float, x: np.ndarray, u: np.ndarray, p: np.ndarray) -> np.ndarray:
+        """The full (symmetric) mass matrix at one state.
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+        x, u, p : numpy.ndarray
+            State, input and parameter vectors (see the class docstring).
+        """
         z = self._solve_algebraic(t, x, u, p) if self.equations.algebraic else None
         M, _ = self._ns["stage"](t, x, u, p, z)
         return np.triu(M) + np.triu(M, 1).T
 
     # -- names to vectors -------------------------------------------------------
-    def parameter_vector(self, params=None):
-        """Parameter values in order, from the defaults overridden by ``params``
-        (a dict keyed by name or symbol)."""
+    def parameter_vector(self, params: dict | None = None) -> np.ndarray:
+        """Parameter values in order, from the defaults overridden by ``params``.
+
+        Parameters
+        ----------
+        params : dict, optional
+            Values keyed by parameter name or symbol.
+        """
         eqs = self.equations
         values = {s.name: v for s, v in eqs.defaults.items()}
         for k, v in (params or {}).items():
@@ -363,8 +489,14 @@ class NumericModel:
                         f"constructor does")
         return out
 
-    def state_vector(self, x0=None):
-        """Initial state from a dict (missing states are 0), a sequence, or None."""
+    def state_vector(self, x0: dict | Sequence[float] | None = None) -> np.ndarray:
+        """Initial state from a dict (missing states are 0), a sequence, or None.
+
+        Parameters
+        ----------
+        x0 : dict, sequence or None
+            By state name, or in state order; None: all zero.
+        """
         n = len(self.state_names)
         if x0 is None:
             return np.zeros(n)
@@ -388,9 +520,20 @@ class NumericModel:
                                  f"finite number")
         return out
 
-    def input_function(self, inputs=None):
+    def input_function(self, inputs: dict | None = None) -> Callable[[float], np.ndarray]:
         """``u(t)`` from a dict of numbers or functions of time (all inputs needed);
-        see :func:`with_input_derivatives` for the derivative inputs."""
+        see :func:`with_input_derivatives` for the derivative inputs.
+
+        Parameters
+        ----------
+        inputs : dict, optional
+            Input name -> number or function of time [s].
+
+        Returns
+        -------
+        callable
+            ``u(t)`` -> the input vector.
+        """
         inputs = with_input_derivatives(self.equations, inputs)
         unknown = [k for k in inputs if k not in self.input_names]
         if unknown:
@@ -425,10 +568,31 @@ class NumericModel:
         return u
 
     # -- along trajectories ------------------------------------------------------
-    def evaluate(self, names, t, x, u_of_t, p, internals=None):
-        """Named quantities (``"H"`` or outputs) along a trajectory ``x`` (n, k);
-        ``internals`` = ``(S, H)`` from :meth:`internals_along` when the model
-        has switching efforts or history values."""
+    def evaluate(self, names: Sequence[str], t: np.ndarray, x: np.ndarray,
+                 u_of_t: Callable[[float], np.ndarray], p: np.ndarray,
+                 internals: tuple | None = None) -> dict:
+        """Named quantities (``"H"`` or outputs) along a trajectory ``x`` (n, k).
+
+        Parameters
+        ----------
+        names : sequence of str
+        t : numpy.ndarray
+            Times [s], shape (k,).
+        x : numpy.ndarray
+            States, shape (n, k).
+        u_of_t : callable
+            The input function (from :meth:`input_function`).
+        p : numpy.ndarray
+            The parameter vector.
+        internals : tuple, optional
+            ``(S, H)`` from :meth:`internals_along` when the model has
+            switching efforts or history values.
+
+        Returns
+        -------
+        dict
+            Name -> array of shape (k,).
+        """
         eqs = self.equations
         fn = output_function(eqs, names, self._vector_fns)
         t = np.asarray(t, dtype=float)

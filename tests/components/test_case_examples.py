@@ -1,32 +1,45 @@
 """The drill-string case studies run end to end (short horizons) and write
-their figures and tables."""
+their figures and tables. The three runs are background jobs (fresh
+processes, on the second core; see ``tests/background.py``)."""
 
 import csv
 import os
-import subprocess
-import sys
 
+import numpy as np
 import pytest
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+import background
+
+ROOT = background.ROOT
+RUNS = {"drillstring_case1.py": "1.0", "drillstring_case2.py": "0.5",
+        "drillstring_case3.py": "0.5", "drilling_stick_slip.py": "30"}
+
+for _script, _t_end in RUNS.items():
+    _out = background.scratch(_script)
+    background.job(_script, "test_case_examples.py",
+                   [os.path.join(ROOT, "examples", _script), "--out", _out, "--t-end", _t_end],
+                   env={"BONDGRAPH_CACHE_DIR": os.path.join(_out, "cache")}, cwd=_out)
+# The three controllers on the torsion-only string (150 s each, two-second builds).
+_out = background.scratch("drilling_controllers.py")
+background.job("drilling_controllers.py", "test_case_examples.py",
+               [os.path.join(ROOT, "examples", "drilling_controllers.py"), "--out", _out,
+                "--lateral-modes", "0"],
+               env={"BONDGRAPH_CACHE_DIR": os.path.join(_out, "cache")}, cwd=_out)
 
 
-def _run(script, out, *args):
-    env = dict(os.environ, PYTHONPATH=ROOT + os.pathsep + os.environ.get("PYTHONPATH", ""),
-               MPLBACKEND="Agg")
-    proc = subprocess.run([sys.executable, os.path.join(ROOT, "examples", script), "--out",
-                           str(out), *args], capture_output=True, text=True, env=env,
-                          timeout=900)
-    assert proc.returncode == 0, proc.stderr
-    return proc.stdout
+def _run(script):
+    status, out, err = background.result(script)
+    assert status == 0, err
+    return out, background.scratch(script)
 
 
-def test_case1_example_writes_table_and_figures(tmp_path):
-    out = _run("drillstring_case1.py", tmp_path, "--t-end", "1.0")
+def test_case1_example_writes_table_and_figures():
+    out, tmp_path = _run("drillstring_case1.py")
     assert "mean twist at z = L" in out and "t_rt" in out
+    assert "(last 0.2 s)" in out            # the window used: 0.2 t_end for a short run
     for name in ("modal_rms.csv", "twist.csv", "twist.png", "spin.png"):
-        assert os.path.getsize(tmp_path / name) > 0
-    with open(tmp_path / "modal_rms.csv") as fh:
+        assert os.path.getsize(os.path.join(tmp_path, name)) > 0
+    with open(os.path.join(tmp_path, "modal_rms.csv")) as fh:
         rows = list(csv.reader(fh))
     assert rows[0] == ["mode", "rms_qx", "rms_qy", "rms_qz", "rms_qpsi"]
     assert len(rows) == 5 and rows[3][4] == "N/A"
@@ -37,25 +50,55 @@ def test_case1_example_writes_table_and_figures(tmp_path):
     ("drillstring_case2.py", ("speeds_torque.png", "lateral_bit.png", "spinup_20.csv")),
     ("drillstring_case3.py", ("models.png", "realtime.csv", "model_12dof.csv")),
 ])
-def test_case2_and_case3_examples_run(tmp_path, script, files):
-    out = _run(script, tmp_path, "--t-end", "0.5")
+def test_case2_and_case3_examples_run(script, files):
+    out, tmp_path = _run(script)
     assert "figures and tables" in out
+    if script == "drillstring_case2.py":
+        assert "mean ω(L)  mean ψ(L) [rad]  Ritz ψ(L) [rad]" in out
+        assert "(means over the last 0.1 s" in out
     for name in files:
-        assert os.path.getsize(tmp_path / name) > 0
+        assert os.path.getsize(os.path.join(tmp_path, name)) > 0
 
 
-def test_drilling_example_sticks_at_40_rpm_and_not_at_200(tmp_path):
+def test_drilling_example_sticks_at_40_rpm_and_not_at_200():
     import re
-    out = _run("drilling_stick_slip.py", tmp_path, "--t-end", "30")
+    out, tmp_path = _run("drilling_stick_slip.py")
     sev = {float(m.group(1)): float(m.group(2))
            for m in re.finditer(r"^\s*(\d+) rpm:.*severity ([0-9.]+)", out, re.M)}
     assert sev[40.0] >= 1.0 and sev[200.0] < 0.1
-    assert os.path.getsize(tmp_path / "stick_slip.png") > 0
+    assert os.path.getsize(os.path.join(tmp_path, "stick_slip.png")) > 0
 
 
-def test_controllers_example_cures_the_stiff_pis_stick_slip(tmp_path):
+def test_case3_u1e_is_the_deflection_in_the_frame_turning_with_theta(monkeypatch):
+    # The bit deflected 10 mm along inertial y while the string has turned by
+    # 90 degrees about z and moved 1 mm along x: in the turning frame {1} that
+    # is u_1e = 10 mm (and nothing along x_1 from the translation).
+    import numpy as np
+
+    import models.case3 as case3
+    states = {"q_string.ds.theta": np.full(3, np.pi / 2), "q_string.ds.x": np.full(3, 1e-3),
+              "q_string.ds.y": np.zeros(3)}
+    monkeypatch.setattr(case3, "lateral_tip",
+                        lambda result, model, z=None: (np.full(3, 1e-3), np.full(3, 1e-2)))
+    u1e = case3.elastic_deflection(states, model=None)
+    np.testing.assert_allclose(u1e, 1e-2, rtol=1e-12)
+    states["q_string.ds.theta"] = np.zeros(3)            # not turned: u_1e = X - x = 0
+    np.testing.assert_allclose(case3.elastic_deflection(states, None), 0.0, atol=1e-18)
+
+
+def test_ritz_twist_of_case2():
+    from components.drillstring import PipeSection
+    from models.case2 import ritz_twist
+    sec = PipeSection()
+    exact = 325.0 * sec.L / (sec.G * sec.I_p)
+    assert ritz_twist(sec, 325.0, 1) == pytest.approx(exact * 8 / np.pi ** 2, rel=1e-14)
+    # The series sum_n 1/(2n-1)^2 tends to pi^2/8: the exact static twist.
+    assert ritz_twist(sec, 325.0, 2000) == pytest.approx(exact, rel=1e-3)
+
+
+def test_controllers_example_cures_the_stiff_pis_stick_slip():
     import re
-    out = _run("drilling_controllers.py", tmp_path, "--lateral-modes", "0")
+    out, tmp_path = _run("drilling_controllers.py")
     sev = {m.group(1).strip(): float(m.group(2))
            for m in re.finditer(r"^\s*(.+?): severity ([0-9.]+)", out, re.M)}
     assert sev["stiff PI"] >= 1.0
@@ -63,4 +106,4 @@ def test_controllers_example_cures_the_stiff_pis_stick_slip(tmp_path):
     onsets = [float(v) for v in re.findall(r"linear onset ([0-9.]+) rpm", out)]
     assert len(onsets) == 3 and onsets[0] == pytest.approx(36.8, abs=0.3)
     for name in ("controllers.png", "stability.png"):
-        assert os.path.getsize(tmp_path / name) > 0
+        assert os.path.getsize(os.path.join(tmp_path, name)) > 0

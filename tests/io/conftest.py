@@ -20,3 +20,4 @@ def run_cli(*args, cwd=None, timeout=120):
 @pytest.fixture
 def cli():
     return run_cli
+
