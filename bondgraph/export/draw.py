@@ -8,10 +8,11 @@ that *receives* the effort (the other end sets it)::
     Se:F ────⇀| 1:v         F sets the effort; the stroke is at the junction
 
 A stroke at a storage element in derivative causality is drawn in its own
-colour (class ``causal-stroke derivative``). Signal links — an element's
-state modulating a source (``MSe``, ``MSf``), and any link the graph lists in
-``graph.signals`` or the caller passes as ``signals=`` — are dashed lines with
-an arrow in the signal's direction (class ``signal``)::
+colour (class ``causal-stroke derivative``). Signal links — the graph's own
+(:meth:`~bondgraph.BondGraph.link`: sensors, blocks, modulated elements), an
+element's state modulating a source (``MSe``, ``MSf``), and any link the
+caller passes as ``signals=`` — are dashed lines with an arrow in the
+signal's direction (class ``signal``)::
 
     I:J - - - -> MSe:V           the source's law reads J's state
 
@@ -271,8 +272,9 @@ def _signal_ends(item):
     object with ``source`` and ``target``; each end an element, a port, or a
     name ``"element"`` / ``"element.port"``.
 
-    This is the one place that reads a signal link: when the core stores
-    signal links (``graph.signals``), whatever their class, this adapts them.
+    This is the one place that reads a signal link: the core's
+    :class:`~bondgraph.graph.Link` (ends :class:`~bondgraph.graph.SignalEnd`, or
+    ``(element name, port)`` in a flat graph) and a caller's pairs alike.
     """
     if isinstance(item, (tuple, list)) and len(item) == 2:
         ends = item
@@ -283,7 +285,9 @@ def _signal_ends(item):
                              f"object with .source and .target")
     out = []
     for end in ends:
-        if hasattr(end, "element"):            # a Port
+        if isinstance(end, tuple):             # a flat graph's (element name, port)
+            end = end[0]
+        if hasattr(end, "element"):            # a Port or a SignalEnd
             end = end.element
         if hasattr(end, "name") and not isinstance(end, str):
             end = end.name
@@ -303,8 +307,9 @@ def _node_of(name, sc):
 
 
 def _signals(graph, sc, expand, extra):
-    """The signal links to draw: modulated sources reading other elements'
-    states, ``graph.signals`` if the graph has them, and ``extra``."""
+    """The signal links to draw: the graph's own links (:meth:`BondGraph.link`),
+    modulated sources reading other elements' states, ``graph.signals`` if the
+    graph has them, and ``extra``."""
     links = []
     try:
         flat = graph.flatten() if hasattr(graph, "flatten") else graph
@@ -325,6 +330,12 @@ def _signals(graph, sc, expand, extra):
                 links.append((src, name))
     items = [_signal_ends(i) for i in list(getattr(graph, "signals", None) or ())
              + list(extra or ())]
+    # The graph's own links follow the bonds in the layout like the implicit
+    # ones: a controller closes loops around the power structure, and layered
+    # with the bonds it would turn the power flow back on itself.
+    stored = list(getattr(flat, "links", None) or ()) if flat is not None else []
+    links = [_signal_ends(i) for i in stored] + links
+    bonded = {b.tail for b in sc.bonds} | {b.head for b in sc.bonds}
     out, seen = [], set()
     for k, (src, dst) in enumerate(items + links):
         a, b = _node_of(src, sc), _node_of(dst, sc)
@@ -333,7 +344,12 @@ def _signals(graph, sc, expand, extra):
                                  f"'{sc.name}'")
         if a != b and (a, b) not in seen:
             seen.add((a, b))
-            out.append(_Signal(a, b, implicit=k >= len(items)))
+            # A link between blocks (nodes without bonds) shapes the layout: a
+            # controller becomes a piece of its own, laid out in the direction
+            # of its signals; its links to sensors and modulated elements are
+            # drawn straight across.
+            between_blocks = a not in bonded and b not in bonded
+            out.append(_Signal(a, b, implicit=k >= len(items) and not between_blocks))
     # Listed links are laid out with the bonds; the implicit ones follow them.
     return [s for s in out if not s.implicit] + [s for s in out if s.implicit]
 

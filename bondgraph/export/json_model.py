@@ -60,6 +60,9 @@ import sympy
 
 from ..elements import (GY, MGY, MTF, TF, C, CField, I, ICField, IField, MSe, MSf,
                         MultiportTF, One, R, Se, Sf, Zero)
+from ..elements.signals import (PID, Block, Constant, Derivative, EffortSensor,
+                                ExpressionBlock, FlowSensor, Gain, Integrator, Lookup,
+                                Saturation, Signal, Sum, TransferFunction, signal_inputs_of)
 from ..elements.base import Port
 from ..exceptions import BondGraphError, ModelFileError
 from ..graph import BondGraph
@@ -74,8 +77,8 @@ VERSION = 1
 #: Largest model file read, in bytes.
 MAX_FILE_SIZE = 50_000_000
 
-_GRAPH_KEYS = {"name", "elements", "submodels", "bonds", "exposed", "outputs", "inputs",
-               "input_derivatives"}
+_GRAPH_KEYS = {"name", "elements", "submodels", "bonds", "links", "exposed", "outputs",
+               "inputs", "input_derivatives"}
 _TOP_KEYS = _GRAPH_KEYS | {"format", "version"}
 
 
@@ -210,6 +213,100 @@ def _build_icfield(name, f):
                    if f.has("kinetic_gradient") else None)
 
 
+
+# -- signal blocks and sensors -------------------------------------------------------
+def _block_fields(*attrs):
+    """Writer of a block whose constructor arguments are stored as attributes
+    (``(field, attribute)`` pairs; each an expression: a parameter symbol, whose
+    default is written with the element's defaults, or an expression)."""
+    def write(el, text):
+        return {f: text(getattr(el, a), f) for f, a in attrs}
+    return write
+
+
+def _build_block(cls, *fields, optional=()):
+    def build(name, f):
+        kw = {k: f.expr(k) for k in fields}
+        kw.update({k: f.expr(k) for k in optional if f.has(k)})
+        return cls(name, **kw)
+    return build
+
+
+def _sum_fields(el, text):
+    return {"signs": "".join("+" if s > 0 else "-" for s in el.signs)}
+
+
+def _build_sum(name, f):
+    signs = f.entry.get("signs")
+    if not isinstance(signs, str):
+        raise f.error(f"expected a string of '+' and '-'; got {_json_type(signs)}", "signs")
+    return Sum(name, signs)
+
+
+def _tf_fields(el, text):
+    # First- and second-order filters are saved as the transfer function they
+    # are (their coefficients are named parameters with defaults).
+    return {"numerator": [text(c, f"numerator[{i}]") for i, c in enumerate(el.num)],
+            "denominator": [text(c, f"denominator[{i}]") for i, c in enumerate(el.den)]}
+
+
+def _build_tf(name, f):
+    return TransferFunction(name, f.expr_list("numerator"), f.expr_list("denominator"))
+
+
+def _lookup_fields(el, text):
+    return {"x": list(el.table[0]), "y": list(el.table[1])}
+
+
+def _build_lookup(name, f):
+    x, y = f.entry.get("x"), f.entry.get("y")
+    for key, v in (("x", x), ("y", y)):
+        if not isinstance(v, list) or not all(
+                isinstance(a, (int, float)) and not isinstance(a, bool) for a in v):
+            raise f.error("expected a list of numbers", key)
+    return Lookup(name, x, y)
+
+
+def _pid_fields(el, text):
+    out = {"K_p": text(el.Kp, "K_p"), "K_i": text(el.Ki, "K_i")}
+    if el.derivative:
+        out.update(K_d=text(el.Kd, "K_d"), T_f=text(el.Tf, "T_f"))
+    if el.limited:
+        for key, v in (("lo", el.lo), ("hi", el.hi)):
+            if v.is_finite is not False:
+                out[key] = text(v, key)
+        out["T_t"] = text(el.Tt, "T_t")
+    return out
+
+
+def _expression_fields(el, text):
+    states = {s: text(r, f"states.{s}") for (s, _x), (_sx, r) in zip(el.x.items(), el._rates)}
+    out = {"inputs": list(el.inputs),
+           "outputs": {o: text(e, f"outputs.{o}") for o, e in el._outs.items()},
+           "feedthrough": {o: list(v) for o, v in el.feedthrough().items()}}
+    if states:
+        out["states"] = states
+    return out
+
+
+def _build_expression(name, f):
+    inputs = f.names("inputs")
+    outs, states = f.entry.get("outputs"), f.entry.get("states", {})
+    for key, v in (("outputs", outs), ("states", states)):
+        if not isinstance(v, dict):
+            raise f.error(f"expected an object {{name: expression}}; got {_json_type(v)}",
+                          key)
+    feed = f.entry.get("feedthrough")
+    if feed is not None and not (isinstance(feed, dict) and all(
+            isinstance(v, list) and all(isinstance(i, str) for i in v)
+            for v in feed.values())):
+        raise f.error("expected an object {output: [inputs]}", "feedthrough")
+    sub = f.sub("outputs")
+    return ExpressionBlock(name, inputs, {o: sub.expr(o) for o in outs},
+                           states={k: f.sub("states").expr(k) for k in states},
+                           feedthrough=feed)
+
+
 def _constant(expr):
     return lambda _state: expr
 
@@ -235,12 +332,33 @@ ELEMENT_TYPES = {
     "IField": (IField, _field_fields, _build_field(IField), {"coords", "energy"}),
     "ICField": (ICField, _icfield_fields, _build_icfield,
                 {"coords", "hamiltonian", "mass_matrix", "potential", "kinetic_gradient"}),
+    "Constant": (Constant, _block_fields(("value", "value")),
+                 _build_block(Constant, "value"), {"value"}),
+    "Gain": (Gain, _block_fields(("K", "K")), _build_block(Gain, "K"), {"K"}),
+    "Sum": (Sum, _sum_fields, _build_sum, {"signs"}),
+    "Integrator": (Integrator, _block_fields(("K", "K")), _build_block(Integrator, "K"),
+                   {"K"}),
+    "TransferFunction": (TransferFunction, _tf_fields, _build_tf,
+                         {"numerator", "denominator"}),
+    "Derivative": (Derivative, _block_fields(("T", "T"), ("K", "K")),
+                   _build_block(Derivative, "T", "K"), {"T", "K"}),
+    "Saturation": (Saturation, _block_fields(("lo", "lo"), ("hi", "hi")),
+                   _build_block(Saturation, "lo", "hi"), {"lo", "hi"}),
+    "Lookup": (Lookup, _lookup_fields, _build_lookup, {"x", "y"}),
+    "PID": (PID, _pid_fields,
+            _build_block(PID, "K_p", optional=("K_i", "K_d", "T_f", "lo", "hi", "T_t")),
+            {"K_p", "K_i", "K_d", "T_f", "lo", "hi", "T_t"}),
+    "ExpressionBlock": (ExpressionBlock, _expression_fields, _build_expression,
+                        {"inputs", "outputs", "states", "feedthrough"}),
+    "EffortSensor": (EffortSensor, lambda el, text: {}, lambda name, f: EffortSensor(name),
+                     set()),
+    "FlowSensor": (FlowSensor, lambda el, text: {}, lambda name, f: FlowSensor(name), set()),
 }
 _TYPE_OF_CLASS = {cls: name for name, (cls, *_rest) in ELEMENT_TYPES.items()}
 # Methods that define an element's behaviour: a subclass that overrides none of
 # them is saved as its core type.
 _BEHAVIOUR = ("laws", "causal_rule", "state_symbols", "expressions", "symbol_renames",
-              "dissipation", "__init__")
+              "dissipation", "signal_laws", "feedthrough", "sensed", "__init__")
 
 
 def _type_name(el):
@@ -310,11 +428,15 @@ def _graph_dict(graph, path, stack):
     bonds = []
     for k, b in enumerate(graph.bonds):
         bonds.append([_end_text(b.tail, path, k, b), _end_text(b.head, path, k, b)])
+    links = [[_link_text(lk.source, path, lk), _link_text(lk.target, path, lk)]
+             for lk in graph.links]
     submodels = [{"instance": inst, "model": _graph_dict(sub, f"{path}.{inst}", stack)}
                  for inst, sub in graph.submodels.items()]
     out = {"name": graph.name, "elements": elements, "submodels": submodels,
            "bonds": bonds, "exposed": dict(graph.exposed), "outputs": outputs,
            "inputs": sorted(input_names)}
+    if links:
+        out["links"] = links
     derivatives = {n: d for n, d in sorted(declared.items()) if d}
     if derivatives:
         out["input_derivatives"] = derivatives
@@ -337,6 +459,12 @@ def _element_dict(el, path):
         return to_text(expr, f"{where}, field '{field}'")
     entry = {"name": el.name, "type": kind}
     entry.update(ELEMENT_TYPES[kind][1](el, text))
+    if not isinstance(el, Block):
+        # Signal inputs of a modulated element: names its expressions read as
+        # signals (MSe("motor", Signal("torque"))), not as parameters.
+        signals = signal_inputs_of(el)
+        if signals:
+            entry["signals"] = list(signals)
     if el.defaults:
         defaults = {}
         for sym, value in el.defaults.items():
@@ -362,6 +490,15 @@ def _end_text(end, path, k, bond):
         return str(end)
     raise ModelFileError(f"in '{path}': bond {k} ({bond}) has an unresolved end "
                          f"'{end}': {getattr(end, 'problem', 'unknown port')}")
+
+
+def _link_text(end, path, link):
+    if hasattr(end, "element") and hasattr(end, "port"):
+        return f"{end.element.name}.{end.port}"
+    if hasattr(end, "instance"):
+        return str(end)
+    raise ModelFileError(f"in '{path}': signal link {link} has an unresolved end '{end}': "
+                         f"{getattr(end, 'problem', 'unknown signal port')}")
 
 
 def dumps(graph: BondGraph) -> str:
@@ -558,6 +695,17 @@ def _graph_from(doc, where, depth, budget):
         for end in (bond.tail, bond.head):
             if hasattr(end, "problem"):
                 raise ModelFileError(f"{bw} ({pair[0]} → {pair[1]}): {end.problem}")
+    for k, pair in enumerate(_list(doc.get("links", []), f"{here}: 'links'")):
+        lw = f"{here}: links[{k}]"
+        if not (isinstance(pair, list) and len(pair) == 2
+                and all(isinstance(p, str) for p in pair)):
+            raise ModelFileError(f"{lw}: expected [source, target] as two strings "
+                                 f"('element.output', 'element.input'); got "
+                                 f"{json.dumps(pair)[:80]}")
+        link = bg.link(*pair)
+        for end in (link.source, link.target):
+            if hasattr(end, "problem"):
+                raise ModelFileError(f"{lw} ({pair[0]} → {pair[1]}): {end.problem}")
     exposed = doc.get("exposed", {})
     if not isinstance(exposed, dict):
         raise ModelFileError(f"{here}: 'exposed' must be an object {{name: port}}; got "
@@ -588,11 +736,21 @@ def _graph_from(doc, where, depth, budget):
 class _Fields:
     """An element entry's fields, read with errors that name the entry."""
 
-    def __init__(self, entry, where, inputs, budget=None):
+    def __init__(self, entry, where, inputs, budget=None, signals=()):
         self.entry = entry
         self.where = where
         self.inputs = inputs
         self.budget = budget
+        self.signals = {sympy.Symbol(n): Signal(n) for n in signals}
+
+    def sub(self, key):
+        """The fields of the object under ``key`` (an expression block's outputs)."""
+        return _Fields(self.entry.get(key, {}), f"{self.where}, field '{key}'", self.inputs,
+                       self.budget)
+
+    def _parse(self, text, where):
+        expr = parse_expression(text, self.inputs, where, self.budget)
+        return expr.xreplace(self.signals) if self.signals else expr
 
     def has(self, key):
         return key in self.entry
@@ -609,15 +767,13 @@ class _Fields:
     def expr(self, key):
         if key not in self.entry:
             raise self.error("is missing", key)
-        return parse_expression(self.entry[key], self.inputs, f"{self.where}, field '{key}'",
-                                self.budget)
+        return self._parse(self.entry[key], f"{self.where}, field '{key}'")
 
     def expr_list(self, key):
         value = self.entry[key]
         if not isinstance(value, list):
             raise self.error(f"expected a list of expressions; got {_json_type(value)}", key)
-        return [parse_expression(v, self.inputs, f"{self.where}, field '{key}[{i}]'",
-                                 self.budget)
+        return [self._parse(v, f"{self.where}, field '{key}[{i}]'")
                 for i, v in enumerate(value)]
 
     def matrix(self, key):
@@ -626,9 +782,7 @@ class _Fields:
                 and len({len(r) for r in rows}) == 1 and rows[0]):
             raise self.error("expected a non-empty list of equal-length rows of expressions",
                              key)
-        return sympy.Matrix([[parse_expression(v, self.inputs,
-                                               f"{self.where}, field '{key}[{i}][{j}]'",
-                                               self.budget)
+        return sympy.Matrix([[self._parse(v, f"{self.where}, field '{key}[{i}][{j}]'")
                               for j, v in enumerate(row)] for i, row in enumerate(rows)])
 
     def names(self, key):
@@ -651,8 +805,14 @@ def _element_from(entry, index, inputs, where, budget=None):
                              f"{sorted(ELEMENT_TYPES)}")
     ew = f"{where}: element '{name}' ({kind})"
     _, _, build, allowed = ELEMENT_TYPES[kind]
-    _check_keys(entry, allowed | {"name", "type", "defaults"}, {"name", "type"}, ew)
-    fields = _Fields(entry, ew, inputs, budget)
+    blocky = issubclass(ELEMENT_TYPES[kind][0], (Block, EffortSensor, FlowSensor))
+    extra = {"name", "type", "defaults"} | (set() if blocky else {"signals"})
+    _check_keys(entry, allowed | extra, {"name", "type"}, ew)
+    signals = _string_list(entry.get("signals", []), f"{ew}, field 'signals'")
+    for n in signals:
+        if not n.isidentifier():
+            raise ModelFileError(f"{ew}, field 'signals': {n!r} is not a signal name")
+    fields = _Fields(entry, ew, inputs, budget, signals)
     try:
         el = build(name, fields)
     except ModelFileError:

@@ -27,7 +27,8 @@ PUBLIC = ["bondgraph.graph", "bondgraph.causality", "bondgraph.equations", "bond
           "bondgraph.numeric.model", "bondgraph.numeric.backends", "bondgraph.elements.storage",
           "bondgraph.elements.fields", "bondgraph.elements.twoports", "models.drillstring",
           "models.chains", "models.demo", "components.top_drive", "components.damping",
-          "components.wall_contact", "components.top_support"]
+          "components.wall_contact", "components.top_support", "bondgraph.elements.signals",
+          "bondgraph.analysis.sliding", "components.controllers", "models.stick_slip"]
 
 
 def test_the_reference_builds_without_warnings():

@@ -223,6 +223,28 @@ def test_signal_links_read_from_the_graph_and_from_modulated_sources(no_graphviz
     assert [(s.source, s.target) for s in scene(bg).signals] == [("Ra", "V"), ("J", "V")]
 
 
+def test_the_graphs_own_signal_links_are_drawn(no_graphviz):
+    # A speed loop of blocks: tachometer -> error -> gain -> the motor's voltage.
+    from bondgraph import Constant, FlowSensor, Gain, Signal, Sum
+    bg = BondGraph("loop")
+    bg.add(MSe("V", Signal("u")), One("w"), I("J", 0.01), R("b", 0.1), FlowSensor("tach"),
+           Constant("ref", 3.0), Sum("err", "+-"), Gain("k", 2.0))
+    for tail, head in (("V", "w"), ("w", "J"), ("w", "b"), ("w", "tach")):
+        bg.connect(tail, head)
+    for src, dst in (("ref", "err.in1"), ("tach", "err.in2"), ("err", "k.in"), ("k", "V.u")):
+        bg.link(src, dst)
+    sc = scene(bg)
+    drawn = {(s.source, s.target): s.implicit for s in sc.signals}
+    assert set(drawn) == {("ref", "err"), ("tach", "err"), ("err", "k"), ("k", "V")}
+    # Links between blocks shape the layout (the controller is laid out in the
+    # direction of its signals); links to the power part are drawn across it.
+    assert not drawn[("ref", "err")] and not drawn[("err", "k")]
+    assert drawn[("tach", "err")] and drawn[("k", "V")]
+    assert sc.nodes["ref"].x < sc.nodes["err"].x < sc.nodes["k"].x
+    svg = to_svg(bg)
+    assert _count(svg, "signal") == 4 and _count(svg, "signal-arrow") == 4
+
+
 def test_unconnected_pieces_are_stacked(no_graphviz):
     bg = BondGraph("two")
     bg.add(Se("F1", 1.0), I("m1", 1.0), Se("F2", 1.0), I("m2", 1.0))

@@ -218,3 +218,79 @@ def test_hostile_expression_is_never_executed(tmp_path, monkeypatch):
     with pytest.raises(ModelFileError):
         loads(_mutate(["elements", 2, "m"], "__import__('os').system('touch x')"))
     assert calls == []
+
+
+def _controlled_plant():
+    """A motor speed loop with every kind of block, a sensor, a modulated
+    source and a link through a sub-model's exposed signal port."""
+    from bondgraph import (PID, Constant, Derivative, EffortSensor, ExpressionBlock,
+                           FirstOrder, FlowSensor, Gain, Integrator, Lookup, Saturation,
+                           SecondOrder, Signal, Sum, TransferFunction)
+    ctl = BondGraph("controller")
+    ctl.add(Constant("ref", 2.0), Sum("err", "+-"),
+            PID("pid", K_p=3.0, K_i=1.5, K_d=0.2, T_f=0.05, lo=-10.0, hi=10.0, T_t=0.5))
+    ctl.link("ref", "err.in1")
+    ctl.link("err", "pid.in")
+    ctl.expose("speed", "err.in2")
+    ctl.expose("torque", "pid.out")
+    bg = BondGraph("plant")
+    bg.add(ctl, name="ctl")
+    bg.add(MSe("motor", Signal("u")), One("w"), I("J", 0.5), R("b", 0.1), FlowSensor("tach"),
+           Zero("node"), C("shaft", 0.02), EffortSensor("torque_meter"),
+           FirstOrder("lag", 0.1), SecondOrder("notch", 20.0, zeta=0.3, filter="bandpass"),
+           Gain("g", -0.5), Sum("total", "++"), Saturation("clip", -8.0, 8.0),
+           Lookup("map", [0.0, 1.0, 2.0], [0.0, 0.5, 2.5]), Integrator("angle", 1.0),
+           Derivative("accel", 0.01, K=0.1), TransferFunction("tf", [1.0, 2.0], [1.0, 3.0, 2.0]),
+           ExpressionBlock("sq", ["a"], {"y": sympy.Symbol("a") ** 2 + sympy.Symbol("s")},
+                           states={"s": -sympy.Symbol("s") + sympy.Symbol("a")}),
+           One("load"), R("friction", 0.3))
+    for a, b in [("motor", "w"), ("w", "J"), ("w", "b"), ("w", "tach"), ("w", "node"),
+                 ("node", "shaft"), ("node", "torque_meter"), ("node", "load"),
+                 ("load", "friction")]:
+        bg.connect(a, b)
+    for a, b in [("tach", "ctl.speed"), ("ctl.torque", "lag.in"), ("lag", "total.in1"),
+                 ("torque_meter", "notch.in"), ("notch", "g.in"), ("g", "total.in2"),
+                 ("total", "clip.in"), ("clip", "motor.u"), ("tach", "map.in"),
+                 ("map", "angle.in"), ("tach", "accel.in"), ("accel", "tf.in"),
+                 ("tf", "sq.a")]:
+        bg.link(a, b)
+    bg.output("y_sq", "s_sq.y")
+    return bg
+
+
+def test_blocks_sensors_and_links_round_trip():
+    bg = _controlled_plant()
+    text = dumps(bg)
+    doc = json.loads(text)
+    assert ["tach.out", "ctl.speed"] in doc["links"]
+    motor = next(e for e in doc["elements"] if e["name"] == "motor")
+    assert motor["signals"] == ["u"] and motor["value"] == "u"
+    loaded = loads(text)
+    assert dumps(loaded) == text
+    before, after = derive_equations(bg), derive_equations(loaded)
+    assert after.state_names == before.state_names
+    assert after.defaults == before.defaults
+    assert {"Kp_ctl.pid", "Kd_ctl.pid", "K_g", "lo_clip"} <= set(after.parameter_names)
+    for a, b in zip(before.rhs, after.rhs):
+        assert sympy.simplify(a - b) == 0
+    assert sympy.simplify(before.outputs["y_sq"] - after.outputs["y_sq"]) == 0
+
+
+@pytest.mark.parametrize("mutate, message", [
+    (lambda d: d["links"].append(["tach.out", "nope.in"]),
+     r"links\[13\] \(tach.out → nope.in\): unknown element 'nope'"),
+    (lambda d: d["links"].append(["g.in", "clip.in"]),
+     r"links\[13\] \(g.in → clip.in\): 'g' \(gain\) has no signal output 'in'"),
+    (lambda d: d["links"].append(["tach"]), r"links\[13\]: expected \[source, target\]"),
+    (lambda d: next(e for e in d["elements"] if e["name"] == "g").update(signals=["x"]),
+     r"element 'g' \(Gain\): unknown field\(s\) \['signals'\]"),
+    (lambda d: next(e for e in d["elements"] if e["name"] == "map").update(x=[0.0, "a", 2.0]),
+     r"element 'map' \(Lookup\), field 'x': expected a list of numbers"),
+    (lambda d: next(e for e in d["elements"] if e["name"] == "total").update(signs=3),
+     r"element 'total' \(Sum\), field 'signs': expected a string"),
+])
+def test_malformed_blocks_and_links_are_named(mutate, message):
+    doc = json.loads(dumps(_controlled_plant()))
+    mutate(doc)
+    with pytest.raises(ModelFileError, match=message):
+        loads(json.dumps(doc))
