@@ -1,13 +1,7 @@
 import os
 import sys
 
-import pytest
-
+# The private, signed model cache of the session is set up by tests/conftest.py
+# (a fixture of the same name here would replace it, and entries would be signed
+# with the user's own key).
 sys.path.insert(0, os.path.dirname(__file__))
-
-
-@pytest.fixture(autouse=True)
-def _private_cache(tmp_path_factory, monkeypatch):
-    """Every test builds into one private cache (shared by the session), never the user's."""
-    root = tmp_path_factory.getbasetemp() / "bondgraph-cache"
-    monkeypatch.setenv("BONDGRAPH_CACHE_DIR", str(root))

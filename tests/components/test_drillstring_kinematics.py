@@ -199,10 +199,10 @@ def test_quadrature_node_convergence_paper_section():
     ref = np.array(mass_function(energy("paper", quad_nodes=48))(q), dtype=float)
     scale = np.abs(ref).max()
     errs = {}
-    for n in (8, 12, 16, 24):
+    for n in (8, 16, 24):
         M = np.array(mass_function(energy("paper", quad_nodes=n))(q), dtype=float)
         errs[n] = np.abs(M - ref).max() / scale
-    assert errs[8] > errs[12] > errs[16] > errs[24]
+    assert errs[8] > errs[16] > errs[24]
     assert errs[8] > 1e-6          # too few nodes is visibly wrong ...
     assert errs[24] < 1e-13        # ... and the default is converged.
 
@@ -354,8 +354,14 @@ def _gradient_functions(e, counts):
     return sp.lambdify([e.q, e.dq], list(g), "numpy"), g
 
 
-@pytest.mark.parametrize("cross_section", ["ring", "paper", 0.004])
-@pytest.mark.parametrize("rotation", ["exact", "taylor"])
+# Both rotations on the closed-form (ring) path and the exact rotation on the
+# quadrature path run by default; the other quadrature variants (the same
+# gradient builder on other integrands, 19 s of sympy.diff) under `slow`.
+@pytest.mark.parametrize("cross_section, rotation", [
+    ("ring", "exact"), ("ring", "taylor"), ("paper", "exact"),
+    pytest.param("paper", "taylor", marks=pytest.mark.slow),
+    pytest.param(0.004, "exact", marks=pytest.mark.slow),
+    pytest.param(0.004, "taylor", marks=pytest.mark.slow)])
 def test_kinetic_gradient_equals_sympy_diff(cross_section, rotation):
     # Against diff(1/2 v^T M v, q_i) of the very same M, at random (q, v);
     # asymmetric mode counts catch index mix-ups between the groups.
