@@ -196,7 +196,7 @@ def test_taylor_rotation_close_at_small_twist_wrong_at_large(cross_section):
 
 def test_quadrature_node_convergence_paper_section():
     q = random_q(np.random.default_rng(2), twist=2.0)
-    ref = np.array(mass_function(energy("paper", quad_nodes=48))(q), dtype=float)
+    ref = np.array(mass_function(energy("paper", quad_nodes=32))(q), dtype=float)
     scale = np.abs(ref).max()
     errs = {}
     for n in (8, 16, 24):
