@@ -66,7 +66,20 @@ class SignalEnd:
 @dataclass(frozen=True)
 class Link:
     """A signal link from an output ``source`` to an input ``target`` (each a
-    :class:`SignalEnd`, or in a flat graph ``(element name, port)``)."""
+    :class:`SignalEnd`, or in a flat graph ``(element name, port)``).
+
+    Made by :meth:`BondGraph.link`; a signal flows from ``source`` to
+    ``target`` and carries no power.
+
+    Attributes
+    ----------
+    source : SignalEnd or (str, str)
+        The signal output: in a :class:`BondGraph` a :class:`SignalEnd` (or a
+        sub-model's exposed port, resolved when flattening); in a
+        :class:`FlatGraph` ``(element name, output port)``.
+    target : SignalEnd or (str, str)
+        The signal input, the same way.
+    """
     source: object
     target: object
 
@@ -115,6 +128,9 @@ class FlatGraph:
         Element name -> the sub-model instance path it came from ('' at top level).
     outputs : dict
         The graph's declared outputs, name -> expression.
+    links : tuple of Link
+        The signal links, ``Link((source element, port), (target element,
+        port))``, in flat element names.
     """
     name: str
     elements: dict
@@ -122,7 +138,6 @@ class FlatGraph:
     version: int
     origin: dict
     outputs: dict
-    #: signal links, ``Link((source element, port), (target element, port))``
     links: tuple = ()
 
 

@@ -50,13 +50,32 @@ from bondgraph.exceptions import ParameterError
 
 from .top_drive import characteristic_impedance
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from components.drillstring import PipeSection, StringLayout
+
 __all__ = ["StiffPI", "SoftTorque", "ImpedanceMatching", "CONTROLLERS", "tune",
            "characteristic_impedance", "fundamental_frequency"]
 
 
-def fundamental_frequency(layout):
+def fundamental_frequency(layout: StringLayout | PipeSection | Sequence[PipeSection]) -> float:
     """The string's fundamental torsional frequency [rad/s], clamped at the top,
-    free at the bit with the BHA's polar inertia."""
+    free at the bit with the BHA's polar inertia.
+
+    Parameters
+    ----------
+    layout : StringLayout, PipeSection or sequence of PipeSection
+        The string, top section first (as
+        :func:`components.drillstring.layout.as_layout` takes it).
+
+    Returns
+    -------
+    float
+        ``w0`` [rad/s], the first root of
+        :func:`components.drillstring.reference.torsional_frequencies`.
+    """
     from components.drillstring.layout import as_layout
     from components.drillstring.reference import torsional_frequencies
     return float(torsional_frequencies(as_layout(layout), 1)[0])
@@ -74,17 +93,23 @@ class _Controller:
     """A controller: gains, and the blocks it adds to a top drive."""
     name = "?"
 
-    def gains(self) -> dict:
+    def gains(self) -> dict[str, float]:
+        """The gains by name (a new dict), for reports and the drive's ``gains``."""
         raise NotImplementedError
 
     def derivative_inertia(self) -> float:
-        """An inertia to add to the drive for a derivative on the measured speed."""
+        """An inertia [kg m^2] to add to the drive for a derivative on the
+        measured speed (0: none)."""
         return 0.0
 
-    def build(self, drive: BondGraph, setpoint):
-        """Add the controller's blocks to ``drive``, which holds the tachometer
-        ``tach`` (signal output ``tach.out``) and the motor ``motor`` (signal input
-        ``motor.torque``)."""
+    def build(self, drive: BondGraph, setpoint: float) -> None:
+        """Add the controller's blocks to ``drive`` and link them.
+
+        Parameters
+        ----------
+        drive, setpoint
+            As for :meth:`StiffPI.build`.
+        """
         raise NotImplementedError
 
     def _speed_error(self, drive, setpoint, reference=None):
@@ -95,7 +120,27 @@ class _Controller:
 
 @dataclass(frozen=True)
 class StiffPI(_Controller):
-    """The paper's stiff PI (module docstring); gains [N m s/rad], [N m/rad], [s]."""
+    """The paper's stiff PI (module docstring); gains [N m s/rad], [N m/rad], [s].
+
+    Blocks: ``setpoint`` (Constant), ``error`` (Sum), ``pid`` (PID, parameters
+    ``Kp_pid``, ``Ki_pid``). The derivative term is no block: it is the
+    inertia ``K t_d`` added to the drive (:meth:`derivative_inertia`).
+
+    Parameters
+    ----------
+    K : float
+        Proportional gain [N m s/rad], >= 0; :func:`tune` sets ``10 zeta``.
+    K_i : float
+        Integral gain [N m/rad], >= 0; :func:`tune` sets ``5 I_td`` (the
+        paper's rule, ``I_td`` in kg m^2).
+    t_d : float
+        Derivative time [s], >= 0, so that ``K_d = K t_d``; default 0.1 s.
+
+    Raises
+    ------
+    ParameterError
+        A gain that is not a finite number >= 0.
+    """
     K: float
     K_i: float
     t_d: float = 0.1
@@ -104,13 +149,30 @@ class StiffPI(_Controller):
     def __post_init__(self):
         _check("stiff PI", dict(K=self.K, K_i=self.K_i, t_d=self.t_d))
 
-    def gains(self):
+    def gains(self) -> dict[str, float]:
+        """``K``, ``K_i``, ``t_d`` and ``K_d = K t_d`` [N m s^2/rad]."""
         return dict(K=self.K, K_i=self.K_i, K_d=self.K * self.t_d, t_d=self.t_d)
 
-    def derivative_inertia(self):
+    def derivative_inertia(self) -> float:
+        """``K_d = K t_d`` [kg m^2]: the derivative on the measured speed,
+        ``-K_d dw/dt``, is this inertia on the drive."""
         return self.K * self.t_d
 
-    def build(self, drive, setpoint):
+    def build(self, drive: BondGraph, setpoint: float) -> None:
+        """Add ``setpoint``, ``error`` and ``pid`` to ``drive``; ``pid`` drives
+        ``motor.torque``.
+
+        Parameters
+        ----------
+        drive : BondGraph
+            The top drive being built
+            (:class:`~components.top_drive.ControlledTopDrive`): it holds the
+            tachometer ``tach`` (signal output ``tach.out``) and the motor
+            ``motor`` (signal input ``motor.torque``).
+        setpoint : float
+            The drive speed set-point [rad/s]: the block ``setpoint``, whose
+            parameter is ``c_setpoint``.
+        """
         self._speed_error(drive, setpoint)
         drive.add(PID("pid", K_p=self.K, K_i=self.K_i))
         drive.link("error", "pid.in")
@@ -122,7 +184,32 @@ class SoftTorque(StiffPI):
     """Stiff PI with band-pass torque feedback to the speed reference (module
     docstring): ``omega0`` [rad/s] the filter's centre, ``k_T`` [rad/(N m s)] the
     feedback gain (``1/zeta`` matches the pipe at ``omega0``), ``zeta_f`` the
-    filter's damping."""
+    filter's damping.
+
+    Blocks: those of :class:`StiffPI`, and ``reference`` (Sum),
+    ``torque_filter`` (SecondOrder band-pass), ``torque_gain`` (Gain, parameter
+    ``K_torque_gain``).
+
+    Parameters
+    ----------
+    K, K_i, t_d : float
+        As for :class:`StiffPI` [N m s/rad], [N m/rad], [s].
+    omega0 : float
+        The band-pass filter's centre frequency [rad/s], > 0; :func:`tune`
+        sets the string's fundamental frequency (:func:`fundamental_frequency`).
+        Default 1 rad/s.
+    k_T : float
+        Torque feedback gain [rad/(N m s)], >= 0; :func:`tune` sets ``1/zeta``.
+        Default 0: no feedback, the stiff PI.
+    zeta_f : float
+        The band-pass filter's damping ratio, > 0; default 0.5.
+
+    Raises
+    ------
+    ParameterError
+        A gain that is not a finite number >= 0, or ``omega0`` or ``zeta_f``
+        not > 0.
+    """
     omega0: float = 1.0
     k_T: float = 0.0
     zeta_f: float = 0.5
@@ -136,10 +223,20 @@ class SoftTorque(StiffPI):
                                  f"{self.zeta_f!r}; expected a band-pass filter with a "
                                  f"centre > 0 rad/s and a damping > 0")
 
-    def gains(self):
+    def gains(self) -> dict[str, float]:
+        """Those of :meth:`StiffPI.gains`, and ``omega0``, ``k_T``, ``zeta_f``."""
         return dict(super().gains(), omega0=self.omega0, k_T=self.k_T, zeta_f=self.zeta_f)
 
-    def build(self, drive, setpoint):
+    def build(self, drive: BondGraph, setpoint: float) -> None:
+        """Add the stiff PI's blocks and the torque feedback to ``drive``: the
+        motor torque, band-pass filtered and times ``k_T``, lowers the speed
+        reference.
+
+        Parameters
+        ----------
+        drive, setpoint
+            As for :meth:`StiffPI.build`.
+        """
         drive.add(Constant("setpoint", setpoint), Sum("reference", "+-"),
                   SecondOrder("torque_filter", self.omega0, zeta=self.zeta_f,
                               filter="bandpass"),
@@ -159,7 +256,30 @@ class SoftTorque(StiffPI):
 class ImpedanceMatching(_Controller):
     """Z-Torque-type impedance matching (module docstring): proportional gain
     ``K`` (= the pipe's ``zeta``), a small integral gain ``K_i``, and the drive's
-    inertia ``I_c`` compensated through a filtered derivative (``T_f`` [s])."""
+    inertia ``I_c`` compensated through a filtered derivative (``T_f`` [s]).
+
+    Blocks: ``setpoint`` (Constant), ``error`` (Sum), ``pid`` (PID, parameters
+    ``Kp_pid``, ``Ki_pid``), ``acceleration`` (Derivative of the measured
+    speed, parameters ``T_acceleration``, ``K_acceleration``) and ``torque``
+    (Sum of the two).
+
+    Parameters
+    ----------
+    K : float
+        Proportional gain [N m s/rad], >= 0; :func:`tune` sets ``zeta``.
+    K_i : float
+        Integral gain [N m/rad], >= 0; :func:`tune` sets ``zeta w0 / 10``.
+    I_c : float
+        The compensated inertia [kg m^2], >= 0: the gain of the filtered
+        derivative of the speed; :func:`tune` sets ``I_td``. Default 0.
+    T_f : float
+        The derivative filter's time constant [s], > 0; default 0.05 s.
+
+    Raises
+    ------
+    ParameterError
+        A gain that is not a finite number >= 0, or ``T_f`` not > 0.
+    """
     K: float
     K_i: float
     I_c: float = 0.0
@@ -172,10 +292,19 @@ class ImpedanceMatching(_Controller):
             raise ParameterError(f"impedance matching: T_f={self.T_f!r}; expected a filter "
                                  f"time constant > 0 s")
 
-    def gains(self):
+    def gains(self) -> dict[str, float]:
+        """``K``, ``K_i``, ``I_c`` and ``T_f``."""
         return dict(K=self.K, K_i=self.K_i, I_c=self.I_c, T_f=self.T_f)
 
-    def build(self, drive, setpoint):
+    def build(self, drive: BondGraph, setpoint: float) -> None:
+        """Add the speed PI and the filtered derivative of the speed to
+        ``drive``; their sum drives ``motor.torque``.
+
+        Parameters
+        ----------
+        drive, setpoint
+            As for :meth:`StiffPI.build`.
+        """
         self._speed_error(drive, setpoint)
         drive.add(PID("pid", K_p=self.K, K_i=self.K_i), Sum("torque", "++"),
                   Derivative("acceleration", self.T_f, K=self.I_c))
@@ -190,8 +319,19 @@ class ImpedanceMatching(_Controller):
 CONTROLLERS = ("pi", "softtorque", "impedance")
 
 
-def tune(kind, layout, I_td=90.0, **overrides):
+def tune(kind: str, layout: StringLayout | PipeSection, I_td: float = 90.0,
+         **overrides: float) -> StiffPI | SoftTorque | ImpedanceMatching:
     """A controller with its gains set from the string (module docstring).
+
+    The rules, with ``zeta`` the top pipe's characteristic impedance
+    (:func:`characteristic_impedance`) and ``w0`` the string's fundamental
+    frequency (:func:`fundamental_frequency`); note D7 of docs/physics.md:
+
+    * ``"pi"``: ``K = 10 zeta``, ``K_i = 5 I_td``, ``t_d = 0.1 s``;
+    * ``"softtorque"``: the same, and ``omega0 = w0``, ``k_T = 1/zeta``,
+      ``zeta_f = 0.5``;
+    * ``"impedance"``: ``K = zeta``, ``K_i = zeta w0 / 10``, ``I_c = I_td``,
+      ``T_f = 0.05 s``.
 
     Parameters
     ----------
@@ -202,7 +342,7 @@ def tune(kind, layout, I_td=90.0, **overrides):
         The drive's inertia [kg m^2].
     **overrides
         Gains to set instead of the tuning rule's (``K``, ``K_i``, ``omega0``,
-        ``k_T``, ...).
+        ``k_T``, ...): fields of the controller's class.
 
     Returns
     -------

@@ -221,5 +221,8 @@ class ControlledTopDrive(BondGraph):
             self.expose("shaft", "shaft_speed")
         self.setpoint_function = None
 
-    def inputs(self):
+    def inputs(self) -> dict:
+        """Input values for :func:`bondgraph.simulate` (the same call as
+        :meth:`TopDrive.inputs`): none, the set-point is the parameter
+        ``c_setpoint`` (``c_<instance>.setpoint`` in a parent graph)."""
         return {}

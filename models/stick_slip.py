@@ -19,6 +19,8 @@ the linear onset too (the limit cycle coexists with stable steady drilling;
 note D7 of docs/physics.md).
 """
 
+from __future__ import annotations
+
 import weakref
 
 import numpy as np
@@ -29,6 +31,14 @@ from bondgraph.analysis.linearize import equilibrium, linearize
 from bondgraph.analysis.sliding import sliding_equations
 
 from . import drilling
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from bondgraph.analysis.linearize import OperatingPoint
+    from bondgraph.equations import StateEquations
+    from bondgraph.numeric.model import NumericModel
+    from .drilling import DrillingCase
 
 __all__ = ["steady_drilling", "torsional_modes", "torsional_stability", "linear_onset", "grows",
            "simulated_onset"]
@@ -50,11 +60,35 @@ def _sliding(eqs):
 _SLIDING = {}
 
 
-def steady_drilling(case, eqs, num, rpm):
+def steady_drilling(case: DrillingCase, eqs: StateEquations, num: NumericModel,
+                    rpm: float) -> OperatingPoint:
     """The relative equilibrium of steady drilling at ``rpm`` (an OperatingPoint of
     the sliding equations): from the static drilling equilibrium, the string's
     momenta for a rigid spin at ``Omega``, then Newton on the twist, the drive's
-    controller states and everything else, with ``theta`` turning at ``Omega``."""
+    controller states and everything else, with ``theta`` turning at ``Omega``.
+
+    Parameters
+    ----------
+    case, eqs, num : DrillingCase, StateEquations, NumericModel
+        The drilling case, its equations and numeric model
+        (:func:`models.drilling.load`).
+    rpm : float
+        The top-drive set-point [rev/min]; ``Omega = rpm 2 pi / 60`` [rad/s].
+        A case whose options give ``omega`` keeps that speed instead
+        (:func:`models.drilling.parameters`).
+
+    Returns
+    -------
+    OperatingPoint
+        Of the sliding equations (:func:`~bondgraph.analysis.sliding.sliding_equations`),
+        with ``theta`` held and ``rates = {theta: Omega}``; its ``params``
+        hold every parameter's value (the case's at ``rpm``).
+
+    Raises
+    ------
+    OperatingPointError
+        Newton did not converge.
+    """
     params = drilling.parameters(case, rpm=rpm)
     omega = params["c_drive.setpoint"]
     x0 = drilling.initial_state(case, eqs, num, params)
@@ -78,12 +112,30 @@ def _torsional_share(vec, names):
     return float(w[tors].sum() / w.sum()) if w.sum() else 0.0
 
 
-def torsional_modes(case, eqs, num, rpm, op=None):
+def torsional_modes(case: DrillingCase, eqs: StateEquations, num: NumericModel, rpm: float,
+                    op: OperatingPoint | None = None) -> np.ndarray:
     """The eigenvalues [1/s] of the torsional modes, linearised about steady
     drilling at ``rpm``, rightmost first: the modes with most of their weight
     in the torsional coordinates (twist, spin momenta, the drive's and the
     controller's states), one of each conjugate pair, without the spin's own
-    zero (the angle turned is cyclic)."""
+    zero (the angle turned is cyclic).
+
+    Parameters
+    ----------
+    case, eqs, num : DrillingCase, StateEquations, NumericModel
+        The drilling case, its equations and numeric model
+        (:func:`models.drilling.load`).
+    rpm : float
+        The top-drive set-point [rev/min].
+    op : OperatingPoint, optional
+        Steady drilling (:func:`steady_drilling`) to linearise about; found
+        at ``rpm`` when not given (``rpm`` is not used when it is).
+
+    Returns
+    -------
+    ndarray of complex
+        The eigenvalues [1/s] with imaginary part >= 0, by decreasing real part.
+    """
     op = op or steady_drilling(case, eqs, num, rpm)
     lin = linearize(_sliding(eqs), x0=op, outputs=())
     vals, vecs = np.linalg.eig(lin.A)
@@ -94,15 +146,50 @@ def torsional_modes(case, eqs, num, rpm, op=None):
     return np.array(sorted(keep, key=lambda lam: -lam.real))
 
 
-def torsional_stability(case, eqs, num, rpm, op=None):
+def torsional_stability(case: DrillingCase, eqs: StateEquations, num: NumericModel,
+                        rpm: float, op: OperatingPoint | None = None) -> complex:
     """The rightmost torsional eigenvalue (:func:`torsional_modes`): steady
-    drilling at ``rpm`` is linearly stable when its real part is negative."""
+    drilling at ``rpm`` is linearly stable when its real part is negative.
+
+    Parameters
+    ----------
+    case, eqs, num, rpm, op
+        As for :func:`torsional_modes`.
+
+    Returns
+    -------
+    complex
+        The eigenvalue [1/s].
+    """
     return complex(torsional_modes(case, eqs, num, rpm, op)[0])
 
 
-def linear_onset(case, eqs, num, lo, hi, tol=0.25):
+def linear_onset(case: DrillingCase, eqs: StateEquations, num: NumericModel, lo: float,
+                 hi: float, tol: float = 0.25) -> float:
     """The set-point [rpm] where the rightmost torsional eigenvalue crosses the
-    imaginary axis, by bisection between ``lo`` (unstable) and ``hi`` (stable)."""
+    imaginary axis, by bisection between ``lo`` (unstable) and ``hi`` (stable).
+
+    Parameters
+    ----------
+    case, eqs, num : DrillingCase, StateEquations, NumericModel
+        The drilling case, its equations and numeric model
+        (:func:`models.drilling.load`).
+    lo, hi : float
+        Set-points [rev/min] that bracket the onset: steady drilling unstable
+        at ``lo``, stable at ``hi``.
+    tol : float
+        Bisection stops when the bracket is narrower than this [rev/min].
+
+    Returns
+    -------
+    float
+        The middle of the last bracket [rev/min].
+
+    Raises
+    ------
+    ParameterError
+        ``lo`` is not unstable or ``hi`` is not stable.
+    """
     def re(rpm):
         return torsional_stability(case, eqs, num, rpm).real
     f_lo, f_hi = re(lo), re(hi)
@@ -119,12 +206,34 @@ def linear_onset(case, eqs, num, lo, hi, tol=0.25):
     return 0.5 * (lo + hi)
 
 
-def grows(case, eqs, num, rpm, t_end=80.0, kick=0.2):
+def grows(case: DrillingCase, eqs: StateEquations, num: NumericModel, rpm: float,
+          t_end: float = 80.0, kick: float = 0.2) -> tuple[bool, dict]:
     """Whether a small perturbation of steady drilling at ``rpm`` grows: the
     fundamental torsional mode's speed is kicked by ``kick`` [rad/s] (its modal
     momentum by its modal mass times that), the switching model is simulated,
     and the bit speed's range over the run's last half is compared with that
-    over its first tenth. Returns ``(grew, bit speed statistics)``."""
+    over its first tenth. Returns ``(grew, bit speed statistics)``.
+
+    Parameters
+    ----------
+    case, eqs, num : DrillingCase, StateEquations, NumericModel
+        The drilling case, its equations and numeric model
+        (:func:`models.drilling.load`).
+    rpm : float
+        The top-drive set-point [rev/min].
+    t_end : float
+        Simulated time [s], sampled at 50 points per second.
+    kick : float
+        The perturbation of the first torsional mode's speed [rad/s].
+
+    Returns
+    -------
+    grew : bool
+        Whether the bit speed's range grew.
+    stats : dict
+        :func:`models.drilling.bit_speed_statistics` of the bit speed (over
+        the run's last half).
+    """
     op = steady_drilling(case, eqs, num, rpm)
     x0 = op.x.copy()
     vel = [v.name for v in eqs.velocities]
@@ -141,9 +250,37 @@ def grows(case, eqs, num, rpm, t_end=80.0, kick=0.2):
     return bool(late > early), drilling.bit_speed_statistics(te, w)
 
 
-def simulated_onset(case, eqs, num, lo, hi, tol=0.25, t_end=80.0):
+def simulated_onset(case: DrillingCase, eqs: StateEquations, num: NumericModel, lo: float,
+                    hi: float, tol: float = 0.25, t_end: float = 80.0) -> float:
     """The set-point [rpm] below which a small perturbation of steady drilling
-    grows, by bisection between ``lo`` (grows) and ``hi`` (decays)."""
+    grows, by bisection between ``lo`` (grows) and ``hi`` (decays).
+
+    Each step is a simulation of ``t_end`` seconds (:func:`grows`, with its
+    default kick).
+
+    Parameters
+    ----------
+    case, eqs, num : DrillingCase, StateEquations, NumericModel
+        The drilling case, its equations and numeric model
+        (:func:`models.drilling.load`).
+    lo, hi : float
+        Set-points [rev/min] that bracket the onset: a perturbation grows at
+        ``lo`` and decays at ``hi``.
+    tol : float
+        Bisection stops when the bracket is narrower than this [rev/min].
+    t_end : float
+        Simulated time [s] of each run.
+
+    Returns
+    -------
+    float
+        The middle of the last bracket [rev/min].
+
+    Raises
+    ------
+    ParameterError
+        The perturbation does not grow at ``lo`` or does not decay at ``hi``.
+    """
     if not grows(case, eqs, num, lo, t_end)[0] or grows(case, eqs, num, hi, t_end)[0]:
         raise ParameterError(f"simulated_onset: a perturbation of steady drilling must "
                              f"grow at lo={lo} rpm and decay at hi={hi} rpm")

@@ -9,21 +9,32 @@ The result is an ordinary StateEquations, valid near operating points where
 every such element slides that way (steady drilling, for a bit–rock law).
 """
 
+from __future__ import annotations
+
 import dataclasses
 
 import sympy
 
 from ..exceptions import ParameterError
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from collections.abc import Mapping
+    from ..equations import StateEquations
+
 __all__ = ["sliding_equations"]
 
 
-def sliding_equations(equations, directions=None):
+def sliding_equations(equations: StateEquations,
+                      directions: Mapping[str, int] | None = None) -> StateEquations:
     """``equations`` with each stick-slip effort replaced by its slip law.
 
     Parameters
     ----------
     equations : StateEquations
+        Equations whose ``switching`` lists the stick-slip elements; without
+        any, they are returned unchanged.
     directions : dict, optional
         ``{element name: +1 or -1}``, the sign of each element's flow at the
         operating point; default +1 (sliding forward).
@@ -32,6 +43,12 @@ def sliding_equations(equations, directions=None):
     -------
     StateEquations
         No switching efforts; the same states, inputs and parameters.
+
+    Raises
+    ------
+    ParameterError
+        A name in ``directions`` that is not a stick-slip element, or a
+        direction other than +1 or -1.
     """
     eqs = equations
     directions = dict(directions or {})

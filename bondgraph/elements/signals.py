@@ -31,7 +31,7 @@ Each block's law, in its own input symbols ``u`` and states ``x``::
     TransferFunction  y = N(s)/D(s) u, controllable canonical form, deg N <= deg D
     FirstOrder     T x' = K u - x, y = x                       (K / (T s + 1))
     SecondOrder    low-, band- or high-pass with w_n and zeta
-    Derivative     y = (u - x)/T, x' = (u - x)/T               (s / (T s + 1))
+    Derivative     y = K (u - x)/T, x' = (u - x)/T             (K s / (T s + 1))
     Saturation     y = min(max(u, lo), hi)
     Lookup         y = piecewise-linear interpolation of a table
     PID            u_c = K_p e + x + K_d (derivative of the filtered e),
@@ -39,10 +39,17 @@ Each block's law, in its own input symbols ``u`` and states ``x``::
     ExpressionBlock  any outputs (and state rates) given as SymPy expressions
 """
 
+from __future__ import annotations
+
 import sympy
 
 from ..exceptions import ParameterError
 from .base import Element, Fixed, check_name
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from collections.abc import Mapping
 
 __all__ = ["Signal", "Block", "Gain", "Sum", "Integrator", "TransferFunction", "FirstOrder",
            "SecondOrder", "Derivative", "Saturation", "Lookup", "PID", "ExpressionBlock",
@@ -55,8 +62,20 @@ class Signal(sympy.Symbol):
     equals a parameter of the same name."""
 
 
-def signal_inputs_of(element):
-    """The names of the :class:`Signal` placeholders in an element's expressions."""
+def signal_inputs_of(element: Element) -> tuple[str, ...]:
+    """The names of the :class:`Signal` placeholders in an element's expressions.
+
+    Parameters
+    ----------
+    element : Element
+        Any element; its :meth:`~bondgraph.elements.base.Element.expressions`
+        are searched.
+
+    Returns
+    -------
+    tuple of str
+        The signal input names, sorted.
+    """
     names = set()
     for e in element.expressions():
         if isinstance(e, sympy.Basic):
@@ -71,6 +90,12 @@ class Block(Element):
     state symbols, and implement :meth:`signal_laws`; ``feedthrough`` says which
     outputs depend on which inputs directly (not through a state), for the
     detection of algebraic loops.
+
+    Parameters
+    ----------
+    name : str
+        The block's name: an identifier, unique in its graph. Its parameters
+        and states carry it (``K_<name>``, ``x_<name>``).
     """
     kind = "block"
     port_names = ()
@@ -95,13 +120,38 @@ class Block(Element):
     def _state(self, tag=""):
         return sympy.Symbol(f"x_{self.name}{tag}")
 
-    def signal_laws(self, u):
-        """``(outputs, rates)``: ``{output: expression}`` and ``[(state, rate)]``,
-        with ``u`` mapping each input port to the expression of its signal."""
+    def signal_laws(self, u: Mapping[str, sympy.Expr]
+                    ) -> tuple[dict[str, sympy.Expr], list[tuple[sympy.Symbol, sympy.Expr]]]:
+        """The block's law: its outputs and its states' rates.
+
+        Part of the block protocol; the equation layer calls it once per block,
+        with the variables of the linked outputs as ``u``.
+
+        Parameters
+        ----------
+        u : mapping of str to sympy.Expr
+            Each input port's name -> the expression of the signal on it.
+
+        Returns
+        -------
+        outputs : dict of str to sympy.Expr
+            Each output port's name -> its value.
+        rates : list of (sympy.Symbol, sympy.Expr)
+            ``(state, dx/dt)`` for each of the block's states (empty without).
+        """
         raise NotImplementedError
 
-    def feedthrough(self):
-        """``{output: inputs it depends on without a state in between}``."""
+    def feedthrough(self) -> dict[str, tuple[str, ...]]:
+        """Which outputs depend on which inputs directly (not through a state).
+
+        Part of the block protocol, for finding algebraic loops through
+        signals. The default: every output on every input.
+
+        Returns
+        -------
+        dict of str to tuple of str
+            Each output port's name -> the input ports it depends on directly.
+        """
         return {o: tuple(self.inputs) for o in self.outputs}
 
     def expressions(self):
@@ -110,7 +160,18 @@ class Block(Element):
 
 
 class Constant(Block):
-    """``y = value`` (a named parameter ``c_<name>``, or an expression of time)."""
+    """``y = value`` (a named parameter ``c_<name>``, or an expression of time).
+
+    No inputs; the output ``out``.
+
+    Parameters
+    ----------
+    name : str
+    value : number, str or sympy.Expr
+        The output's value; a number becomes the parameter ``c_<name>``, a
+        string a parameter of that name, an expression (of time ``t``, of
+        parameters) is taken as it is.
+    """
     kind = "constant"
     inputs = ()
 
@@ -126,7 +187,15 @@ class Constant(Block):
 
 
 class Gain(Block):
-    """``y = K u`` (parameter ``K_<name>``)."""
+    """``y = K u`` (parameter ``K_<name>``).
+
+    Parameters
+    ----------
+    name : str
+    K : number, str or sympy.Expr
+        The gain [unit of ``y`` / unit of ``u``]; a number becomes the parameter
+        ``K_<name>``.
+    """
     kind = "gain"
 
     def __init__(self, name, K=1.0):
@@ -139,7 +208,15 @@ class Gain(Block):
 
 class Sum(Block):
     """``y = sum_i sign_i u_i`` over inputs ``in1``, ``in2``, ...; ``signs`` is a
-    string such as ``"+-"`` (the set-point minus the measurement)."""
+    string such as ``"+-"`` (the set-point minus the measurement).
+
+    Parameters
+    ----------
+    name : str
+    signs : str
+        One ``"+"`` or ``"-"`` per input, in the order ``in1``, ``in2``, ...;
+        not empty. The signs are fixed, not parameters.
+    """
     kind = "sum"
 
     def __init__(self, name, signs="+-"):
@@ -155,7 +232,18 @@ class Sum(Block):
 
 
 class Integrator(Block):
-    """``x' = K u``, ``y = x`` (state ``x_<name>``, parameter ``K_<name>``)."""
+    """``x' = K u``, ``y = x`` (state ``x_<name>``, parameter ``K_<name>``).
+
+    The output does not depend on the input directly; the state's initial
+    value is set like any other state's.
+
+    Parameters
+    ----------
+    name : str
+    K : number, str or sympy.Expr
+        The gain [unit of ``y`` / (unit of ``u`` · s)]; a number becomes the
+        parameter ``K_<name>``.
+    """
     kind = "integrator"
 
     def __init__(self, name, K=1.0):
@@ -187,6 +275,26 @@ class TransferFunction(Block):
     ``s`` first (as in scipy.signal), each a number (a named parameter
     ``n<i>_<name>``, ``d<i>_<name>``) or an expression; ``deg N <= deg D`` and
     the leading denominator coefficient non-zero. States ``x_<name>1..``.
+
+    Parameters
+    ----------
+    name : str
+    numerator : list of (number, str or sympy.Expr)
+        ``N(s)``'s coefficients, highest power first; not empty, and no longer
+        than ``denominator``. A number becomes the parameter ``n<k>_<name>``,
+        with ``k`` counted as in the denominator (``n<k>`` multiplies
+        ``s^(n-k)``, ``n = deg D``).
+    denominator : list of (number, str or sympy.Expr)
+        ``D(s)``'s coefficients, highest power first; not empty. A number
+        becomes the parameter ``d<k>_<name>`` (it multiplies ``s^(n-k)``).
+        A leading coefficient given as the number 0 is refused.
+
+    Notes
+    -----
+    With ``D(s) = a0 s^n + a1 s^(n-1) + ... + an`` the states follow
+    ``x1' = x2, ..., xn' = u - (an x1 + ... + a1 xn)/a0`` (the coefficients
+    divided by ``a0``). The output depends on the input directly only when
+    ``numerator`` has as many coefficients as ``denominator``.
     """
     kind = "tf"
 
@@ -231,7 +339,22 @@ class TransferFunction(Block):
 
 
 class FirstOrder(TransferFunction):
-    """``K / (T s + 1)`` (a first-order low-pass filter); ``T > 0`` [s]."""
+    """``K / (T s + 1)`` (a first-order low-pass filter); ``T > 0`` [s].
+
+    A :class:`TransferFunction` with ``numerator=[K]`` and
+    ``denominator=[T, 1]``, so its parameters are named as there:
+    ``d0_<name>`` (``T``), ``d1_<name>`` (the 1) and ``n1_<name>`` (``K``).
+    State ``x_<name>1``.
+
+    Parameters
+    ----------
+    name : str
+    T : number, str or sympy.Expr
+        The time constant [s]; a number must be > 0 (a value given at
+        simulation time is not checked again).
+    K : number, str or sympy.Expr
+        The static gain [unit of ``y`` / unit of ``u``].
+    """
     kind = "first-order"
 
     def __init__(self, name, T, K=1.0):
@@ -241,9 +364,29 @@ class FirstOrder(TransferFunction):
 
 class SecondOrder(TransferFunction):
     """Second-order filter with natural frequency ``omega`` [rad/s] and damping
-    ``zeta``: ``kind="lowpass"`` ``w^2/(s^2 + 2 zeta w s + w^2)``, ``"bandpass"``
+    ``zeta``: ``filter="lowpass"`` ``w^2/(s^2 + 2 zeta w s + w^2)``, ``"bandpass"``
     ``2 zeta w s/(...)`` (unit gain at ``w``), ``"highpass"`` ``s^2/(...)``; times
-    ``K``."""
+    ``K``.
+
+    A :class:`TransferFunction` of order 2: its parameters are the
+    coefficients ``n<k>_<name>``, ``d<k>_<name>`` computed from ``omega``,
+    ``zeta`` and ``K`` (``d1 = 2 zeta w``, ``d2 = w^2``), not ``omega`` and
+    ``zeta`` themselves. States ``x_<name>1``, ``x_<name>2``.
+
+    Parameters
+    ----------
+    name : str
+    omega : float
+        The natural (for the band-pass, the centre) frequency ``w`` [rad/s],
+        > 0. A number, not an expression.
+    zeta : float
+        The damping ratio, > 0 (default ``1/sqrt(2)``). A number.
+    filter : {"lowpass", "bandpass", "highpass"}
+        Which of the three filters.
+    K : number, str or sympy.Expr
+        The gain [unit of ``y`` / unit of ``u``]: at 0 for the low-pass, at
+        ``w`` for the band-pass, at high frequency for the high-pass.
+    """
     kind = "second-order"
 
     def __init__(self, name, omega, zeta=0.7071067811865476, filter="lowpass", K=1.0):
@@ -260,9 +403,21 @@ class SecondOrder(TransferFunction):
 
 
 class Derivative(Block):
-    """A delay-free derivative of a filtered signal, ``s / (T s + 1)``:
-    ``y = (u - x)/T``, ``x' = (u - x)/T`` (the derivative of ``u`` low-passed at
-    ``1/T``); ``T > 0`` [s] (parameter ``T_<name>``)."""
+    """A delay-free derivative of a filtered signal, ``K s / (T s + 1)``:
+    ``y = K (u - x)/T``, ``x' = (u - x)/T`` (the derivative of ``u`` low-passed at
+    ``1/T``); ``T > 0`` [s] (parameter ``T_<name>``). State ``x_<name>``.
+
+    Parameters
+    ----------
+    name : str
+    T : number, str or sympy.Expr
+        The filter's time constant [s]; a number must be > 0 and becomes the
+        parameter ``T_<name>``, checked again (> 0) when a value is given at
+        simulation time.
+    K : number, str or sympy.Expr
+        The gain [unit of ``y`` · s / unit of ``u``]; a number becomes the
+        parameter ``K_<name>``.
+    """
     kind = "derivative"
 
     def __init__(self, name, T, K=1.0):
@@ -281,7 +436,16 @@ class Derivative(Block):
 
 
 class Saturation(Block):
-    """``y = min(max(u, lo), hi)`` (parameters ``lo_<name>``, ``hi_<name>``)."""
+    """``y = min(max(u, lo), hi)`` (parameters ``lo_<name>``, ``hi_<name>``).
+
+    Parameters
+    ----------
+    name : str
+    lo, hi : number, str or sympy.Expr
+        The lower and upper limits [unit of ``u``]; numbers must be finite,
+        with ``lo < hi``, and become the parameters ``lo_<name>``,
+        ``hi_<name>``.
+    """
     kind = "saturation"
 
     def __init__(self, name, lo, hi):
@@ -298,7 +462,17 @@ class Saturation(Block):
 
 class Lookup(Block):
     """Piecewise-linear interpolation of a table ``(x_k, y_k)``, constant outside
-    (as :func:`numpy.interp`); ``x`` strictly increasing."""
+    (as :func:`numpy.interp`); ``x`` strictly increasing. The table is fixed:
+    its numbers are not parameters.
+
+    Parameters
+    ----------
+    name : str
+    x : sequence of float
+        The input values, strictly increasing, at least 2 [unit of ``u``].
+    y : sequence of float
+        The output values, one per ``x`` [unit of ``y``].
+    """
     kind = "lookup"
 
     def __init__(self, name, x, y):
@@ -334,6 +508,32 @@ class PID(Block):
     Parameters ``Kp_<name>``, ``Ki_<name>``, ``Kd_<name>``, ``Tf_<name>``,
     ``Tt_<name>``, ``lo_<name>``, ``hi_<name>``. ``K_d = 0`` leaves out the
     derivative (and its state); without limits there is no windup to undo.
+    States ``x_<name>`` (integral) and ``x_<name>_d`` (derivative filter).
+
+    Parameters
+    ----------
+    name : str
+    K_p : number, str or sympy.Expr
+        Proportional gain [unit of ``y`` / unit of ``e``]; a number must be
+        >= 0 (parameter ``Kp_<name>``).
+    K_i : number, str or sympy.Expr
+        Integral gain [unit of ``y`` / (unit of ``e`` · s)]; a number must be
+        >= 0 (parameter ``Ki_<name>``). The integral state exists with 0 too.
+    K_d : number, str or sympy.Expr
+        Derivative gain [unit of ``y`` · s / unit of ``e``]; a number must be
+        >= 0 (parameter ``Kd_<name>``); the number 0 leaves the derivative out.
+    T_f : number, str or sympy.Expr, optional
+        The derivative filter's time constant [s], > 0 (parameter
+        ``Tf_<name>``, checked again at simulation time); required when
+        ``K_d`` is not 0, unused otherwise.
+    lo, hi : number, str or sympy.Expr, optional
+        Output limits [unit of ``y``], ``lo < hi`` when both are numbers; None
+        is no limit on that side (parameters ``lo_<name>``, ``hi_<name>``).
+        With neither, the output is unlimited.
+    T_t : number, str or sympy.Expr, optional
+        The anti-windup (tracking) time constant [s], > 0 (parameter
+        ``Tt_<name>``, checked again at simulation time); default 1 s, used
+        only with a limit.
     """
     kind = "pid"
 
@@ -400,8 +600,10 @@ class ExpressionBlock(Block):
     ----------
     name : str
     inputs : sequence of str
+        The input port names (identifiers); may be empty.
     outputs : dict
-        ``{output name: expression}``.
+        ``{output name: expression}``; at least one. Parameters in the
+        expressions are plain symbols, given values at simulation time.
     states : dict, optional
         ``{state name: rate expression}``; a state named ``s`` is the symbol
         ``x_<name>.s`` in the equations and may be written ``Symbol("s")`` in the
@@ -443,6 +645,13 @@ class ExpressionBlock(Block):
 
 
 class _Sensor(Element):
+    """Base class of the sensors: one power port ``p``, one signal output ``out``.
+
+    Parameters
+    ----------
+    name : str
+        The sensor's name: an identifier, unique in its graph.
+    """
     port_names = ("p",)
     inputs = ()
     outputs = ("out",)
@@ -455,10 +664,34 @@ class _Sensor(Element):
     def signal_outputs(self):
         return ("out",)
 
+    def sensed(self, pv: Mapping[str, object]) -> dict[str, sympy.Expr]:
+        """The value of the sensor's output: the effort or the flow at its port.
+
+        Part of the sensor protocol; the equation layer calls it once per
+        sensor, after causality is assigned.
+
+        Parameters
+        ----------
+        pv : mapping
+            Port name -> that port's bond variables (``.e`` the effort, ``.f``
+            the inward flow, as in :mod:`bondgraph.elements.base`).
+
+        Returns
+        -------
+        dict of str to sympy.Expr
+            ``{"out": expression}``.
+        """
+        raise NotImplementedError
+
 
 class EffortSensor(_Sensor):
     """20-sim's ``De``: reads the effort at its port and draws no flow (put it on a
-    0-junction). Signal output ``out``."""
+    0-junction). Signal output ``out``.
+
+    Parameters
+    ----------
+    name : str
+    """
     kind = "De"
 
     def causal_rule(self):
@@ -473,7 +706,12 @@ class EffortSensor(_Sensor):
 
 class FlowSensor(_Sensor):
     """20-sim's ``Df``: reads the (inward) flow at its port and sets no effort (put
-    it on a 1-junction). Signal output ``out``."""
+    it on a 1-junction). Signal output ``out``.
+
+    Parameters
+    ----------
+    name : str
+    """
     kind = "Df"
 
     def causal_rule(self):

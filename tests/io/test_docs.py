@@ -39,8 +39,11 @@ def test_the_reference_builds_without_warnings():
 
 
 #: The element protocol (how an element states its laws to the equation layer),
-#: documented once on :class:`bondgraph.elements.base.Element`.
-PROTOCOL = {"causal_rule", "laws", "expressions", "state_symbols", "symbol_renames", "renamed"}
+#: documented once on :class:`bondgraph.elements.base.Element`; and the signal
+#: protocol, documented once on :class:`bondgraph.elements.signals.Block`
+#: (``signal_laws``, ``feedthrough``) and on the sensors' base class (``sensed``).
+PROTOCOL = {"causal_rule", "laws", "expressions", "state_symbols", "symbol_renames", "renamed",
+            "signal_laws", "feedthrough", "sensed"}
 
 
 def _documented_parameters(doc, sections=("Parameters",)):
