@@ -350,17 +350,22 @@ def tune(kind: str, layout: StringLayout | PipeSection, I_td: float = 90.0,
     """
     if kind not in CONTROLLERS:
         raise ParameterError(f"controller={kind!r}; expected one of {list(CONTROLLERS)}")
+    _check("tune", dict(I_td=I_td))
+    if not I_td > 0:
+        raise ParameterError(f"tune: I_td={I_td!r}; expected the drive's inertia > 0 kg m^2")
     zeta = characteristic_impedance(layout)
     if kind == "pi":
-        g = dict(K=10.0 * zeta, K_i=5.0 * I_td, t_d=0.1)
-        g.update(overrides)
-        return StiffPI(**g)
-    w0 = fundamental_frequency(layout)
-    if kind == "softtorque":
-        g = dict(K=10.0 * zeta, K_i=5.0 * I_td, t_d=0.1, omega0=w0, k_T=1.0 / zeta,
-                 zeta_f=0.5)
-        g.update(overrides)
-        return SoftTorque(**g)
-    g = dict(K=zeta, K_i=zeta * w0 / 10.0, I_c=I_td, T_f=0.05)
+        cls, g = StiffPI, dict(K=10.0 * zeta, K_i=5.0 * I_td, t_d=0.1)
+    elif kind == "softtorque":
+        cls, g = SoftTorque, dict(K=10.0 * zeta, K_i=5.0 * I_td, t_d=0.1,
+                                  omega0=fundamental_frequency(layout), k_T=1.0 / zeta,
+                                  zeta_f=0.5)
+    else:
+        cls, g = ImpedanceMatching, dict(K=zeta, K_i=zeta * fundamental_frequency(layout)
+                                         / 10.0, I_c=I_td, T_f=0.05)
+    unknown = sorted(set(overrides) - set(g))
+    if unknown:
+        raise ParameterError(f"tune({kind!r}): {unknown} are not gains of {cls.__name__}; "
+                             f"its gains are {sorted(g)}")
     g.update(overrides)
-    return ImpedanceMatching(**g)
+    return cls(**g)

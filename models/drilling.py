@@ -332,8 +332,11 @@ load.last = {}
 def parameters(case, **options):
     """Parameter values of the tunable options (:data:`TUNABLE`): the set-point,
     the weight on bit and friction coefficients, from ``options`` over the
-    case's own."""
+    case's own (a set-point given here, as ``rpm`` or ``omega``, wins over
+    either of the case's)."""
     o = {**case.options, **options}
+    if "rpm" in options and options.get("omega") is None:
+        o["omega"] = None              # a speed asked for in rpm wins over the case's omega
     out = {}
     for name, (param, conv) in TUNABLE.items():
         if name in ("rpm", "omega"):

@@ -61,7 +61,7 @@ def sliding_equations(equations: StateEquations,
     sub = {}
     for sw in eqs.switching:
         d = directions.get(sw.element, 1)
-        if d not in (1, -1):
+        if isinstance(d, bool) or d not in (1, -1):
             raise ParameterError(f"sliding_equations: direction of '{sw.element}' = {d!r}; "
                                  f"expected +1 or -1")
         law = sw.slip.replace(sympy.sign, lambda a: _side(a, sw.flow, d, sympy.sign(a)))

@@ -302,19 +302,27 @@ class TransferFunction(Block):
         super().__init__(name)
         num = _coefficients(numerator, name, "numerator")
         den = _coefficients(denominator, name, "denominator")
+        # Leading zeros of the numerator are no coefficients (and would make the
+        # block look like it passes its input straight through).
+        while len(num) > 1 and _is_zero(num[0]):
+            num = num[1:]
         if len(num) > len(den):
             raise ParameterError(f"block '{name}' (tf): the numerator has degree "
                                  f"{len(num) - 1} > the denominator's {len(den) - 1}; "
                                  f"expected a proper transfer function")
         n = len(den) - 1
-        self.num = [self._param(c, f"n{n - len(num) + 1 + i}_{name}", "numerator")
-                    for i, c in enumerate(num)]
-        self.den = [self._param(c, f"d{i}_{name}", "denominator") for i, c in enumerate(den)]
-        if isinstance(den[0], (int, float)) and den[0] == 0:
+        if _is_zero(den[0]):
             raise ParameterError(f"block '{name}' (tf): the leading denominator coefficient "
                                  f"is 0; expected a transfer function of degree {n}")
-        self.order = n
-        self.x = tuple(self._state(str(i + 1)) for i in range(n))
+        self._set([self._param(c, f"n{n - len(num) + 1 + i}_{name}", "numerator")
+                   for i, c in enumerate(num)],
+                  [self._param(c, f"d{i}_{name}", "denominator") for i, c in enumerate(den)])
+
+    def _set(self, num, den):
+        """The coefficients as expressions (parameters already made)."""
+        self.num, self.den = list(num), list(den)
+        self.order = len(den) - 1
+        self.x = tuple(self._state(str(i + 1)) for i in range(self.order))
 
     def state_symbols(self):
         return self.x
@@ -341,25 +349,26 @@ class TransferFunction(Block):
 class FirstOrder(TransferFunction):
     """``K / (T s + 1)`` (a first-order low-pass filter); ``T > 0`` [s].
 
-    A :class:`TransferFunction` with ``numerator=[K]`` and
-    ``denominator=[T, 1]``, so its parameters are named as there:
-    ``d0_<name>`` (``T``), ``d1_<name>`` (the 1) and ``n1_<name>`` (``K``).
-    State ``x_<name>1``.
+    A :class:`TransferFunction` with numerator ``[K]`` and denominator
+    ``[T, 1]``; its parameters are ``T_<name>`` and ``K_<name>`` (``T`` checked
+    > 0 again when a value is given at simulation time). State ``x_<name>1``.
 
     Parameters
     ----------
     name : str
     T : number, str or sympy.Expr
-        The time constant [s]; a number must be > 0 (a value given at
-        simulation time is not checked again).
+        The time constant [s]; a number must be > 0.
     K : number, str or sympy.Expr
         The static gain [unit of ``y`` / unit of ``u``].
     """
     kind = "first-order"
 
     def __init__(self, name, T, K=1.0):
+        Block.__init__(self, name)
         _positive(name, "T", T)
-        super().__init__(name, [K], [T, 1.0])
+        self.T = self._param(T, f"T_{name}", "T", positive=True)
+        self.K = self._param(K, f"K_{name}", "K")
+        self._set([self.K], [self.T, sympy.S.One])
 
 
 class SecondOrder(TransferFunction):
@@ -368,19 +377,20 @@ class SecondOrder(TransferFunction):
     ``2 zeta w s/(...)`` (unit gain at ``w``), ``"highpass"`` ``s^2/(...)``; times
     ``K``.
 
-    A :class:`TransferFunction` of order 2: its parameters are the
-    coefficients ``n<k>_<name>``, ``d<k>_<name>`` computed from ``omega``,
-    ``zeta`` and ``K`` (``d1 = 2 zeta w``, ``d2 = w^2``), not ``omega`` and
-    ``zeta`` themselves. States ``x_<name>1``, ``x_<name>2``.
+    A :class:`TransferFunction` of order 2 whose coefficients are expressions
+    of the parameters ``w_<name>``, ``zeta_<name>`` and ``K_<name>`` (so that a
+    parameter study moves the filter's frequency without a rebuild; ``w`` and
+    ``zeta`` are checked > 0 again when given at simulation time). States
+    ``x_<name>1``, ``x_<name>2``.
 
     Parameters
     ----------
     name : str
-    omega : float
-        The natural (for the band-pass, the centre) frequency ``w`` [rad/s],
-        > 0. A number, not an expression.
-    zeta : float
-        The damping ratio, > 0 (default ``1/sqrt(2)``). A number.
+    omega : number, str or sympy.Expr
+        The natural (for the band-pass, the centre) frequency ``w`` [rad/s];
+        a number must be > 0.
+    zeta : number, str or sympy.Expr
+        The damping ratio (default ``1/sqrt(2)``); a number must be > 0.
     filter : {"lowpass", "bandpass", "highpass"}
         Which of the three filters.
     K : number, str or sympy.Expr
@@ -390,16 +400,20 @@ class SecondOrder(TransferFunction):
     kind = "second-order"
 
     def __init__(self, name, omega, zeta=0.7071067811865476, filter="lowpass", K=1.0):
-        _positive(name, "omega", omega)
-        _positive(name, "zeta", zeta)
-        w, z = float(omega), float(zeta)
-        num = {"lowpass": [K * w * w], "bandpass": [K * 2 * z * w, 0.0],
-               "highpass": [K, 0.0, 0.0]}
-        if filter not in num:
+        if filter not in ("lowpass", "bandpass", "highpass"):
             raise ParameterError(f"block '{name}' (second-order): filter={filter!r}; "
                                  f"expected 'lowpass', 'bandpass' or 'highpass'")
-        self.omega, self.zeta, self.filter = w, z, filter
-        super().__init__(name, num[filter], [1.0, 2 * z * w, w * w])
+        Block.__init__(self, name)
+        _positive(name, "omega", omega)
+        _positive(name, "zeta", zeta)
+        self.filter = filter
+        self.omega = w = self._param(omega, f"w_{name}", "omega", positive=True)
+        self.zeta = z = self._param(zeta, f"zeta_{name}", "zeta", positive=True)
+        self.K = K = self._param(K, f"K_{name}", "K")
+        zero = sympy.S.Zero
+        num = {"lowpass": [K * w ** 2], "bandpass": [2 * K * z * w, zero],
+               "highpass": [K, zero, zero]}[filter]
+        self._set(num, [sympy.S.One, 2 * z * w, w ** 2])
 
 
 class Derivative(Block):
@@ -722,6 +736,15 @@ class FlowSensor(_Sensor):
 
     def sensed(self, pv):
         return {"out": pv["p"].f}
+
+
+def _is_zero(value):
+    """A coefficient given as the number 0 (a Python or a SymPy number)."""
+    if isinstance(value, bool):
+        return False
+    if isinstance(value, (int, float)):
+        return value == 0
+    return isinstance(value, sympy.Basic) and value.is_number and value == 0
 
 
 def _positive(name, what, value):

@@ -61,8 +61,9 @@ import sympy
 from ..elements import (GY, MGY, MTF, TF, C, CField, I, ICField, IField, MSe, MSf,
                         MultiportTF, One, R, Se, Sf, Zero)
 from ..elements.signals import (PID, Block, Constant, Derivative, EffortSensor,
-                                ExpressionBlock, FlowSensor, Gain, Integrator, Lookup,
-                                Saturation, Signal, Sum, TransferFunction, signal_inputs_of)
+                                ExpressionBlock, FirstOrder, FlowSensor, Gain, Integrator,
+                                Lookup, Saturation, SecondOrder, Signal, Sum,
+                                TransferFunction, signal_inputs_of)
 from ..elements.base import Port
 from ..exceptions import BondGraphError, ModelFileError
 from ..graph import BondGraph
@@ -244,14 +245,26 @@ def _build_sum(name, f):
 
 
 def _tf_fields(el, text):
-    # First- and second-order filters are saved as the transfer function they
-    # are (their coefficients are named parameters with defaults).
     return {"numerator": [text(c, f"numerator[{i}]") for i, c in enumerate(el.num)],
             "denominator": [text(c, f"denominator[{i}]") for i, c in enumerate(el.den)]}
 
 
 def _build_tf(name, f):
     return TransferFunction(name, f.expr_list("numerator"), f.expr_list("denominator"))
+
+
+def _second_order_fields(el, text):
+    return {"omega": text(el.omega, "omega"), "zeta": text(el.zeta, "zeta"),
+            "filter": el.filter, "K": text(el.K, "K")}
+
+
+def _build_second_order(name, f):
+    kind = f.entry.get("filter")
+    if not isinstance(kind, str):
+        raise f.error(f"expected 'lowpass', 'bandpass' or 'highpass'; got {_json_type(kind)}",
+                      "filter")
+    return SecondOrder(name, f.expr("omega"), zeta=f.expr("zeta"), filter=kind,
+                       K=f.expr("K"))
 
 
 def _lookup_fields(el, text):
@@ -340,6 +353,10 @@ ELEMENT_TYPES = {
                    {"K"}),
     "TransferFunction": (TransferFunction, _tf_fields, _build_tf,
                          {"numerator", "denominator"}),
+    "FirstOrder": (FirstOrder, _block_fields(("T", "T"), ("K", "K")),
+                   _build_block(FirstOrder, "T", "K"), {"T", "K"}),
+    "SecondOrder": (SecondOrder, _second_order_fields, _build_second_order,
+                    {"omega", "zeta", "filter", "K"}),
     "Derivative": (Derivative, _block_fields(("T", "T"), ("K", "K")),
                    _build_block(Derivative, "T", "K"), {"T", "K"}),
     "Saturation": (Saturation, _block_fields(("lo", "lo"), ("hi", "hi")),

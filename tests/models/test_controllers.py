@@ -203,3 +203,21 @@ def test_a_sensor_on_a_missing_port_is_named():
     g.connect("drive.spindle", "rpm_meter")
     with pytest.raises(ValidationError, match=r"'drive' has no port 'spindle'|spindle"):
         g.validate()
+
+
+def test_a_set_point_in_rpm_wins_over_the_cases_omega(models):
+    case, _, _ = models["pi"]
+    case = drilling.DrillingCase.__new__(drilling.DrillingCase)
+    case.options = dict(models["pi"][0].options, omega=3.0)
+    assert drilling.parameters(case)["c_drive.setpoint"] == 3.0
+    assert drilling.parameters(case, rpm=60.0)["c_drive.setpoint"] == pytest.approx(2 * math.pi)
+    assert drilling.parameters(case, omega=1.5)["c_drive.setpoint"] == 1.5
+
+
+def test_tuning_refuses_gains_the_controller_does_not_have():
+    layout = drilling.layout_for(drilling._options({}))
+    with pytest.raises(ParameterError, match=r"tune\('pi'\): \['k_T'\] are not gains of "
+                                             r"StiffPI; its gains are \['K', 'K_i', 't_d'\]"):
+        tune("pi", layout, k_T=0.01)
+    with pytest.raises(ParameterError, match=r"I_td=0.0; expected the drive's inertia > 0"):
+        tune("impedance", layout, I_td=0.0)
