@@ -1,28 +1,30 @@
-"""DC motor with a PI speed loop: inputs, a modulated source and an integrator state.
+"""DC motor with a PI speed loop: inputs, a tachometer, signal blocks and a
+modulated source.
 
 The power part is a DC motor (as in ``dc_motor.py``, with a faster armature)
-with a load torque; the controller sets the armature voltage from the
-measured speed::
+with a load torque; the controller, built from signal blocks, sets the
+armature voltage from the measured speed::
 
     MSe:V ⇀ 1:i ⇀ GY:k ⇀ 1:w ⇀ I:J                 ω = p_J / J
               ⇀ R:Ra        ⇀ R:b
               ⇀ I:La        ⇀ Se:T_load           (input T_load, opposing)
+                            ⇀ Df:tach             (reads ω, takes no power)
 
-    MSf:error ⇀ C:integral                         q̇_integral = ω_sp − ω
+    Constant:setpoint ─┐
+                       Sum:error (+ -) ── PID:pi ── V.u
+    tach ──────────────┘
 
-    V = K_p (ω_sp − ω) + K_i q_integral            (ω_sp: input)
+    V = K_p (ω_sp − ω) + x_pi,  ẋ_pi = K_i (ω_sp − ω)      (ω_sp: input)
 
-Nothing here is special to control: ``V`` is a modulated effort source whose
-law reads the rotor's momentum ``p_J`` (a state) and the input ``omega_sp``;
-the integral of the speed error is the displacement of a unit capacitor fed
-by a modulated flow source of that error. (That capacitor's "energy"
-``q²/2`` is counted in ``H``; it is not physical. Signal blocks in the core
-will replace the pair.)
+The blocks are elements like the others (``bg.link`` joins a signal output to
+an input); the PI's integral is a state of the equations (``x_pi``), its gains
+are the named parameters ``Kp_pi`` and ``Ki_pi``, and the tachometer draws no
+power, so ``H`` is the motor's energy alone.
 
 With integral action the steady speed is the set-point exactly, whatever the
 load, and the steady state follows by hand: ``i = (b ω_sp + T_load)/k``,
-``V = Ra i + k ω_sp``, ``q_integral = V / K_i``. Writes ``loop.svg``,
-``states.csv`` and ``speed.png`` into ``out/dc_motor_pi/``.
+``V = Ra i + k ω_sp``, ``x_pi = V``. Writes ``loop.svg``, ``states.csv`` and
+``speed.png`` into ``out/dc_motor_pi/``.
 """
 
 import os
@@ -33,8 +35,8 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from _common import output_dir  # noqa: E402
 
-from bondgraph import (GY, MSe, MSf, BondGraph, C, I, Input, One, R, Se,  # noqa: E402
-                       assign_causality, derive_equations)
+from bondgraph import (GY, PID, BondGraph, Constant, FlowSensor, I, Input, MSe,  # noqa: E402
+                       One, R, Se, Signal, Sum, assign_causality, derive_equations)
 from bondgraph.export.draw import draw  # noqa: E402
 from bondgraph.plotting import plot  # noqa: E402
 from bondgraph.results import to_csv  # noqa: E402
@@ -51,29 +53,29 @@ KP, KI = 1.2, 2.5
 
 def build(kp=KP, ki=KI):
     """The motor and its PI speed loop; inputs ``omega_sp`` [rad/s] and
-    ``T_load`` [N·m]; outputs ``omega`` [rad/s], ``current`` [A] and
-    ``voltage`` [V]."""
+    ``T_load`` [N·m]; outputs ``omega`` [rad/s] and ``current`` [A]; the
+    voltage is the PI's output signal, ``s_pi.out`` [V], in every result."""
     bg = BondGraph("dc_motor_pi")
-    omega_sp = Input("omega_sp")
     bg.add(One("i"), R("Ra", RA), I("La", LA), GY("k", K), One("w"), I("J", J), R("b", B),
-           Se("T_load", Input("T_load")), C("integral", 1.0))
-    omega = bg["J"].state / bg["J"].parameter
-    bg.add(MSf("error", omega_sp - omega),
-           MSe("V", kp * (omega_sp - omega) + ki * bg["integral"].state))
+           Se("T_load", Input("T_load")), MSe("V", Signal("u")), FlowSensor("tach"),
+           Constant("setpoint", Input("omega_sp")), Sum("error", "+-"),
+           PID("pi", K_p=kp, K_i=ki))
     for tail, head in (("V", "i"), ("i", "Ra"), ("i", "La"), ("i", "k.p1"), ("k.p2", "w"),
-                       ("w", "J"), ("w", "b"), ("w", "T_load"), ("error", "integral")):
+                       ("w", "J"), ("w", "b"), ("w", "T_load"), ("w", "tach")):
         bg.connect(tail, head)
-    bg.output("omega", omega)
+    for source, target in (("setpoint", "error.in1"), ("tach", "error.in2"),
+                           ("error", "pi.in"), ("pi", "V.u")):
+        bg.link(source, target)
+    bg.output("omega", bg["J"].state / bg["J"].parameter)
     bg.output("current", bg["La"].state / bg["La"].parameter)
-    bg.output("voltage", bg["V"].value)
     return bg
 
 
 def steady_state(omega_sp, T_load):
-    """The hand-derived steady state: ``(current [A], voltage [V], q_integral)``."""
+    """The hand-derived steady state: ``(current [A], voltage [V], x_pi [V])``."""
     i = (B * omega_sp + T_load) / K
     v = RA * i + K * omega_sp
-    return i, v, v / KI
+    return i, v, v
 
 
 def inputs(t_step=3.0, T_load=0.02):
@@ -89,14 +91,14 @@ def main(argv=None):
     t = np.linspace(0.0, 6.0, 601)
     res = simulate(eqs, (0.0, 6.0), inputs=inputs(), t_eval=t, max_step=0.01)
     i, v, _ = steady_state(10.0, 0.02)
-    final = res.evaluate(["omega", "current", "voltage"])
+    final = res.evaluate(["omega", "current", "s_pi.out"])
     print(f"final speed {final['omega'][-1]:.4f} rad/s (set-point 10), current "
-          f"{final['current'][-1]:.4f} A (steady {i:.4f}), voltage {final['voltage'][-1]:.4f} V "
+          f"{final['current'][-1]:.4f} A (steady {i:.4f}), voltage {final['s_pi.out'][-1]:.4f} V "
           f"(steady {v:.4f})")
     draw(bg, os.path.join(out, "loop.svg"))
-    to_csv(res, os.path.join(out, "states.csv"), names=["omega", "current", "voltage"])
-    plot(res, ["omega", "current", "voltage"], units={"omega": "rad/s", "current": "A",
-                                                      "voltage": "V"},
+    to_csv(res, os.path.join(out, "states.csv"), names=["omega", "current", "s_pi.out"])
+    plot(res, ["omega", "current", "s_pi.out"], units={"omega": "rad/s", "current": "A",
+                                                       "s_pi.out": "V"},
          title="DC motor, PI speed loop: set-point step, load step at 3 s",
          path=os.path.join(out, "speed.png"))
     print(f"results in {out}")

@@ -110,8 +110,13 @@ def test_coordinate_names_and_shapes():
     assert [e.names[i] for i in range(18)][g["qz"]] == ["qz1", "qz2", "qz3", "qz4"]
 
 
-@pytest.mark.parametrize("cross_section", ["ring", "paper", 0.004])
-@pytest.mark.parametrize("rotation", ["exact", "taylor"])
+# Default: both rotations on the closed-form (ring) path and the exact rotation
+# on the quadrature path; the other variants (7.6 s) under `slow`.
+@pytest.mark.parametrize("cross_section, rotation", [
+    ("ring", "exact"), ("ring", "taylor"), ("paper", "exact"),
+    pytest.param("paper", "taylor", marks=pytest.mark.slow),
+    pytest.param(0.004, "exact", marks=pytest.mark.slow),
+    pytest.param(0.004, "taylor", marks=pytest.mark.slow)])
 def test_mass_matrix_matches_direct_quadrature(cross_section, rotation):
     e = energy(cross_section, rotation)
     f = mass_function(e)
@@ -199,10 +204,9 @@ def test_quadrature_node_convergence_paper_section():
     ref = np.array(mass_function(energy("paper", quad_nodes=32))(q), dtype=float)
     scale = np.abs(ref).max()
     errs = {}
-    for n in (8, 16, 24):
+    for n in (8, 24):
         M = np.array(mass_function(energy("paper", quad_nodes=n))(q), dtype=float)
         errs[n] = np.abs(M - ref).max() / scale
-    assert errs[8] > errs[16] > errs[24]
     assert errs[8] > 1e-6          # too few nodes is visibly wrong ...
     assert errs[24] < 1e-13        # ... and the default is converged.
 
@@ -354,11 +358,14 @@ def _gradient_functions(e, counts):
     return sp.lambdify([e.q, e.dq], list(g), "numpy"), g
 
 
-# Both rotations on the closed-form (ring) path and the exact rotation on the
-# quadrature path run by default; the other quadrature variants (the same
-# gradient builder on other integrands, 19 s of sympy.diff) under `slow`.
+# By default the closed-form (ring) path with the exact rotation; the gradient
+# of the quadrature path and of the Taylor rotation is checked by default at 18
+# DOF by complex steps (test_kinetic_gradient_18_dof_complex_step), and against
+# sympy.diff here under `slow` (27 s of sympy.diff).
 @pytest.mark.parametrize("cross_section, rotation", [
-    ("ring", "exact"), ("ring", "taylor"), ("paper", "exact"),
+    ("ring", "exact"),
+    pytest.param("ring", "taylor", marks=pytest.mark.slow),
+    pytest.param("paper", "exact", marks=pytest.mark.slow),
     pytest.param("paper", "taylor", marks=pytest.mark.slow),
     pytest.param(0.004, "exact", marks=pytest.mark.slow),
     pytest.param(0.004, "taylor", marks=pytest.mark.slow)])

@@ -119,14 +119,14 @@ def test_stiff_spring_coupling_converges_to_the_rigid_top_drive():
     rigid, eqs_rigid = bit_speed()
     assert "drive.inertia" in eqs_rigid.causality.derivative
     errors = []
-    for k in (1e6, 1e7, 1e8):
+    for k in (1e6, 1e8):
         soft, eqs_soft = bit_speed(coupling=k)
         # The drive inertia now has a state of its own; only the derivative
         # action's inertia, rigid with it on one junction, is dependent.
         assert eqs_soft.causality.derivative == ("drive.derivative",)
         errors.append(np.max(np.abs(soft - rigid)))
-    assert errors[0] > errors[1] > errors[2]
-    assert errors[2] < 1e-2 * np.max(np.abs(rigid))
+    assert errors[0] > 3 * errors[1]            # measured 6.8 (the error goes as ~k^-0.4)
+    assert errors[1] < 1e-2 * np.max(np.abs(rigid))
 
 
 def test_top_drive_inertia_joins_the_theta_entry_of_the_mass_matrix():

@@ -48,7 +48,8 @@ def test_pi_speed_loop_holds_the_set_point_under_load_and_has_the_designed_poles
     # The loop is linear: the Jacobian of the generated right-hand side has the
     # roots of the hand-derived characteristic polynomial as eigenvalues.
     eqs = derive_equations(ex.build())
-    assert eqs.state_names == ("p_La", "p_J", "q_integral")
+    assert eqs.state_names == ("p_La", "p_J", "x_pi")
+    assert {"Kp_pi", "Ki_pi"} <= set(eqs.parameter_names)   # the gains: named parameters
     num = numeric_model(eqs)
     p, u = num.parameter_vector(), np.array([0.0, 0.0])
     order = [eqs.input_names.index(n) for n in ("omega_sp", "T_load")]

@@ -28,8 +28,11 @@ def _random_states(eqs, k=5, seed=0):
 
 
 @needs_cc
-@pytest.mark.parametrize("cross_section,rotation", [("ring", "exact"), ("paper", "exact"),
-                                                    ("ring", "taylor"), ("paper", "taylor")])
+# The Taylor rotation of the paper section (4.4 s to compile) under `slow`: the
+# generator does not depend on the rotation, which the ring variant covers.
+@pytest.mark.parametrize("cross_section,rotation", [
+    ("ring", "exact"), ("paper", "exact"), ("ring", "taylor"),
+    pytest.param("paper", "taylor", marks=pytest.mark.slow)])
 def test_compiled_agrees_with_numpy_on_random_states(cross_section, rotation):
     _, eqs, num = ds.load(backend="compiled", cross_section=cross_section,
                           rotation=rotation, **SMALL)

@@ -104,8 +104,10 @@ def test_mass_matrix_not_positive_definite_is_reported_by_the_structured_solve()
 
 
 @needs_cc
-@pytest.mark.parametrize("cross_section", ["ring", "paper", 0.01])
-@pytest.mark.parametrize("rotation", ["exact", "taylor"])
+# The Taylor rotation of the thin-walled variant (3 s more) under `slow`.
+@pytest.mark.parametrize("cross_section, rotation", [
+    ("ring", "exact"), ("ring", "taylor"), ("paper", "exact"), ("paper", "taylor"),
+    (0.01, "exact"), pytest.param(0.01, "taylor", marks=pytest.mark.slow)])
 def test_structured_solve_agrees_with_dense_cholesky(cross_section, rotation):
     """The compiled structured solve (G by forward solves: the "auto" choice of
     the cached model; and by monomial sums) against the dense Cholesky of the
