@@ -270,7 +270,9 @@ def bench_rhs_scaling(sizes):
         r = _run(num, case, t_end, "RK45", "c", 1)
         t_rt = r["wall"][1] / t_end
         nq = len(eqs.velocities)
-        out[n] = dict(nq=nq, dense=c_dense, c_rhs=c_rhs, t_rt=t_rt, build=tb)
+        import resource
+        rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0   # MB (Linux: kB)
+        out[n] = dict(nq=nq, dense=c_dense, c_rhs=c_rhs, t_rt=t_rt, build=tb, rss=rss)
         print(f"{n:>3} {nq:>4} {c_dense * 1e6:11.2f} {c_rhs * 1e6:13.2f} "
               f"{c_dense / c_rhs:7.1f} {py_rhs * 1e6:12.2f} {t_rt:12.3g} {tb:10.1f}  "
               f"{mass_plan(eqs).kind}", flush=True)
@@ -314,18 +316,32 @@ def main(argv=None):
             print(f"  paper t_rt ({key[11:]}, median) {pp[key]:.3g}  goal <= 0.02; "
                   f"{pp[key] / ls:.2f} x LSODA (goal <= 0.25)")
     if "rhs" in summary:
-        for n, r in summary["rhs"].items():
+        rows = summary["rhs"]
+        for n, r in rows.items():
             goal = {16: "  goal <= 20 us, Case 1 t_rt <= 1e-2",
                     50: "  goal <= 200 us"}.get(n, "")
             print(f"  RHS {r['nq']} DOF: {r['c_rhs'] * 1e6:.2f} us structured, "
                   f"{r['dense'] * 1e6:.2f} us dense; Case 1 t_rt {r['t_rt']:.3g}{goal}")
+        # Cold builds (each size its own options, so a cache miss in this process).
+        for n, limit in ((16, 10.0), (50, 60.0)):
+            if n in rows:
+                print(f"  cold build {rows[n]['nq']} DOF: {rows[n]['build']:.1f} s (goal <= "
+                      f"{limit:g} s), peak memory of the process so far "
+                      f"{rows[n]['rss']:.0f} MB (goal <= 1000 MB at 204 DOF)")
+        big = [r for r in rows.values() if r["nq"] >= 36]
+        if len(big) >= 2:
+            a, b = big[0], big[-1]
+            import math
+            slope = math.log(b["build"] / a["build"]) / math.log(b["nq"] / a["nq"])
+            print(f"  cold-build growth {a['nq']} -> {b['nq']} DOF: n_q^{slope:.2f} "
+                  f"(goal <= n_q^2)")
     if "build" in summary:
         b = summary["build"]
-        print(f"  18 DOF cold build {b['18 DOF']['cold'][1]:.2f} s (goal 15), warm start "
+        print(f"  18 DOF cold build {b['18 DOF']['cold'][1]:.2f} s (goal <= 1.5 on a quiet machine), warm start "
               f"{b['18 DOF']['warm'][1]:.2f} s in load(), {b['18 DOF']['warm_process'][1]:.2f}"
-              f" s for the whole process (goal 1)")
+              f" s for the whole process (goal <= 0.5)")
         if "36 DOF (n=8 each)" in b:
-            print(f"  36 DOF cold build {b['36 DOF (n=8 each)']['cold'][1]:.1f} s (goal 60)")
+            print(f"  36 DOF cold build {b['36 DOF (n=8 each)']['cold'][1]:.1f} s")
     return 0
 
 
