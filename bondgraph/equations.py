@@ -75,11 +75,11 @@ from .causality import assign_causality
 from .delay import Delayed
 from .elements.fields import ICField
 from .elements.friction import StickSlip
-from .elements.signals import Block, Signal
+from .elements.signals import Block
 from .elements.storage import _Storage
 from .exceptions import BondGraphError, ParameterError, UnresolvableError
 from .names import check_equation_names
-from .symbols import Input, t as TIME
+from .symbols import Input, Signal, t as TIME
 
 from typing import TYPE_CHECKING
 

@@ -18,10 +18,16 @@ import sympy
 
 from .exceptions import ParameterError
 
-__all__ = ["t", "Input", "inputs", "as_parameter", "as_expression"]
+__all__ = ["t", "Input", "Signal", "inputs", "as_parameter", "as_expression"]
 
 #: Time.
 t = sympy.Symbol("t")
+
+
+class Signal(sympy.Symbol):
+    """The value of an element's signal input ``name``, inside its expressions:
+    ``MSe("motor", Signal("torque"))``. A symbol class of its own, so it never
+    equals a parameter of the same name."""
 
 
 class Input(sympy.Symbol):

@@ -185,11 +185,9 @@ class ControlledTopDrive(BondGraph):
                  R_d=0.0, coupling=None):
         super().__init__(name)
         from bondgraph import FlowSensor, MSe, Signal
-        from .controllers import StiffPI
         for pname, value, positive in (("I_td", I_td, True), ("k_g", k_g, True),
                                        ("R_d", R_d, False), ("setpoint", setpoint, False)):
             _check_number(name, pname, value, positive)
-        controller = StiffPI(K=2769.0, K_i=5.0 * I_td) if controller is None else controller
         if not hasattr(controller, "build"):
             raise ParameterError(f"top drive '{name}': controller={controller!r}; expected "
                                  f"a controller of components.controllers (StiffPI, "

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import sympy
 
 from ..exceptions import InvalidPortError, ParameterError
+from ..symbols import Signal
 
 __all__ = ["Port", "Element", "Fixed", "Preferred", "Free", "Transfer", "Gyrate",
            "ExactlyOne", "check_name"]
@@ -192,10 +193,13 @@ class Element:
 
     @property
     def signal_inputs(self):
-        """Signal inputs: the names of the :class:`~bondgraph.elements.signals.Signal`
+        """Signal inputs: the names of the :class:`~bondgraph.symbols.Signal`
         placeholders in the element's expressions (a modulated source's)."""
-        from .signals import signal_inputs_of
-        return signal_inputs_of(self)
+        names = set()
+        for e in self.expressions():
+            if isinstance(e, sympy.Basic):
+                names |= {s.name for s in e.atoms(Signal)}
+        return tuple(sorted(names))
 
     def _param(self, value, symbol_name, what, **checks):
         from ..symbols import Input, as_parameter

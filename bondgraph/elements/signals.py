@@ -44,6 +44,7 @@ from __future__ import annotations
 import sympy
 
 from ..exceptions import ParameterError
+from ..symbols import Signal
 from .base import Element, Fixed, check_name
 
 from typing import TYPE_CHECKING
@@ -54,12 +55,6 @@ if TYPE_CHECKING:
 __all__ = ["Signal", "Block", "Gain", "Sum", "Integrator", "TransferFunction", "FirstOrder",
            "SecondOrder", "Derivative", "Saturation", "Lookup", "PID", "ExpressionBlock",
            "Constant", "EffortSensor", "FlowSensor", "signal_inputs_of"]
-
-
-class Signal(sympy.Symbol):
-    """The value of an element's signal input ``name``, inside its expressions:
-    ``MSe("motor", Signal("torque"))``. A symbol class of its own, so it never
-    equals a parameter of the same name."""
 
 
 def signal_inputs_of(element: Element) -> tuple[str, ...]:
@@ -76,11 +71,8 @@ def signal_inputs_of(element: Element) -> tuple[str, ...]:
     tuple of str
         The signal input names, sorted.
     """
-    names = set()
-    for e in element.expressions():
-        if isinstance(e, sympy.Basic):
-            names |= {s.name for s in e.atoms(Signal)}
-    return tuple(sorted(names))
+    # The base class's reading, whatever a block's own ``signal_inputs`` say.
+    return Element.signal_inputs.fget(element)
 
 
 class Block(Element):
