@@ -186,8 +186,10 @@ def _subprocess_load(cache, options):
             "t1 = time.perf_counter()\n"
             f"case, eqs, num = load(**{options!r})\n"
             "t2 = time.perf_counter()\n"
-            "print(json.dumps(dict(nq=len(eqs.velocities), imports=t1 - t0, load=t2 - t1,\n"
-            "     last=load.last, backend=num.backend)))\n")
+            # The signature, not eqs.velocities: that would load the equations.
+            "print(json.dumps(dict(nq=num.signature.n_velocities, imports=t1 - t0,\n"
+            "     load=t2 - t1, last=load.last, backend=num.backend,\n"
+            "     loaded=[m for m in ('sympy', 'networkx', 'scipy') if m in sys.modules])))\n")
     env = dict(os.environ, BONDGRAPH_CACHE_DIR=cache, PYTHONPATH=ROOT)
     t0 = time.perf_counter()
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
@@ -220,7 +222,8 @@ def bench_build(repeat, big=True):
                 assert info["last"]["from_cache"] and info["last"]["library_from_cache"]
                 warms.append((info["load"], info["process"]))
                 print(f"{label + ' warm start':<40} {info['load']:11.2f} "
-                      f"{info['process']:12.2f}  (imports {info['imports']:.2f} s)",
+                      f"{info['process']:12.2f}  (imports {info['imports']:.2f} s; "
+                      f"imported {', '.join(info['loaded']) or 'no sympy/networkx/scipy'})",
                       flush=True)
         res[label] = dict(cold=_stats(colds), warm=_stats([w[0] for w in warms]),
                           warm_process=_stats([w[1] for w in warms]))

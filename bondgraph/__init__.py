@@ -11,7 +11,7 @@ The pipeline, one module per stage::
 
 import os as _os
 
-from . import _interrupt
+from . import _interrupt, _lazy
 
 # Ctrl-C while the command line imports NumPy and SymPy: one line, status 130.
 _interrupt.install()
@@ -24,34 +24,36 @@ _interrupt.install()
 # sympy; a SYMPY_CACHE_SIZE set by the user always wins.
 _os.environ.setdefault("SYMPY_CACHE_SIZE", "100000")
 
-from .cached import CachedBuild, cached_build
-from .causality import CausalityResult, assign_causality
-from .elements import (GY, MGY, MTF, PID, TF, Block, C, CField, Constant, Derivative,
-                       EffortSensor, Element, ExpressionBlock, FirstOrder, FlowSensor, Gain, I,
-                       ICField, IField, Integrator, Lookup, MSe, MSf, MultiportTF, One, Port, R,
-                       RField, Saturation, SecondOrder, Se, Sf, Signal, StickSlip, Sum,
-                       TransferFunction, Zero)
-from .equations import StateEquations, derive_equations
+# The exceptions and simulate() are cheap (numpy); they are imported now, and
+# simulate() must be, or importing the submodule bondgraph.simulate would
+# shadow the function of the same name. Everything else is imported on first
+# use (PEP 562): the symbolic layers import SymPy and networkx (0.3 s), which
+# running a model loaded from the cache does not need.
 from .exceptions import (BondGraphError, CacheError, CausalityConflictError, InvalidPortError,
                          MissingSymbolError, ParameterError, SimulationError,
                          UnresolvableError, ValidationError)
-from .delay import Delayed
-from .graph import Bond, BondGraph
 from .simulate import SimulationResult, simulate
-from .symbols import Input, inputs, t
 
 __version__ = "0.1.0"
 
-#: Imported on first use (PEP 562): the analysis package costs ~30 ms of import
-#: time that a simulation-only start need not pay.
-_LAZY = {"linearize": "analysis", "equilibrium": "analysis"}
+_ELEMENTS = ("GY", "MGY", "MTF", "PID", "TF", "Block", "C", "CField", "Constant", "Derivative",
+             "EffortSensor", "Element", "ExpressionBlock", "FirstOrder", "FlowSensor", "Gain",
+             "I", "ICField", "IField", "Integrator", "Lookup", "MSe", "MSf", "MultiportTF",
+             "One", "Port", "R", "RField", "Saturation", "SecondOrder", "Se", "Sf", "Signal",
+             "StickSlip", "Sum", "TransferFunction", "Zero")
 
+#: Public name -> the submodule that defines it, imported on first use.
+_LAZY = {
+    **{name: "elements" for name in _ELEMENTS},
+    "CachedBuild": "cached", "cached_build": "cached",
+    "CausalityResult": "causality", "assign_causality": "causality",
+    "StateEquations": "state_equations", "derive_equations": "equations",
+    "Delayed": "delay", "Bond": "graph", "BondGraph": "graph",
+    "Input": "symbols", "inputs": "symbols", "t": "symbols",
+    "linearize": "analysis", "equilibrium": "analysis",
+}
 
-def __getattr__(name):
-    if name in _LAZY:
-        import importlib
-        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
-    raise AttributeError(f"module 'bondgraph' has no attribute {name!r}")
+__getattr__, __dir__ = _lazy.lazy_exports(globals(), _LAZY)
 
 __all__ = [
     "BondGraph", "Bond", "Port", "Element", "Se", "Sf", "MSe", "MSf", "R", "RField", "StickSlip",

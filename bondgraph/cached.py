@@ -32,6 +32,24 @@ so a warm start hashes no equations. What is loaded is checked first
 (:mod:`bondgraph.numeric.cache_trust`): a folder or file that is not private
 to the user, or that does not carry this user's HMAC tag, is never loaded.
 
+What a warm start loads
+-----------------------
+Three entries are stored under the key::
+
+    equations   StateEquations and payload      (SymPy objects: 0.5 s to import
+                                                 SymPy and unpickle, 18-DOF string)
+    signature   EquationSignature and payload   (plain data)
+    compiled    the library                     (opened with ctypes)
+
+With the compiled backend a warm start reads the signature and the library
+only: the numeric model runs from them, and :attr:`CachedBuild.equations`
+is a :class:`~bondgraph.state_equations.LazyEquations` that unpickles the
+equations entry (importing SymPy) the first time an expression is asked for
+(outputs along a trajectory, exports, analysis). Neither SymPy nor networkx
+is imported until then, provided the payload holds no SymPy objects
+(:class:`Deferred` keeps some out of it). Other backends load the equations
+entry at once, as they generate code from it.
+
 The payload
 -----------
 Post-processing often needs something from the graph (a geometry, the gains
@@ -44,17 +62,17 @@ import glob
 import hashlib
 import importlib.util
 import os
+import pickle
 import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import sympy
-
-from .equations import derive_equations
 from .exceptions import ParameterError
+from .state_equations import EquationSignature, LazyEquations
 
-__all__ = ["cached_build", "CachedBuild", "source_hash", "default_backend", "BACKEND_CHOICES"]
+__all__ = ["cached_build", "CachedBuild", "Deferred", "source_hash", "default_backend",
+           "BACKEND_CHOICES"]
 
 #: Version of what :func:`cached_build` stores; bump to invalidate its entries.
 BUILD_FORMAT = 1
@@ -63,6 +81,8 @@ BUILD_FORMAT = 1
 BACKEND_CHOICES = ("auto", "compiled", "numpy", False, None)
 
 _CORE = Path(__file__).resolve().parent
+#: The cache folder of the signature entries.
+_SIGNATURES = "signatures"
 
 
 @dataclass(frozen=True)
@@ -72,6 +92,8 @@ class CachedBuild:
     Attributes
     ----------
     equations : StateEquations
+        A :class:`~bondgraph.state_equations.LazyEquations` on a warm start
+        with the compiled backend (loaded on first use; see the module docstring).
     numeric : NumericModel or None
         None when ``backend`` is False.
     payload : object
@@ -189,8 +211,8 @@ def cached_build(factory, options=None, *, sources=(), backend="auto", payload=N
     ('numpy', False)
     """
     from . import __version__
-    from .numeric import BACKENDS, numeric_model
-    from .numeric.cache import cached_model, digest
+    from .numeric.backends import BACKENDS, numeric_model
+    from .numeric.cache import cached_model, digest, load_entry, store_entry
     t0 = time.perf_counter()
     options = dict(options or {})
     if backend in ("auto",):
@@ -225,10 +247,25 @@ def cached_build(factory, options=None, *, sources=(), backend="auto", payload=N
         return dict(equations=eqs, payload=payload(graph) if payload else None,
                     graph=graph)
 
-    stored = cached_model((key,), _without_graph(build_payload), root=cache_root,
-                          use_cache=use_cache)
-    hit = cached_model.last_hit
-    eqs, graph = stored["equations"], stored.get("graph")
+    def load_stored():
+        return cached_model((key,), _without_graph(build_payload), root=cache_root,
+                            use_cache=use_cache)
+
+    light_key = ("cached_build.signature", key)
+    light = _light_entry(load_entry(light_key, cache_root, folder=_SIGNATURES)) \
+        if use_cache and backend == "compiled" else None
+    if light is not None:
+        signature, stored_payload = light
+        eqs = LazyEquations(signature, lambda: load_stored()["equations"])
+        hit, graph = True, None
+    else:
+        stored = load_stored()
+        hit = cached_model.last_hit
+        eqs, graph, stored_payload = stored["equations"], stored.get("graph"), \
+            stored["payload"]
+        if use_cache:
+            store_entry(light_key, {"signature": eqs.signature, "payload": stored_payload},
+                        cache_root, folder=_SIGNATURES)
     times["equations"] = time.perf_counter() - t0
     t1 = time.perf_counter()
     num = None
@@ -242,10 +279,75 @@ def cached_build(factory, options=None, *, sources=(), backend="auto", payload=N
         num = numeric_model(eqs, backend=backend, **kw)
     times["numeric"] = time.perf_counter() - t1
     build_info = getattr(num, "build", None)
-    return CachedBuild(equations=eqs, numeric=num, payload=stored["payload"], graph=graph,
+    return CachedBuild(equations=eqs, numeric=num, payload=stored_payload, graph=graph,
                        from_cache=hit, backend=getattr(num, "backend", backend),
                        library_from_cache=getattr(build_info, "from_cache", None),
                        key=key or "", seconds=times, total=time.perf_counter() - t0)
+
+
+def derive_equations(graph):
+    """:func:`bondgraph.equations.derive_equations`, imported when a build
+    needs it (SymPy and networkx: a warm start does not).
+
+    Parameters
+    ----------
+    graph : BondGraph
+    """
+    from .equations import derive_equations as derive
+    return derive(graph)
+
+
+def _light_entry(found):
+    """``(signature, payload)`` of a signature entry, or None (a miss, or an
+    entry of another shape: rebuilt from the equations entry)."""
+    hit, value = found
+    if hit and isinstance(value, dict) \
+            and isinstance(value.get("signature"), EquationSignature):
+        return value["signature"], value.get("payload")
+    return None
+
+
+class Deferred:
+    """A part of a payload that is unpickled only when asked for.
+
+    ``Deferred(value).value`` is ``value``. Pickled, it holds ``value`` as
+    bytes (a pickle inside the signed entry, so checked with it), unpickled on
+    the first ``.value``: a payload can carry SymPy expressions (a bit's
+    position, for outputs) without a warm start importing SymPy to load it.
+
+    Parameters
+    ----------
+    value : object
+        Picklable.
+
+    Examples
+    --------
+    >>> import pickle
+    >>> d = pickle.loads(pickle.dumps(Deferred({"x": 1.5})))
+    >>> d.value
+    {'x': 1.5}
+    """
+
+    def __init__(self, value: object) -> None:
+        self._value, self._blob = value, None
+
+    @property
+    def value(self):
+        """The value (unpickled on first access)."""
+        if self._blob is not None:
+            self._value, self._blob = pickle.loads(self._blob), None
+        return self._value
+
+    def __getstate__(self):
+        from .numeric.cache import _dumps
+        return {"blob": self._blob if self._blob is not None else _dumps(self._value)}
+
+    def __setstate__(self, state):
+        self._value, self._blob = None, state["blob"]
+
+    def __repr__(self):
+        return "Deferred(<not loaded>)" if self._blob is not None else \
+            f"Deferred({self._value!r})"
 
 
 class _WithoutGraph(dict):
@@ -283,7 +385,9 @@ def _with_module(sources, factory):
 def _key_value(value, where):
     """``value`` as something :func:`~bondgraph.numeric.cache.digest` hashes
     stably; ParameterError for what it cannot (a function, an object)."""
-    if value is None or isinstance(value, (bool, int, float, str, sympy.Basic)):
+    sympy = sys.modules.get("sympy")        # a SymPy object means SymPy is imported
+    if value is None or isinstance(value, (bool, int, float, str)) \
+            or (sympy is not None and isinstance(value, sympy.Basic)):
         return value
     if isinstance(value, (tuple, list)):
         return tuple(_key_value(v, f"{where}[{i}]") for i, v in enumerate(value))

@@ -66,7 +66,7 @@ equations and a record of how to compute it:
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import networkx as nx
 import sympy
@@ -79,6 +79,7 @@ from .elements.signals import Block
 from .elements.storage import _Storage
 from .exceptions import BondGraphError, ParameterError, UnresolvableError
 from .names import check_equation_names
+from .state_equations import StateEquations
 from .symbols import Input, Signal, t as TIME
 
 from typing import TYPE_CHECKING
@@ -137,127 +138,6 @@ class DelayedValue:
     lag: sympy.Expr
     along: sympy.Expr
     initial: sympy.Expr
-
-
-@dataclass(frozen=True)
-class StateEquations:
-    """State equations of a bond graph (see the module docstring for the form).
-
-    Attributes
-    ----------
-    name : str
-    time : sympy.Symbol
-    states, inputs, parameters : tuple of sympy.Symbol
-    defaults : dict
-        Default values of parameters given as numbers to elements.
-    rhs : sympy.ImmutableMatrix
-        ``f``, one entry per state.
-    velocities : tuple of sympy.Symbol
-        ``v``, solved from ``mass_matrix * v = momenta``.
-    mass_matrix : sympy.ImmutableMatrix or None
-        Symmetric positive definite ``M(x)``.
-    momenta : sympy.ImmutableMatrix or None
-        ``b(x)``.
-    algebraic : tuple of sympy.Symbol
-        ``z``, solved from ``residuals = 0``.
-    residuals : sympy.ImmutableMatrix or None
-    energy : sympy.Expr
-        Stored energy ``H`` (may contain ``v``).
-    outputs : dict
-        Named expressions: efforts and flows at element ports (``e_<element>``,
-        ``f_<element>``, ``e_<element>.<port>``; flows inward) and the graph's
-        declared outputs.
-    causality : CausalityResult
-    bond_values : tuple
-        ``(tail, head, e, f)`` of every bond, as expressions.
-    input_derivatives : dict
-        ``{u: u̇}``: the inputs whose time derivative the equations use (storage
-        in derivative causality driven by them), each with the input that
-        carries it (:attr:`Input.derivative <bondgraph.symbols.Input>`); both
-        are in ``inputs``.
-    switching : tuple of SwitchingEffort
-        Stick-slip efforts solved at every evaluation (empty for most models).
-    delays : tuple of DelayedValue
-        History values looked up at every evaluation (empty for most models).
-    constraints : dict
-        Parameter name -> ``((element, what, "positive" or "nonzero"), ...)``:
-        the checks of the elements' constructors, made again on values given
-        later.
-    """
-    name: str
-    time: sympy.Symbol
-    states: tuple
-    inputs: tuple
-    parameters: tuple
-    defaults: dict
-    rhs: sympy.ImmutableMatrix
-    velocities: tuple
-    mass_matrix: object
-    momenta: object
-    algebraic: tuple
-    residuals: object
-    energy: sympy.Expr
-    outputs: dict
-    causality: object
-    bond_values: tuple = field(repr=False, default=())
-    constraints: dict = field(repr=False, default_factory=dict)
-    input_derivatives: dict = field(default_factory=dict)
-    switching: tuple = ()
-    delays: tuple = ()
-
-    @property
-    def state_names(self):
-        return tuple(s.name for s in self.states)
-
-    @property
-    def input_names(self):
-        return tuple(s.name for s in self.inputs)
-
-    @property
-    def parameter_names(self):
-        return tuple(s.name for s in self.parameters)
-
-    @property
-    def is_explicit(self):
-        """True when ``dx/dt = f(t, x, u)`` with no solve."""
-        return not self.velocities and not self.algebraic
-
-    @property
-    def graph_version(self):
-        return self.causality.version
-
-    def derivative(self, name: str) -> sympy.Expr:
-        """The right-hand side entry of the state called ``name``.
-
-        Parameters
-        ----------
-        name : str
-            A state name (``"p_mass"``).
-
-        Returns
-        -------
-        sympy.Expr
-        """
-        try:
-            return self.rhs[self.state_names.index(name)]
-        except ValueError:
-            from .exceptions import MissingSymbolError
-            raise MissingSymbolError(f"'{self.name}' has no state '{name}'; its states are "
-                                     f"{list(self.state_names)}") from None
-
-    def __str__(self):
-        lines = [f"state equations of '{self.name}' ({len(self.states)} states):"]
-        if self.algebraic:
-            lines.append(f"  0 = g(z) for z = {list(self.algebraic)}")
-        if self.velocities:
-            lines.append(f"  M(x) v = b(x) for v = {list(self.velocities)}")
-        for s, f in zip(self.states, self.rhs):
-            lines.append(f"  d{s}/dt = {f}")
-        return "\n".join(lines)
-
-    def _repr_latex_(self):
-        from .export.latex import to_latex
-        return "$\\displaystyle " + to_latex(self, environment="aligned") + "$"
 
 
 @dataclass

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import sys
 
-from .exceptions import MissingDependencyError
+from .exceptions import MissingDependencyError, ParameterError
 
 from typing import TYPE_CHECKING
 
@@ -168,17 +168,16 @@ def simulate(model: object, t_span: tuple[float, float], *args,
     except (TypeError, ValueError):
         return _simulate(model, t_span, *args, backend=backend, **kwargs)  # its error
     num = _numeric(model, backend)
-    name = getattr(getattr(num, "equations", None), "name", "simulation")
+    name = getattr(getattr(num, "signature", None), "name", "simulation")
     with bar(1000, f"simulating {name}", progress, unit="‰") as b:
         wrapped = _TrackedModel(num, t0, t1, b) if t1 > t0 else num
         return _simulate(wrapped, t_span, *args, backend=backend, **kwargs)
 
 
 def _numeric(model, backend):
-    from .equations import StateEquations, derive_equations
     from .numeric.backends import numeric_model
-    if isinstance(model, StateEquations):
-        return numeric_model(model, backend)
-    if hasattr(model, "flatten"):
-        return numeric_model(derive_equations(model), backend)
-    return model
+    from .simulate import _as_numeric
+    try:
+        return _as_numeric(model, backend, numeric_model)
+    except ParameterError:
+        return model            # simulate() says what is wrong with it

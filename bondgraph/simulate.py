@@ -68,12 +68,12 @@ class SimulationResult:
     def __repr__(self):
         # Short: a notebook shows this for a bare ``result``; the arrays are
         # one attribute away.
-        eqs = getattr(self.model, "equations", None)
-        name = getattr(eqs, "name", "?")
+        sig = _signature(self.model)
+        name = getattr(sig, "name", "?")
         shown = ", ".join(self.state_names[:6])
         if len(self.state_names) > 6:
             shown += f", ... ({len(self.state_names) - 6} more)"
-        n_out = len(getattr(eqs, "outputs", None) or ())
+        n_out = len(getattr(sig, "output_names", None) or ())
         out = f"; {n_out} outputs (bond variables and declared)" if n_out else ""
         span = f"t = {self.t[0]:g} .. {self.t[-1]:g} s" if self.t.size else "no time points"
         path = getattr(self.solver, "path", "")
@@ -201,7 +201,7 @@ def simulate(model: object, t_span: tuple[float, float],
         sol = num.integrate((t0, t1), y0, p, inputs, method=method, t_eval=t_eval,
                             rtol=rtol, atol=atol, **options)
         return _result(sol, num, p, u, t0, t1, raise_on_failure)
-    if getattr(num.equations, "delays", ()):
+    if _has_delays(num):
         return _result(_integrate_with_history(num, p, u, y0, t0, t1, method, t_eval, rtol,
                                                atol, options),
                        num, p, u, t0, t1, raise_on_failure)
@@ -236,11 +236,11 @@ def simulate(model: object, t_span: tuple[float, float],
     except SimulationError as exc:
         if exc.t is not None and exc.status is None:
             raise                      # already says where (a loop without a root, ...)
-        raise SimulationError(f"simulating '{num.equations.name}' failed at t = "
+        raise SimulationError(f"simulating '{_name(num)}' failed at t = "
                               f"{watch.t:g} (of {t1:g}): {exc}", status=exc.status,
                               t=watch.t, state=exc.state) from None
     except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
-        raise SimulationError(f"simulating '{num.equations.name}' failed at t = "
+        raise SimulationError(f"simulating '{_name(num)}' failed at t = "
                               f"{watch.t:g} (of {t1:g}): {exc}", t=watch.t) from exc
     sol.path = f"solve_ivp {method}"
     sol.nonfinite = watch.bad
@@ -338,7 +338,7 @@ def _integrate_with_history(num, p, u, y0, t0, t1, method, t_eval, rtol, atol, o
         t, y = solver.t, solver.y
         if num.history_overran(t, y, u(t), p):
             raise SimulationError(
-                f"simulating '{num.equations.name}' at t = {t:g}: an integration step "
+                f"simulating '{_name(num)}' at t = {t:g}: an integration step "
                 f"({t - t_old:.3g} s) was longer than a delay, so it read a history not yet "
                 f"recorded; give max_step below the shortest delay")
         num.history_push(t, y, u(t), p)
@@ -385,12 +385,11 @@ def _result(sol, num, p, u, t0, t1, raise_on_failure):
         message = (f"{message} State '{state}' left the finite range near t = {t_bad:g} "
                    f"(its value or its rate was not finite there).")
     if not success and raise_on_failure:
-        raise SimulationError(f"simulating '{num.equations.name}' failed at t = {reached:g} "
+        raise SimulationError(f"simulating '{_name(num)}' failed at t = {reached:g} "
                               f"(of {t1:g}), solver status {status}: {message}",
                               status=status, t=reached, state=state)
     internals = None
-    eqs = num.equations
-    if getattr(eqs, "delays", ()):
+    if _has_delays(num):
         # Now, while the model's history is this run's: outputs that need the
         # history values (or switching efforts that depend on them) read these.
         # Switching efforts alone are recomputed when an output asks for them.
@@ -400,13 +399,38 @@ def _result(sol, num, p, u, t0, t1, raise_on_failure):
                             solver=sol, internals=internals)
 
 
+def _signature(num):
+    """The numeric model's EquationSignature (read without loading equations
+    that a cached model loads lazily), or None for a model without one."""
+    sig = getattr(num, "signature", None)
+    if sig is None:
+        eqs = getattr(num, "equations", None)
+        sig = getattr(eqs, "signature", None)
+    return sig
+
+
+def _has_delays(num):
+    sig = _signature(num)
+    if sig is not None:
+        return bool(sig.n_delays)
+    return bool(getattr(getattr(num, "equations", None), "delays", ()))
+
+
+def _name(num):
+    sig = _signature(num)
+    return sig.name if sig is not None else getattr(num.equations, "name", "?")
+
+
 def _as_numeric(model, backend, numeric_model):
-    from .equations import StateEquations, derive_equations
+    # A numeric model first: the common case, and the one that must not import
+    # the equation layer (SymPy) on a warm start.
+    if hasattr(model, "parameter_vector") and hasattr(model, "rhs"):
+        return model
+    from .state_equations import StateEquations
     if isinstance(model, StateEquations):
         return numeric_model(model, backend)
     if hasattr(model, "flatten"):
+        from .equations import derive_equations
         return numeric_model(derive_equations(model), backend)
-    if hasattr(model, "rhs") and hasattr(model, "parameter_vector"):
-        return model
     raise ParameterError(f"cannot simulate {model!r}; expected a BondGraph, "
                          f"StateEquations or NumericModel")

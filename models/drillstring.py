@@ -17,6 +17,11 @@ neither :func:`string_energy`, :func:`derive_equations`, code generation nor
 the compiler. What post-processing needs from the graph (the section, the
 centre-line position of the bit, the drive's gains and inputs) is stored with
 the equations as the build's payload, a :class:`CaseModel`.
+
+Importing this module imports neither SymPy nor the components: :func:`build`
+imports what assembles the graph, and a warm :func:`load` (compiled backend)
+needs none of it, so that a process that loads a cached model and simulates
+it starts in well under a second.
 """
 
 from __future__ import annotations
@@ -26,14 +31,14 @@ import time
 
 import numpy as np
 
-from bondgraph import BondGraph, derive_equations
-from bondgraph.cached import default_backend
+from bondgraph.cached import Deferred, default_backend
 from bondgraph.exceptions import ParameterError
-from components.damping import add_bottom_damping, add_modal_damping
-from components.drillstring import DrillString, PipeSection
-from components.top_drive import TopDrive, characteristic_impedance
-from components.top_support import add_top_support
-from components.wall_contact import add_wall_contact
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from bondgraph import BondGraph
+    from components.drillstring import PipeSection
 
 __all__ = ["build", "section_for", "derive", "simulate_case", "load", "CaseModel",
            "source_hash", "default_backend", "DEFAULTS"]
@@ -58,6 +63,7 @@ def section_for(cross_section: str | float = "ring", parameters: str = "geometry
     parameters : {"geometry", "paper_table1"}
         The wall-thickness preset.
     """
+    from components.drillstring.section import PipeSection
     if parameters == "geometry":
         return PipeSection(cross_section=cross_section)
     if parameters == "paper_table1":
@@ -82,6 +88,12 @@ def build(**options) -> BondGraph:
     ``sin((2n+1) pi s/2)``, physics note 1) and ``bottom_damping_on="twist_rate"``
     (the bottom damping on ``psi_dot(L)`` alone, physics note 9).
     """
+    from bondgraph import BondGraph
+    from components.damping import add_bottom_damping, add_modal_damping
+    from components.drillstring import DrillString
+    from components.top_drive import TopDrive, characteristic_impedance
+    from components.top_support import add_top_support
+    from components.wall_contact import add_wall_contact
     unknown = set(options) - set(DEFAULTS)
     if unknown:
         raise ParameterError(f"unknown model option(s) {sorted(unknown)}; expected some of "
@@ -124,6 +136,7 @@ def derive(model: BondGraph) -> tuple:
     (StateEquations, float)
         The equations and the seconds spent.
     """
+    from bondgraph.equations import derive_equations
     t0 = time.perf_counter()
     eqs = derive_equations(model)
     return eqs, time.perf_counter() - t0
@@ -149,24 +162,28 @@ def _resolve_backend(backend):
 
 class _StringView:
     """What post-processing uses of :class:`DrillString`: ``section`` and
-    ``position(z)`` (stored for the bit; other depths rebuild the string)."""
+    ``position(z)`` (stored for the bit; other depths rebuild the string).
+
+    The positions are SymPy expressions, kept :class:`~bondgraph.cached.Deferred`
+    so that loading the payload imports no SymPy."""
 
     def __init__(self, section, positions, options):
         self.section = section
-        self._positions = dict(positions)
+        self._positions = Deferred(dict(positions))
         self._options = {k: options[k] for k in ("n_x", "n_y", "n_z", "n_r", "rotation",
                                                   "quad_nodes", "gravity")}
 
     def position(self, z):
         key = float(z)
-        if key not in self._positions:
+        positions = self._positions.value
+        if key not in positions:
             from components.drillstring import DrillString
             o = self._options
             string = DrillString("string", self.section, n_x=o["n_x"], n_y=o["n_y"],
                                  n_z=o["n_z"], n_r=o["n_r"], rotation=o["rotation"],
                                  quad_nodes=o["quad_nodes"], gravity=o["gravity"])
-            self._positions[key] = string.position(z)
-        return self._positions[key]
+            positions[key] = string.position(z)
+        return positions[key]
 
 
 class _DriveView:

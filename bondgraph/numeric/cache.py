@@ -9,8 +9,11 @@ else ``$XDG_CACHE_HOME/bondgraph``, else ``~/.cache/bondgraph``)::
                                       a rebuilt library is never confused with a
                                       stale one already loaded by this process)
     compiled/<key>/meta.json          key, versions, flags, HMAC of both files
-    equations/<key>.pickle            pickled StateEquations (or any result)
+    equations/<key>.pickle            pickled StateEquations (or any result:
+                                      :func:`cached_model`, :func:`store_entry`)
     equations/<key>.json              its HMAC and key
+    signatures/<key>.pickle, .json    the same for the signatures of cached builds
+                                      (:mod:`bondgraph.cached`)
 
 Keys are SHA-256 digests of the model's structure (:func:`equations_key`: the
 srepr of every compiled expression, written in code names so that dummy
@@ -29,17 +32,17 @@ import json
 import os
 import pickle
 import re
+import sys
 import tempfile
 from pathlib import Path
-
-import sympy
 
 from ..exceptions import CacheError
 from .cache_trust import (CacheWarning, ensure_private_dir, read_trusted, sign,
                           trusted_root, verify, warn_once)
 
 __all__ = ["cache_dir", "CacheWarning", "equations_key", "graph_key", "digest",
-           "cached_model", "load_library_entry", "store_library_entry"]
+           "cached_model", "load_entry", "store_entry", "load_library_entry",
+           "store_library_entry"]
 
 #: Version of the cache layout; bump to invalidate every entry.
 #: 2: HMAC-SHA256 tags under the user's key instead of plain SHA-256.
@@ -69,7 +72,10 @@ def digest(*parts):
 
 
 def _canonical(obj):
-    if isinstance(obj, sympy.Basic):
+    # SymPy is not imported here: a warm start hashes strings and numbers only,
+    # and a SymPy object exists only once SymPy has been imported by someone.
+    sympy = sys.modules.get("sympy")
+    if sympy is not None and isinstance(obj, sympy.Basic):
         return sympy.srepr(obj)
     if isinstance(obj, dict):
         items = sorted(((_canonical(k), _canonical(v)) for k, v in obj.items()))
@@ -84,6 +90,8 @@ def _canonical(obj):
 def equations_key(eqs):
     """Structural hash of what is compiled from ``eqs``: the names, and the
     srepr of the right-hand side, mass matrix, momenta and residuals."""
+    import sympy
+
     def canon(m):
         # Dummies print their process-specific index; their names (bond
         # variables, unique in a model) are what identifies them.
@@ -113,6 +121,7 @@ def graph_key(graph):
     expressions and defaults, and every bond. Dummy symbols inside element laws
     are numbered in order of appearance, so the hash is the same in every
     Python process."""
+    import sympy
     flat = graph.flatten() if hasattr(graph, "flatten") else graph
     dummies = {}
 
@@ -222,6 +231,102 @@ def store_library_entry(key, source, built_library, info, root=None):
     return entry / name
 
 
+def _entry_paths(key_parts, root, folder="equations"):
+    from .. import __version__
+    key = digest("equations", CACHE_FORMAT, __version__, tuple(key_parts))
+    folder = _folder(root, folder)
+    return key, folder, folder / f"{key}.pickle", folder / f"{key}.json"
+
+
+def load_entry(key_parts, root=None, folder="equations"):
+    """The value stored under ``key_parts`` (by :func:`store_entry` or
+    :func:`cached_model`), if there is a valid entry.
+
+    The pickle is read and its HMAC tag checked (:mod:`.cache_trust`) before
+    it is unpickled; a missing, unreadable or foreign entry is a miss, and a
+    torn or tampered one is a miss with one :class:`CacheWarning`.
+
+    Parameters
+    ----------
+    key_parts : tuple
+        Everything the value depends on (the library version is added).
+    root : path, optional
+        Cache root; default :func:`cache_dir`.
+    folder : str
+        The folder of the cache root the entry is in.
+
+    Returns
+    -------
+    (bool, object)
+        ``(True, value)`` on a hit, ``(False, None)`` otherwise.
+    """
+    try:
+        key, folder, blob, meta_path = _entry_paths(key_parts, root, folder)
+    except (OSError, CacheError) as exc:
+        warn_once(f"cannot use the model cache ({exc}); set BONDGRAPH_CACHE_DIR to a "
+                  f"directory only you can write")
+        return False, None
+    try:
+        meta = _read_meta(meta_path)
+        data = read_trusted(blob) if isinstance(meta, dict) else None
+        if data is not None and meta.get("key") == key:
+            if verify(data, meta.get("hmac")):
+                return True, pickle.loads(data)
+            warn_once(f"model cache entry {blob} fails its integrity check (truncated, "
+                      f"tampered with, or signed with another user's key); it is not "
+                      f"loaded, and is rebuilt")
+    except (OSError, ValueError, KeyError, TypeError, pickle.UnpicklingError, EOFError,
+            AttributeError, ImportError):
+        pass  # missing or unusable: a miss
+    return False, None
+
+
+def store_entry(key_parts, value, root=None, folder="equations"):
+    """Pickle ``value`` and store it, signed, under ``key_parts``.
+
+    Written completely or not at all (the pickle first, then its metadata
+    with the HMAC tag, each moved into place); a value that cannot be pickled
+    or a cache that cannot be written gives one :class:`CacheWarning` and
+    stores nothing.
+
+    Parameters
+    ----------
+    key_parts : tuple
+        As for :func:`load_entry`.
+    value : object
+        Picklable.
+    root : path, optional
+        Cache root; default :func:`cache_dir`.
+    folder : str
+        As for :func:`load_entry`.
+
+    Returns
+    -------
+    bool
+        Whether the entry was written.
+    """
+    try:
+        key, folder, blob, meta_path = _entry_paths(key_parts, root, folder)
+    except (OSError, CacheError) as exc:
+        warn_once(f"cannot use the model cache ({exc}); set BONDGRAPH_CACHE_DIR to a "
+                  f"directory only you can write")
+        return False
+    try:
+        data = _dumps(value)
+    except (pickle.PicklingError, TypeError, AttributeError) as exc:
+        warn_once(f"a {type(value).__name__} cannot be pickled ({exc}); it is not cached")
+        return False
+    try:
+        _atomic_write(blob, data)
+        _atomic_write(meta_path, json.dumps({"key": key, "format": CACHE_FORMAT,
+                                             "hmac": sign(data)}).encode())
+    except OSError as exc:
+        warn_once(f"cannot write the model cache at {folder} ({exc}); set "
+                  f"BONDGRAPH_CACHE_DIR to a writable directory")
+        return False
+    return True
+
+
 def cached_model(key_parts, build_fn, root=None, use_cache=True):
     """``build_fn()``, or its pickled result from an earlier call with the same key.
 
@@ -247,47 +352,15 @@ def cached_model(key_parts, build_fn, root=None, use_cache=True):
     >>> eqs = cached_model(("torsional_chain", 50), lambda: derive_equations(
     ...     torsional_chain(50)))                                  # doctest: +SKIP
     """
-    from .. import __version__
-    if not use_cache:
-        cached_model.last_hit = False
-        return build_fn()
-    key = digest("equations", CACHE_FORMAT, __version__, tuple(key_parts))
-    try:
-        folder = _folder(root, "equations")
-    except (OSError, CacheError) as exc:
-        warn_once(f"cannot use the model cache ({exc}); set BONDGRAPH_CACHE_DIR to a "
-                  f"directory only you can write")
-        cached_model.last_hit = False
-        return build_fn()
-    blob, meta_path = folder / f"{key}.pickle", folder / f"{key}.json"
-    try:
-        meta = _read_meta(meta_path)
-        data = read_trusted(blob) if isinstance(meta, dict) else None
-        if data is not None and meta.get("key") == key:
-            if verify(data, meta.get("hmac")):
-                value = pickle.loads(data)
-                cached_model.last_hit = True
-                return value
-            warn_once(f"model cache entry {blob} fails its integrity check (truncated, "
-                      f"tampered with, or signed with another user's key); it is not "
-                      f"loaded, and is rebuilt")
-    except (OSError, ValueError, KeyError, TypeError, pickle.UnpicklingError, EOFError,
-            AttributeError, ImportError):
-        pass  # missing or unusable: rebuilt below
+    if use_cache:
+        hit, value = load_entry(key_parts, root)
+        if hit:
+            cached_model.last_hit = True
+            return value
     value = build_fn()
     cached_model.last_hit = False
-    try:
-        data = _dumps(value)
-    except (pickle.PicklingError, TypeError, AttributeError) as exc:
-        warn_once(f"the result of {build_fn!r} cannot be pickled ({exc}); it is not cached")
-        return value
-    try:
-        _atomic_write(blob, data)
-        _atomic_write(meta_path, json.dumps({"key": key, "format": CACHE_FORMAT,
-                                             "hmac": sign(data)}).encode())
-    except OSError as exc:
-        warn_once(f"cannot write the model cache at {folder} ({exc}); set "
-                  f"BONDGRAPH_CACHE_DIR to a writable directory")
+    if use_cache:
+        store_entry(key_parts, value, root)
     return value
 
 
@@ -304,7 +377,8 @@ class _Pickler(pickle.Pickler):
     tests), which was 70 % of a warm start of the drill string (32 contact laws)."""
 
     def reducer_override(self, obj):
-        if isinstance(obj, (sympy.Max, sympy.Min)):
+        sympy = sys.modules.get("sympy")        # no SymPy objects without SymPy
+        if sympy is not None and isinstance(obj, (sympy.Max, sympy.Min)):
             return _unevaluated, (type(obj), obj.args)
         return NotImplemented
 

@@ -48,9 +48,9 @@ times per factor).
 
 from dataclasses import dataclass
 
-import sympy
-
-from .codegen import stage_entries
+# SymPy and the code generator are imported by the functions that generate:
+# a compiled model loaded from the cache checks its options against
+# MASS_SOLVES and needs neither.
 
 __all__ = ["MassPlan", "mass_plan", "mass_c_source", "factor_code", "FactorCode", "MASS_SOLVES"]
 
@@ -164,6 +164,7 @@ def _symbolic_cholesky(r, lower_cols):
 def _split_monomials(expr, constant):
     """``{monomial: coefficient}`` with ``expr = Σ coefficient·monomial``, the
     coefficients free of everything but parameters (no expansion is done)."""
+    import sympy
     out = {}
     for term in sympy.Add.make_args(expr):
         coeff, mono = [], []
@@ -190,6 +191,7 @@ def mass_plan(eqs, mass_solve="auto"):
     -------
     MassPlan
     """
+    import sympy
     if mass_solve not in MASS_SOLVES:
         raise ValueError(f"mass_solve = {mass_solve!r}; expected one of {list(MASS_SOLVES)}")
     M = eqs.mass_matrix
@@ -465,6 +467,7 @@ def _dense_code(plan, eqs, prefix):
     n = plan.n
     support = "\n".join([_DENSE_CHOL.replace("PREFIX", prefix),
                          f"typedef struct {{ double U[{n * n}]; }} {prefix}_mfac;", ""])
+    from .codegen import stage_entries
     exprs, targets = stage_entries(eqs, lambda i, j: f"F->U[{i * n + j}]")
     solve = (f"static void {prefix}_mass_solve(const {prefix}_mfac *F, double *b)\n{{\n"
              f"    {prefix}_chol_solve({n}, F->U, b);\n}}\n")

@@ -35,7 +35,6 @@ import numpy as np
 
 from ..exceptions import BondGraphError, CacheError, ParameterError, SimulationError
 from . import cache as _cache
-from .ccode import c_source
 from .batch import BATCH_C
 from .implicit import BDF_C, BDF_DEFAULTS, IMPLICIT_METHODS
 from .integrators import C_METHODS, INTEGRATOR_C, STATUS_MESSAGES, CSolution
@@ -142,6 +141,7 @@ def build_library(eqs, cflags=DEFAULT_CFLAGS, use_cache=True, cache_root=None,
             path, source, _ = hit
             return SimpleNamespace(path=path, source=source, from_cache=True, key=key,
                                    build_time=0.0)
+    from .ccode import c_source            # SymPy: only when a library is generated
     start = time.perf_counter()
     source = (c_source(eqs, prefix="bg", jacobian=jacobian, mass_solve=mass_solve) +
               INTEGRATOR_C + BDF_C + BATCH_C)
@@ -207,11 +207,14 @@ class CompiledModel(NumericModel):
     def __init__(self, eqs, build):
         # Not NumericModel.__init__: the Python sources are built lazily, only
         # if outputs are evaluated (they are the costly part for big models).
+        # What runs the C code reads the signature, not the equations, so that
+        # a LazyEquations (a warm start from the cache) stays unloaded.
         self.equations = eqs
         self.backend = "compiled"
-        self.state_names = eqs.state_names
-        self.input_names = eqs.input_names
-        self.parameter_names = eqs.parameter_names
+        self.signature = es = eqs.signature
+        self.state_names = es.state_names
+        self.input_names = es.input_names
+        self.parameter_names = es.parameter_names
         self.build = build
         self._numpy = None
         try:
@@ -238,7 +241,7 @@ class CompiledModel(NumericModel):
             self._c_vel.argtypes, self._c_vel.restype = sig, ctypes.c_int
         except AttributeError:          # no velocities (or an older library)
             self._c_vel = None
-        ns, nd = len(eqs.switching), len(eqs.delays)
+        ns, nd = len(es.switching), es.n_delays
         if ns or nd:
             lib.bg_internals.argtypes, lib.bg_internals.restype = \
                 [_dbl, _vp, _vp, _vp, _vp, _vp, _vp], ctypes.c_int
@@ -253,9 +256,9 @@ class CompiledModel(NumericModel):
             lib.bg_history_push.restype = ctypes.c_int
         self._s_buf, self._h_buf = np.zeros(max(ns, 1)), np.zeros(max(nd, 1))
         self._output_fns = {}
-        self._n = len(eqs.states)
+        self._n = len(es.state_names)
         # Newton warm start of the algebraic unknowns, shared by all calls.
-        self._z = np.zeros(max(1, len(eqs.algebraic)))
+        self._z = np.zeros(max(1, es.n_algebraic))
         self._zp = _ptr(self._z)
 
     @property
@@ -275,18 +278,16 @@ class CompiledModel(NumericModel):
         if rc == 1:
             raise SimulationError("the mass matrix is not positive definite at this state "
                                   "(the model left its physical range?)")
+        sig = self.signature
         if rc == 2:
-            from .model import algebraic_description
             raise SimulationError(
-                f"'{self.equations.name}': Newton on "
-                f"{algebraic_description(self.equations)} did not converge, or found no "
-                f"real solution, at t = {t:g}", t=t)
+                f"'{sig.name}': Newton on {sig.algebraic_text} did not converge, or found "
+                f"no real solution, at t = {t:g}", t=t)
         if rc == 3:
             raise SimulationError(
-                f"'{self.equations.name}': the stick-slip efforts of "
-                f"{[sw.element for sw in self.equations.switching]} are not determined at "
-                f"t={t} (their flows do not respond to them independently)")
-        raise SimulationError(f"'{self.equations.name}': the compiled right-hand side "
+                f"'{sig.name}': the stick-slip efforts of {list(sig.switching)} are not "
+                f"determined at t={t} (their flows do not respond to them independently)")
+        raise SimulationError(f"'{sig.name}': the compiled right-hand side "
                               f"returned error code {rc} at t={t}")
 
     def rhs(self, t, x, u, p):
@@ -345,7 +346,7 @@ class CompiledModel(NumericModel):
 
     # -- inputs ----------------------------------------------------------------
     def _normalise_inputs(self, inputs):
-        inputs = with_input_derivatives(self.equations, inputs)
+        inputs = with_input_derivatives(self.signature, inputs)
         out = {}
         for k, v in inputs.items():
             if isinstance(v, tuple) and len(v) == 2 and not callable(v):
@@ -353,7 +354,7 @@ class CompiledModel(NumericModel):
                 uu = np.asarray(v[1], dtype=float).reshape(-1)
                 if tt.size == 0 or tt.shape != uu.shape or np.any(np.diff(tt) < 0):
                     raise ParameterError(
-                        f"'{self.equations.name}': input '{k}' table has {tt.size} times "
+                        f"'{self.signature.name}': input '{k}' table has {tt.size} times "
                         f"and {uu.size} values; expected two equal-length sequences with "
                         f"non-decreasing times")
                 out[k] = (tt, uu)
@@ -404,7 +405,7 @@ class CompiledModel(NumericModel):
             return False, f"options {sorted(extra)} are only supported by solve_ivp"
         if not self._n:
             return False, "the model has no states"
-        if method in IMPLICIT_METHODS and getattr(self.equations, "delays", ()):
+        if method in IMPLICIT_METHODS and self.signature.n_delays:
             return False, (f"the C {method} loop records no history for the model's delays; "
                            f"use RK45 or solve_ivp")
         if self.input_tables(inputs) is None:
@@ -428,9 +429,9 @@ class CompiledModel(NumericModel):
         if method not in _LOOPS:
             raise ParameterError(f"method {method!r} has no C loop; expected one of "
                                  f"{list(_LOOPS)}")
-        if method in IMPLICIT_METHODS and getattr(self.equations, "delays", ()):
+        if method in IMPLICIT_METHODS and self.signature.n_delays:
             raise ParameterError(f"the C {method} loop records no history for the delays of "
-                                 f"'{self.equations.name}'; use method='RK45' or solve_ivp")
+                                 f"'{self.signature.name}'; use method='RK45' or solve_ivp")
         unknown = set(options) - set(_LOOP_OPTIONS[method])
         if unknown:
             raise ParameterError(f"options {sorted(unknown)} are not options of the C "
@@ -473,7 +474,7 @@ class CompiledModel(NumericModel):
                                  "an input is a Python function")
         counts, ut, uv = tables
         counts = np.ascontiguousarray(counts, dtype=np.dtype("l"))   # C long
-        z = np.zeros(max(1, len(self.equations.algebraic)))
+        z = np.zeros(max(1, self.signature.n_algebraic))
         sol = CSolution()
         args = (t0, t1, _ptr(y0), _ptr(p), _ptr(counts), _ptr(ut), _ptr(uv), _ptr(z), rtol,
                 _ptr(atol_v), max_step, fs, n_eval, _ptr(te))
@@ -496,7 +497,7 @@ class CompiledModel(NumericModel):
             try:
                 self._check(sol.rhs_code, sol.t_last)
             except SimulationError as exc:
-                raise SimulationError(f"simulating '{self.equations.name}' failed at "
+                raise SimulationError(f"simulating '{self.signature.name}' failed at "
                                       f"t = {sol.t_last:g}: {exc}", status=-2,
                                       t=sol.t_last) from None
         message = STATUS_MESSAGES.get(status, _MORE_STATUS.get(status, f"status {status}"))
@@ -514,29 +515,29 @@ class CompiledModel(NumericModel):
                 np.ascontiguousarray(p, dtype=np.float64))
 
     def internals(self, t, x, u, p):
-        eqs = self.equations
-        if not (eqs.switching or eqs.delays):
+        sig = self.signature
+        ns, nd, na = len(sig.switching), sig.n_delays, sig.n_algebraic
+        if not (ns or nd):
             return NumericModel.internals(self.numpy_model, t, x, u, p)
         x, u, p = self._vectors(x, u, p)
         rc = self._lib.bg_internals(float(t), _ptr(x), _ptr(u), _ptr(p), self._zp,
                                     _ptr(self._s_buf), _ptr(self._h_buf))
         if rc:
             self._check(rc, t)
-        z = np.empty(0) if not eqs.algebraic else self._z[:len(eqs.algebraic)].copy()
+        z = np.empty(0) if not na else self._z[:na].copy()
         v = self.velocities(t, x, u, p)
-        return (z, v, self._s_buf[:len(eqs.switching)].copy(),
-                self._h_buf[:len(eqs.delays)].copy())
+        return z, v, self._s_buf[:ns].copy(), self._h_buf[:nd].copy()
 
     def internals_along(self, t, x, u_of_t, p):
-        eqs = self.equations
-        ns, nd = len(eqs.switching), len(eqs.delays)
+        sig = self.signature
+        ns, nd = len(sig.switching), sig.n_delays
         t = np.ascontiguousarray(t, dtype=np.float64)
         k = t.size
         if not (ns or nd):
             return np.empty((0, k)), np.empty((0, k))
         xs = np.ascontiguousarray(np.asarray(x, dtype=float).T)
         us = (np.ascontiguousarray(np.array([u_of_t(ti) for ti in t]), dtype=np.float64)
-              if eqs.inputs else np.zeros((k, 1)))
+              if sig.input_names else np.zeros((k, 1)))
         S, H = np.empty((k, max(ns, 1))), np.empty((k, max(nd, 1)))
         p = np.ascontiguousarray(p, dtype=np.float64)
         rc = self._lib.bg_internals_many(k, _ptr(t), _ptr(xs), _ptr(us), _ptr(p), self._zp,
@@ -546,21 +547,21 @@ class CompiledModel(NumericModel):
         return S[:, :ns].T.copy(), H[:, :nd].T.copy()
 
     def history_reset(self, t0, x0, u0, p):
-        if self.equations.delays:
+        if self.signature.n_delays:
             x, u, p = self._vectors(x0, u0, p)
             rc = self._lib.bg_history_reset(float(t0), _ptr(x), _ptr(u), _ptr(p))
             if rc:
                 self._check(rc, t0)
 
     def history_push(self, t, x, u, p, dx=None):
-        if self.equations.delays:
+        if self.signature.n_delays:
             dx = self.rhs(t, x, u, p) if dx is None else np.ascontiguousarray(dx, dtype=float)
             x, u, p = self._vectors(x, u, p)
             if self._lib.bg_history_push(float(t), _ptr(x), _ptr(u), _ptr(p), _ptr(dx)):
                 raise SimulationError("out of memory while recording the history")
 
     def history_overran(self, t, x, u, p):
-        if not self.equations.delays:
+        if not self.signature.n_delays:
             return False
         x, u, p = self._vectors(x, u, p)
         return bool(self._lib.bg_history_overran(float(t), _ptr(x), _ptr(u), _ptr(p)))
@@ -603,15 +604,15 @@ class CompiledModel(NumericModel):
 
     def velocities(self, t, x, u, p):
         """Solve ``M v = b`` at one state (compiled when possible)."""
-        eqs = self.equations
-        if not eqs.velocities:
+        sig = self.signature
+        if not sig.n_velocities:
             return np.empty(0)
-        if self._c_vel is None or eqs.algebraic:
+        if self._c_vel is None or sig.n_algebraic:
             return self.numpy_model.velocities(t, x, u, p)
         x = np.ascontiguousarray(x, dtype=np.float64)
         u = np.ascontiguousarray(u if np.size(u) else np.zeros(1), dtype=np.float64)
         p = np.ascontiguousarray(p, dtype=np.float64)
-        v = np.empty(len(eqs.velocities))
+        v = np.empty(sig.n_velocities)
         rc = self._c_vel(float(t), _ptr(x), _ptr(u), _ptr(p), self._zp, _ptr(v))
         if rc:
             self._check(rc, t)

@@ -14,13 +14,15 @@ import warnings
 import numpy as np
 
 from ..exceptions import MissingSymbolError, ParameterError, SimulationError
-from .codegen import python_source
+# Re-exported: messages of both backends name the loops (the function reads
+# only names, and lives beside the equations).
+from ..state_equations import algebraic_description
 
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Sequence
-    from ..equations import StateEquations
+    from ..state_equations import EquationSignature, StateEquations
 
 __all__ = ["NumericModel", "output_function", "apply_outputs", "with_input_derivatives",
            "algebraic_description"]
@@ -43,7 +45,8 @@ def _solve_spd_factor(M, b):
     return np.linalg.solve(c.T, y), c
 
 
-def with_input_derivatives(eqs: StateEquations, inputs: dict | None) -> dict:
+def with_input_derivatives(eqs: StateEquations | EquationSignature,
+                           inputs: dict | None) -> dict:
     """``inputs`` (name -> value) with the derivative inputs the equations use
     (:attr:`StateEquations.input_derivatives`) filled in.
 
@@ -53,7 +56,8 @@ def with_input_derivatives(eqs: StateEquations, inputs: dict | None) -> dict:
 
     Parameters
     ----------
-    eqs : StateEquations
+    eqs : StateEquations or EquationSignature
+        Whose ``input_derivatives`` (by symbol or by name) are filled in.
     inputs : dict or None
         Input name (or symbol) -> number, function of time [s], or pair
         ``(u, du)``.
@@ -69,7 +73,7 @@ def with_input_derivatives(eqs: StateEquations, inputs: dict | None) -> dict:
         If a derivative is given both ways.
     """
     inputs = {getattr(k, "name", k): v for k, v in (inputs or {}).items()}
-    derivative = {u.name: du.name for u, du in
+    derivative = {getattr(u, "name", u): getattr(du, "name", du) for u, du in
                   getattr(eqs, "input_derivatives", {}).items()}
     out = dict(inputs)
     for name, value in inputs.items():
@@ -111,29 +115,6 @@ def _vector_namespace():
     return ns
 
 
-def algebraic_description(eqs: StateEquations) -> str:
-    """The algebraic unknowns of ``eqs`` for a message: the elements of the causal
-    loops they close, else the bonds they belong to.
-
-    Parameters
-    ----------
-    eqs : StateEquations
-    """
-    loops = getattr(eqs.causality, "loops", ())
-    if loops:
-        text = "; ".join("{" + ", ".join(loop) + "}" for loop in loops)
-        return f"the algebraic loop{'s' if len(loops) > 1 else ''} through {text}"
-    bonds = []
-    for z in eqs.algebraic:
-        kind, k = z.name[:1], z.name[1:]
-        if kind in "ef" and k.isdigit() and int(k) < len(eqs.bond_values):
-            tail, head = eqs.bond_values[int(k)][:2]
-            bonds.append(f"the {'effort' if kind == 'e' else 'flow'} on bond {tail} → {head}")
-        else:
-            bonds.append(str(z))
-    return "the implicit law (" + "; ".join(bonds) + ")"
-
-
 def output_function(eqs: StateEquations, names: Sequence[str], cache: dict) -> Callable:
     """The generated, vectorised function of ``"H"`` and named outputs, kept in
     ``cache`` by the tuple of names.
@@ -148,6 +129,7 @@ def output_function(eqs: StateEquations, names: Sequence[str], cache: dict) -> C
     """
     key = tuple(names)
     if key not in cache:
+        from .codegen import python_source
         exprs = {}
         for name in names:
             if name == "H":
@@ -214,11 +196,21 @@ class NumericModel:
     eqs : StateEquations
     backend : str
         The backend's name, recorded as ``backend`` (this class is the numpy one).
+
+    Attributes
+    ----------
+    equations : StateEquations
+    signature : EquationSignature
+        What the names-to-vectors bookkeeping reads (names, defaults,
+        constraints, counts): plain data, so that a compiled model loaded from
+        the cache runs without its equations being loaded.
     """
 
     def __init__(self, eqs: StateEquations, backend: str = "numpy") -> None:
+        from .codegen import python_source
         self.equations = eqs
         self.backend = backend
+        self.signature = eqs.signature
         self.state_names = eqs.state_names
         self.input_names = eqs.input_names
         self.parameter_names = eqs.parameter_names
@@ -455,8 +447,8 @@ class NumericModel:
         params : dict, optional
             Values keyed by parameter name or symbol.
         """
-        eqs = self.equations
-        values = {s.name: v for s, v in eqs.defaults.items()}
+        eqs = self.signature
+        values = dict(eqs.defaults)
         for k, v in (params or {}).items():
             key = getattr(k, "name", k)
             if key not in self.parameter_names:
@@ -480,7 +472,7 @@ class NumericModel:
                 raise ParameterError(f"'{eqs.name}': parameter '{n}' = {values[n]!r}; "
                                      f"expected a finite number")
             # The element constructors' checks, for values given here too.
-            for element, what, rule in getattr(eqs, "constraints", {}).get(n, ()):
+            for element, what, rule in eqs.constraints.get(n, ()):
                 if (out[i] <= 0) if rule == "positive" else (out[i] == 0):
                     wanted = "positive" if rule == "positive" else "non-zero"
                     raise ParameterError(
@@ -505,17 +497,17 @@ class NumericModel:
             for k, v in x0.items():
                 key = getattr(k, "name", k)
                 if key not in self.state_names:
-                    raise MissingSymbolError(f"'{self.equations.name}' has no state '{key}'; "
+                    raise MissingSymbolError(f"'{self.signature.name}' has no state '{key}'; "
                                              f"its states are {list(self.state_names)}")
                 out[self.state_names.index(key)] = float(v)
         else:
             out = np.asarray(x0, dtype=float).reshape(-1)
             if out.shape != (n,):
-                raise ParameterError(f"'{self.equations.name}': x0 has {out.size} entries; "
+                raise ParameterError(f"'{self.signature.name}': x0 has {out.size} entries; "
                                      f"expected {n} ({list(self.state_names)})")
         bad = np.flatnonzero(~np.isfinite(out))
         if bad.size:
-            raise ParameterError(f"'{self.equations.name}': the initial value of state "
+            raise ParameterError(f"'{self.signature.name}': the initial value of state "
                                  f"'{self.state_names[bad[0]]}' is {out[bad[0]]}; expected a "
                                  f"finite number")
         return out
@@ -534,26 +526,25 @@ class NumericModel:
         callable
             ``u(t)`` -> the input vector.
         """
-        inputs = with_input_derivatives(self.equations, inputs)
+        inputs = with_input_derivatives(self.signature, inputs)
         unknown = [k for k in inputs if k not in self.input_names]
         if unknown:
-            raise MissingSymbolError(f"'{self.equations.name}' has no input(s) {unknown}; "
+            raise MissingSymbolError(f"'{self.signature.name}' has no input(s) {unknown}; "
                                      f"its inputs are {list(self.input_names)}")
         missing = [n for n in self.input_names if n not in inputs]
         if missing:
-            of = {du.name: u.name for u, du in
-                  getattr(self.equations, "input_derivatives", {}).items()}
+            of = {du: u for u, du in self.signature.input_derivatives.items()}
             hint = "".join(f"; '{n}' is the time derivative of '{of[n]}': give it, or "
                            f"inputs={{'{of[n]}': (function, derivative)}}"
                            for n in missing if n in of)
-            raise MissingSymbolError(f"'{self.equations.name}': no value for input(s) "
+            raise MissingSymbolError(f"'{self.signature.name}': no value for input(s) "
                                      f"{missing}; give numbers or functions of t in "
                                      f"inputs={{name: value}}{hint}")
         consts = np.array([0.0 if callable(inputs[n]) else float(inputs[n])
                            for n in self.input_names])
         bad = [n for n, c in zip(self.input_names, consts) if not np.isfinite(c)]
         if bad:
-            raise ParameterError(f"'{self.equations.name}': input '{bad[0]}' = "
+            raise ParameterError(f"'{self.signature.name}': input '{bad[0]}' = "
                                  f"{inputs[bad[0]]!r}; expected a finite number or a function "
                                  f"of time")
         funcs = [(i, inputs[n]) for i, n in enumerate(self.input_names) if callable(inputs[n])]

@@ -76,6 +76,29 @@ def test_planted_pickle_with_a_matching_sha256_is_not_loaded(private_cache, tmp_
     assert cached_model.last_hit and len(calls) == 2
 
 
+@needs_cc
+def test_a_planted_signature_entry_is_not_loaded(private_cache, tmp_path):
+    """A warm start reads the signature entry before anything else: a pickle
+    planted there never runs either, and the build is served from the (signed)
+    equations entry instead."""
+    from bondgraph.cached import cached_build
+    from bondgraph.state_equations import LazyEquations, StateEquations
+    first = cached_build(msd, name="hostile.msd", backend="compiled")
+    marker = tmp_path / "pwned"
+    _plant_pickle(private_cache / "signatures", marker)
+    with pytest.warns(CacheWarning, match=r"signatures/[0-9a-f]{64}\.pickle fails its "
+                                          r"integrity check"):
+        second = cached_build(msd, name="hostile.msd", backend="compiled")
+    assert not marker.exists()
+    assert second.from_cache and type(second.equations) is StateEquations
+    x, p = np.array([1.0, 0.5]), second.numeric.parameter_vector()
+    np.testing.assert_array_equal(second.numeric.rhs(0.0, x, np.zeros(0), p),
+                                  first.numeric.rhs(0.0, x, np.zeros(0), p))
+    # Signed again: the next start is a lazy one.
+    assert type(cached_build(msd, name="hostile.msd", backend="compiled").equations) \
+        is LazyEquations
+
+
 @pytest.mark.parametrize("mode", [0o777, 0o770, 0o1777])
 def test_a_cache_others_can_write_is_not_used(private_cache, tmp_path, mode):
     cached_model(("msd",), lambda: derive_equations(msd()))

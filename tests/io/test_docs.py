@@ -20,7 +20,8 @@ background.job("docs", "test_docs.py",
 
 #: The public modules whose __all__ is the documented API. (bondgraph.numeric.cache
 #: is being turned into a generic caching facility; it joins when that lands.)
-PUBLIC = ["bondgraph.graph", "bondgraph.causality", "bondgraph.equations", "bondgraph.simulate",
+PUBLIC = ["bondgraph.graph", "bondgraph.causality", "bondgraph.equations",
+          "bondgraph.state_equations", "bondgraph.simulate",
           "bondgraph.results", "bondgraph.plotting", "bondgraph.progress", "bondgraph.symbols",
           "bondgraph.cli", "bondgraph.export.latex", "bondgraph.export.python",
           "bondgraph.export.json_model", "bondgraph.export.draw", "bondgraph.export.layout",
