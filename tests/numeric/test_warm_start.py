@@ -6,6 +6,7 @@ networkx."""
 import json
 import os
 import pickle
+import shutil
 import subprocess
 import sys
 
@@ -208,6 +209,13 @@ def test_cached_build_warm_start_reads_the_signature_and_loads_equations_on_use(
     assert type(third.equations) is LazyEquations and len(calls) == 1
     assert third.equations.rhs == first.equations.rhs and len(calls) == 2
     assert entry.exists()
+    # The library gone: generated again from the equations, loaded for it.
+    shutil.rmtree(root / "compiled")
+    fourth = cached_build(_counting(calls), {"k": 2.0}, name="tests.warm.msd",
+                          backend="compiled")
+    assert not fourth.library_from_cache and type(fourth.equations) is StateEquations
+    np.testing.assert_array_equal(fourth.numeric.rhs(0.0, x, np.zeros(0), p),
+                                  second.numeric.rhs(0.0, x, np.zeros(0), p))
 
 
 @needs_cc
