@@ -256,8 +256,12 @@ def _call(fn, options, spec, known=None):
                                          and "argument" in str(exc))):
             raise
         known = _known_options(fn) if known is None else known
-        hints = "".join(did_you_mean(o, known) for o in named if o not in known)
-        raise _UsageError(f"{spec}: {exc}{hints}") from None
+        text = str(exc)
+        # A model that names itself and suggests the spelling already says it all.
+        hints = "" if "did you mean" in text else \
+            "".join(did_you_mean(o, known) for o in named if o not in known)
+        prefix = "" if text.startswith(f"{spec}:") else f"{spec}: "
+        raise _UsageError(f"{prefix}{text}{hints}") from None
 
 
 def _check_graph(obj, spec):
