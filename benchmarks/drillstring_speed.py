@@ -180,9 +180,18 @@ def bench_paper(repeat, numpy_horizon):
     return results
 
 
-def _subprocess_load(cache, options):
+#: What models.drillstring.build() imports. A cold build imports it before load()
+#: is timed, so that its figure is derivation, generation and compilation, as it
+#: was when importing models.drillstring imported all of it; a warm start
+#: imports none of it (it is in the process time).
+_BUILD_IMPORTS = ("bondgraph.equations, components.damping, components.drillstring.component, "
+                  "components.top_drive, components.top_support, components.wall_contact")
+
+
+def _subprocess_load(cache, options, cold=False):
     code = ("import json, sys, time; t0 = time.perf_counter()\n"
             "from models.drillstring import load\n"
+            + (f"import {_BUILD_IMPORTS}\n" if cold else "") +
             "t1 = time.perf_counter()\n"
             f"case, eqs, num = load(**{options!r})\n"
             "t2 = time.perf_counter()\n"
@@ -211,7 +220,7 @@ def bench_build(repeat, big=True):
         with tempfile.TemporaryDirectory(prefix="bg-bench-cache-") as cache:
             for i in range(repeat if label == "18 DOF" else 1):
                 sub = os.path.join(cache, str(i))
-                info = _subprocess_load(sub, opts)
+                info = _subprocess_load(sub, opts, cold=True)
                 colds.append(info["load"])
                 st = {k: round(v, 2) for k, v in info["last"]["seconds"].items()}
                 print(f"{label + ' cold build':<40} {info['load']:11.2f} "
