@@ -139,6 +139,26 @@ def test_ctrl_c_ends_with_one_line_and_status_130(tmp_path, when):
     assert not (tmp_path / "out").exists()
 
 
+
+STRING_EXEC_FACTORY = """
+def interrupted(**options):
+    exec("raise KeyboardInterrupt")
+"""
+
+
+def test_ctrl_c_inside_string_compiled_code_still_exits_130(tmp_path):
+    # CPython flags a KeyboardInterrupt ending an exec'd string as unhandled
+    # even when it is caught; `python -m` then died by SIGINT (status -2).
+    # Imports hit this at random (dataclasses exec their methods).
+    (tmp_path / "execmod.py").write_text(STRING_EXEC_FACTORY)
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(tmp_path), ROOT]))
+    proc = subprocess.run([sys.executable, "-m", "bondgraph", "run", "execmod:interrupted",
+                           "--out", str(tmp_path / "out")], cwd=ROOT, env=env, text=True,
+                          capture_output=True, timeout=120)
+    assert proc.returncode == 130, proc.stderr
+    assert proc.stderr.strip() == "bondgraph run: interrupted"
+    assert not (tmp_path / "out").exists()
+
 WRITER = """
 import sys, time
 from bondgraph.results import atomic_write
