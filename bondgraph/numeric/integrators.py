@@ -24,7 +24,7 @@ wrapper then uses ``solve_ivp`` with the compiled right-hand side instead.
 
 import ctypes
 
-__all__ = ["INTEGRATOR_C", "CSolution", "C_METHODS"]
+__all__ = ["INTEGRATOR_C", "CSolution", "C_METHODS", "loops_header"]
 
 #: Methods whose stepping loop runs in C.
 C_METHODS = ("RK45",)
@@ -53,6 +53,23 @@ class CSolution(ctypes.Structure):
                 # not finite, and the time of that trial.
                 ("bad_state", ctypes.c_int), ("t_bad", ctypes.c_double)]
 
+
+
+def loops_header(eqs) -> str:
+    """What the loops (this module's, :mod:`~bondgraph.numeric.implicit`'s and
+    :mod:`~bondgraph.numeric.batch`'s) need of a model to compile on their own:
+    its sizes and the prototypes of the functions they call."""
+    sig = "double t, const double *x, const double *u, const double *p"
+    lines = ["#include <math.h>", "#include <string.h>",
+             f"#define BG_NX {len(eqs.states)}", f"#define BG_NU {len(eqs.inputs)}",
+             f"#define BG_NZ {len(eqs.algebraic)}", f"#define BG_ND {len(eqs.delays)}",
+             f"int bg_rhs({sig}, double *z, double *dx);",
+             f"int bg_jacobian({sig}, double *z, double *J);"]
+    if eqs.delays:
+        lines += [f"int bg_history_reset({sig});",
+                  f"int bg_history_push({sig}, const double *dx);",
+                  f"int bg_history_overran({sig});"]
+    return "\n".join(lines) + "\n"
 
 #: C source appended to the generated right-hand side (prefix ``bg``).
 INTEGRATOR_C = r"""
