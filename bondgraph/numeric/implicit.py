@@ -56,49 +56,63 @@ BDF_C = r"""
 
 static const double BG_BDF_KAPPA[6] = {0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0};
 
-/* LU with partial pivoting of the row-major n x n matrix A, in place. Its
-   row updates are elementwise (no reassociation), so vectorising them leaves
-   every result bit unchanged; -O2 alone does not (2-3x slower at n = 40). */
+/* LU with partial pivoting of the column-major n x n matrix A (A[j*n + i] is
+   row i, column j), in place: L's multipliers below the diagonal, U on and
+   above it. Column-major, every inner loop runs over contiguous memory: the
+   rank-1 updates vectorise (elementwise, no reassociation: each entry sees the
+   same operations as in a row-major elimination, -O2 alone does not vectorise
+   them, 2-3x slower at n = 40), and so do both triangular solves, which
+   row-major storage makes a strided loop and a serial dot product. */
 #if defined(__GNUC__) && !defined(__clang__)
 __attribute__((optimize("tree-vectorize")))
 #endif
 static int bg_lu(int n, double *A, int *piv)
 {
     for (int k = 0; k < n; ++k) {
+        double *ck = A + (size_t)k*n;
         int best = k;
-        double big = fabs(A[k*n + k]);
+        double big = fabs(ck[k]);
         for (int i = k + 1; i < n; ++i)
-            if (fabs(A[i*n + k]) > big) { big = fabs(A[i*n + k]); best = i; }
+            if (fabs(ck[i]) > big) { big = fabs(ck[i]); best = i; }
         piv[k] = best;
         if (big == 0.0) return 1;
         if (best != k)
             for (int j = 0; j < n; ++j) {
-                const double tmp = A[k*n + j]; A[k*n + j] = A[best*n + j]; A[best*n + j] = tmp;
+                double *cj = A + (size_t)j*n;
+                const double tmp = cj[k]; cj[k] = cj[best]; cj[best] = tmp;
             }
-        const double inv = 1.0 / A[k*n + k];
-        for (int i = k + 1; i < n; ++i) {
-            const double f = (A[i*n + k] *= inv);
+        const double inv = 1.0 / ck[k];
+        for (int i = k + 1; i < n; ++i) ck[i] *= inv;
+        for (int j = k + 1; j < n; ++j) {
+            double *cj = A + (size_t)j*n;
+            const double f = cj[k];
             if (f != 0.0)
-                for (int j = k + 1; j < n; ++j) A[i*n + j] -= f * A[k*n + j];
+                for (int i = k + 1; i < n; ++i) cj[i] -= ck[i] * f;
         }
     }
     return 0;
 }
 
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((optimize("tree-vectorize")))
+#endif
 static void bg_lu_solve(int n, const double *LU, const int *piv, double *b)
 {
     /* The factor's rows were swapped whole: permute b first, as LAPACK's getrs. */
     for (int k = 0; k < n; ++k)
         if (piv[k] != k) { const double tmp = b[k]; b[k] = b[piv[k]]; b[piv[k]] = tmp; }
     for (int k = 0; k < n; ++k) {
-        const double bk = b[k];
+        const double bk = b[k], *ck = LU + (size_t)k*n;
         if (bk != 0.0)
-            for (int i = k + 1; i < n; ++i) b[i] -= LU[i*n + k] * bk;
+            for (int i = k + 1; i < n; ++i) b[i] -= ck[i] * bk;
     }
-    for (int i = n - 1; i >= 0; --i) {
-        double s = b[i];
-        for (int j = i + 1; j < n; ++j) s -= LU[i*n + j] * b[j];
-        b[i] = s / LU[i*n + i];
+    /* Column by column from the last, as the reference BLAS dtrsv. */
+    for (int j = n - 1; j >= 0; --j) {
+        const double *cj = LU + (size_t)j*n;
+        b[j] /= cj[j];
+        const double bj = b[j];
+        if (bj != 0.0)
+            for (int i = 0; i < j; ++i) b[i] -= cj[i] * bj;
     }
 }
 
@@ -323,7 +337,9 @@ int bg_integrate_bdf(double t0, double t1, const double *y0, const double *p,
             for (;;) {
                 if (lu_ok && lu_tol > 0.0 && fabs(cc / c_lu - 1.0) > lu_tol) lu_ok = 0;
                 if (!lu_ok) {
-                    for (int i = 0; i < n * n; ++i) w.LU[i] = -cc * w.J[i];
+                    /* I - cc J, column-major (J is row-major). */
+                    for (int i = 0; i < n; ++i)
+                        for (int j = 0; j < n; ++j) w.LU[j*n + i] = -cc * w.J[i*n + j];
                     for (int i = 0; i < n; ++i) w.LU[i*n + i] += 1.0;
                     sol->nlu++;
                     if (bg_lu(n, w.LU, w.piv)) { converged = 0; lu_ok = 0; break; }
