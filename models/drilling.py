@@ -38,20 +38,15 @@ import sys
 import time
 
 import numpy as np
-import sympy
 
-from bondgraph import BondGraph, Se
+from bondgraph.cached import Deferred
 from bondgraph.exceptions import ParameterError
-from components.bit_rock import (BIT_LAWS, RGD, VELOCITY_WEAKENING, add_rgd_bit,
-                                 add_rock_contact, add_velocity_weakening_bit)
-from components.damping import add_fluid_damping, add_modal_damping
-from components.drillstring import DrillString, Mud, PipeSection, StringLayout
-from components.drillstring.equilibrium import (axial_loads, check_buckling,
-                                                frequencies_by_direction)
-from components.controllers import CONTROLLERS, tune
-from components.top_drive import ControlledTopDrive
-from components.top_support import add_top_support
-from components.wall_contact import add_wall_contact
+from components.bit_laws import BIT_LAWS, RGD, VELOCITY_WEAKENING
+from components.drillstring.layout import Mud, StringLayout
+from components.drillstring.section import PipeSection
+
+# What assembles the graph (SymPy, the element library, the components) is
+# imported by build(): a warm load() runs the cached model without it.
 
 __all__ = ["build", "load", "run", "main", "DEFAULTS", "SECTIONS", "TUNABLE",
            "initial_state", "stick_slip_severity", "bit_speed_statistics", "layout_for"]
@@ -121,9 +116,6 @@ def _options(options):
     o = {**DEFAULTS, **options}
     if o["bit"] not in BIT_LAWS:
         raise ParameterError(f"drilling: bit={o['bit']!r}; expected one of {list(BIT_LAWS)}")
-    if isinstance(o["controller"], str) and o["controller"] not in CONTROLLERS:
-        raise ParameterError(f"drilling: controller={o['controller']!r}; expected one of "
-                             f"{list(CONTROLLERS)} or a controller object")
     for name in ("rpm", "wob", "mud_density", "contact_friction", "bha_mass", "bha_inertia",
                  "imbalance", "torsional_fluid_damping", "lateral_fluid_damping"):
         v = o[name]
@@ -211,7 +203,21 @@ def _stations(o, layout):
 
 def build(**options):
     """Assemble the drilling model; see :data:`DEFAULTS` for the options."""
+    import sympy
+
+    from bondgraph import BondGraph, Se
+    from components.bit_rock import add_rgd_bit, add_rock_contact, add_velocity_weakening_bit
+    from components.controllers import CONTROLLERS, tune
+    from components.damping import add_fluid_damping, add_modal_damping
+    from components.drillstring import DrillString
+    from components.drillstring.equilibrium import axial_loads, check_buckling
+    from components.top_drive import ControlledTopDrive
+    from components.top_support import add_top_support
+    from components.wall_contact import add_wall_contact
     o = _options(options)
+    if isinstance(o["controller"], str) and o["controller"] not in CONTROLLERS:
+        raise ParameterError(f"drilling: controller={o['controller']!r}; expected one of "
+                             f"{list(CONTROLLERS)} or a controller object")
     layout = layout_for(o)
     loads = axial_loads(layout, float(o["wob"]))
     model = BondGraph("drilling")
@@ -278,7 +284,7 @@ class DrillingCase:
         self.options = dict(options)
         self.layout = graph.layout
         self.loads = graph.loads
-        self.energy = graph.string.energy
+        self._energy = Deferred(graph.string.energy)     # SymPy inside: loaded when used
         self.drive_gains = dict(graph.drive.gains)
         self.rgd_depth = getattr(graph.string, "rgd_depth", None)
         self.rock_preload = getattr(graph.string, "rock_preload", None)
@@ -288,6 +294,11 @@ class DrillingCase:
     #: Options that are parameters of the built model (the protocol of
     #: bondgraph.sweep: swept without a rebuild).
     tunable = property(lambda self: dict(TUNABLE))
+
+    @property
+    def energy(self):
+        """The string's energy (:func:`components.drillstring.string_energy`)."""
+        return self._energy.value
 
     def parameter_values(self, **overrides):
         """The model's parameters that the tunable options set (:func:`parameters`)."""
@@ -362,7 +373,7 @@ def initial_state(case, eqs, num, params=None):
     qz = [i for i, n in enumerate(names) if n.startswith("q_string.ds.qz")]
     pz = [names.index("p" + names[i][1:]) for i in qz]
     p = num.parameter_vector(params)
-    u = np.zeros(len(eqs.inputs))
+    u = np.zeros(len(eqs.input_names))
     for _ in range(3):
         f0 = num.rhs(0.0, x0, u, p)[pz]
         J = np.empty((len(pz), len(qz)))
@@ -447,6 +458,7 @@ def simulate_drilling(t_end=None, rtol=1e-6, atol=1e-8, backend="auto", points_p
 def static_summary(case, num, x0, params):
     """Equilibrium, buckling check and natural frequencies (the part of the
     summary that needs no simulation)."""
+    from components.drillstring.equilibrium import frequencies_by_direction
     o = case.options
     loads = case.loads
     buck = case.buckling

@@ -27,11 +27,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import eigh
 
 from .layout import StringLayout
-from .reference import critical_bit_load
 from .section import ParameterError
+
+# SciPy (0.3 s to import) only in the checks that solve eigenproblems: a
+# cached drilling model's payload holds AxialLoads, and loading it must not
+# import SciPy.
 
 __all__ = ["AxialLoads", "axial_loads", "BucklingError", "check_buckling",
            "frequencies_by_direction"]
@@ -128,6 +130,9 @@ def check_buckling(energy, loads: AxialLoads, stabilisers=(), elements=400):
         ``critical_bit_load`` (FE reference, with the supports) and
         ``critical_bit_load_model`` (the modal model's own) [N].
     """
+    from scipy.linalg import eigh
+
+    from .reference import critical_bit_load
     layout = loads.layout
     supports = sorted({float(layout.L), *map(float, stabilisers)})
     critical = critical_bit_load(layout, elements=elements, supports=supports)
@@ -178,6 +183,7 @@ def frequencies_by_direction(energy, mass, wob=0.0, axial_stiffness=0.0, count=4
         ``M(q)`` at the equilibrium (the drive's inertia on ``theta`` does not
         matter: ``theta`` is held).
     """
+    from scipy.linalg import eigh
     out = {}
     K = energy.stiffness + energy.geometric_stiffness
     g = energy.groups

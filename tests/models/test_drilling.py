@@ -50,6 +50,42 @@ def test_equilibrium_start_is_at_rest(vw):
     assert wob[0] == pytest.approx(case.loads.wob, rel=1e-9)
 
 
+
+def test_a_warm_start_imports_neither_sympy_nor_scipy(vw):
+    """From the cache (the session's, tests/conftest.py), a fresh process loads the
+    drilling model, finds the equilibrium and runs the C loop without SymPy,
+    networkx or SciPy, and gets this process's states."""
+    case, eqs, num = vw
+    params = drilling.parameters(case, rpm=40.0)
+    x0 = drilling.initial_state(case, eqs, num, params)
+    from bondgraph import simulate
+    ref = simulate(num, (0.0, 0.2), x0=x0, params=params, rtol=1e-6, atol=1e-8,
+                   t_eval=[0.0, 0.2])
+    code = ("import json, sys\n"
+            "from models import drilling\n"
+            "from bondgraph import simulate\n"
+            "case, eqs, num = drilling.load()\n"
+            "params = drilling.parameters(case, rpm=40.0)\n"
+            "x0 = drilling.initial_state(case, eqs, num, params)\n"
+            "r = simulate(num, (0.0, 0.2), x0=x0, params=params, rtol=1e-6, atol=1e-8,\n"
+            "             t_eval=[0.0, 0.2])\n"
+            "loaded = [m for m in ('sympy', 'networkx', 'scipy') if m in sys.modules]\n"
+            "print(json.dumps(dict(x=r.x[:, -1].tolist(), path=r.solver.path,\n"
+            "    loaded=loaded, last=drilling.load.last, preload=case.rock_preload,\n"
+            "    energy=list(case.energy.names))))\n")
+    env = dict(os.environ, PYTHONPATH=ROOT)
+    assert env["BONDGRAPH_CACHE_DIR"] and env["BONDGRAPH_CACHE_KEY"]     # the session's
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env=env, cwd=ROOT, timeout=300)
+    assert out.returncode == 0, out.stderr[-3000:]
+    got = json.loads(out.stdout.strip().splitlines()[-1])
+    assert got["last"]["from_cache"] and got["last"]["library_from_cache"]
+    assert got["loaded"] == [] and got["path"] == "C RK45"
+    np.testing.assert_array_equal(got["x"], ref.x[:, -1])
+    # What post-processing reads of the payload is there, the SymPy parts on demand.
+    assert got["preload"] == case.rock_preload
+    assert got["energy"] == list(case.energy.names) and len(got["energy"]) == 18
+
 @pytest.mark.parametrize("rpm", [20.0, 40.0])
 def test_stick_slip_limit_cycle_at_40_rpm_and_below(vw, rpm):
     res = run(vw, rpm)
