@@ -7,7 +7,7 @@
     bondgraph equations MODEL [--format latex|python|c|json] [-o FILE]
     bondgraph draw MODEL -o FILE.svg|png|pdf [--expand]
     bondgraph sweep MODEL --grid NAME=START:STOP:COUNT ... --out DIR   (bondgraph.sweep.command)
-    bondgraph fmu MODEL -o FILE.fmu [--kind me|cs|both]
+    bondgraph fmu MODEL -o FILE.fmu [--kind me|cs|both] [--fmi 2.0|3.0]
 
 ``CASE`` is a registered case study (``case1``, ``case2``, ``case3``), a
 ``module:function`` factory or a model file; ``MODEL`` is a model file
@@ -551,9 +551,9 @@ def _cmd_fmu(args):
     if not args.output.endswith(".fmu"):
         raise _UsageError(f"-o {args.output!r}: expected a file name ending in .fmu")
     graph = resolve_model(args.model, parse_settings(args.set))
-    info = export_fmu(graph, args.output, kind=args.kind)
-    print(f"wrote {info.path} (FMI 2.0, {_KIND_TEXT[args.kind]}, {len(info.variables)} "
-          f"variables, built in {info.build_time:.2f} s)")
+    info = export_fmu(graph, args.output, kind=args.kind, fmi_version=args.fmi)
+    print(f"wrote {info.path} (FMI {info.fmi_version}, {_KIND_TEXT[args.kind]}, "
+          f"{len(info.variables)} variables, built in {info.build_time:.2f} s)")
     return 0
 
 
@@ -629,8 +629,9 @@ def _parser():
 
     from .sweep.command import add_parser as add_sweep_parser
     add_sweep_parser(sub, [common])
-    f = sub.add_parser("fmu", parents=[common], help="export an FMI 2.0 FMU",
-                       description="Export the model as an FMI 2.0 FMU for this platform, "
+    f = sub.add_parser("fmu", parents=[common], help="export an FMI 2.0 or 3.0 FMU",
+                       description="Export the model as an FMI 2.0 or 3.0 FMU for this "
+                                   "platform, "
                                    "built with the system C compiler: Model Exchange, "
                                    "Co-Simulation (stepping with the library's compiled "
                                    "RK45) or both. Parameters are tunable, with their "
@@ -640,6 +641,8 @@ def _parser():
     f.add_argument("-o", "--output", metavar="FILE", required=True, help="FILE.fmu")
     f.add_argument("--kind", choices=["me", "cs", "both"], default="both",
                    help="FMU interface(s) (default both)")
+    f.add_argument("--fmi", choices=["2.0", "3.0"], default="2.0",
+                   help="FMI version (default 2.0)")
     f.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
     f.set_defaults(func=_cmd_fmu)
     return p

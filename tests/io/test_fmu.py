@@ -13,24 +13,7 @@ from models.demo import dc_motor, msd
 
 fmpy = pytest.importorskip("fmpy")
 from fmpy.validation import validate_fmu  # noqa: E402
-
-TIGHT = 1e-10
-
-
-def run_fmu(path, kind, t_end, names, start_values=None, dt=None):
-    dt = dt or t_end / 50
-    r = fmpy.simulate_fmu(path, fmi_type=kind, stop_time=t_end, output_interval=dt,
-                          relative_tolerance=TIGHT, output=list(names),
-                          start_values=start_values or {})
-    return r
-
-
-def assert_agree(res, r, names, rel=1e-6):
-    for n in names:
-        ref = res[n]
-        scale = max(np.max(np.abs(ref)), 1e-300)
-        err = np.max(np.abs(r[n] - ref)) / scale
-        assert err < rel, f"{n}: relative difference {err:.2e}"
+from fmu_runs import TIGHT, agree_with_native, assert_agree, run_fmu  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -65,10 +48,7 @@ def test_msd_matches_native_and_parameters_act(msd_fmu, kind):
     eqs, path = msd_fmu
     names = ["p_mass", "q_spring", "x", "H"]
     for params in ({}, {"C_spring": 0.5, "R_damper": 1.3}):
-        r = run_fmu(path, kind, 5.0, names, start_values=params)
-        res = simulate(eqs, (0.0, 5.0), t_eval=r["time"], params=params, rtol=TIGHT,
-                       atol=1e-12)
-        assert_agree(res, r, names)
+        r = agree_with_native(path, kind, eqs, 5.0, names, params)
     # The parameters change the result (static deflection F c).
     assert abs(r["q_spring"][-1] - 0.5) < 0.05
 
@@ -81,10 +61,7 @@ def test_dc_motor_matches_native(tmp_path):
     names = ["p_La", "p_J", "omega", "current"]
     for kind in ("CoSimulation", "ModelExchange"):
         for params in ({}, {"e_V": 6.0}):
-            r = run_fmu(path, kind, 2.0, names, start_values=params)
-            res = simulate(eqs, (0.0, 2.0), t_eval=r["time"], params=params, rtol=TIGHT,
-                           atol=1e-12)
-            assert_agree(res, r, names)
+            agree_with_native(path, kind, eqs, 2.0, names, params)
     # Halving the voltage halves the speed (the motor is linear).
     r12 = run_fmu(path, "CoSimulation", 2.0, ["omega"])
     r6 = run_fmu(path, "CoSimulation", 2.0, ["omega"], start_values={"e_V": 6.0})

@@ -1,5 +1,5 @@
-"""Build an FMI 2.0 FMU from state equations: generate C, compile it with the
-system C compiler, zip it with its ``modelDescription.xml``.
+"""Build an FMI 2.0 or FMI 3.0 FMU from state equations: generate C, compile it
+with the system C compiler, zip it with its ``modelDescription.xml``.
 
 The ``.fmu`` is written atomically (:func:`bondgraph.results.atomic_write`):
 a failed generation or compilation leaves nothing at the destination, and an
@@ -22,12 +22,17 @@ from ...numeric.ccode import _block, _CPrinter, c_source, c_symbol_table
 from ...numeric.codegen import check_symbols, safe_identifier
 from ...numeric.integrators import INTEGRATOR_C
 from .description import Variable, model_description
+from .description_fmi3 import build_description_fmi3, model_description_fmi3
 from .fmi2_c import fmi2_source
+from .fmi3_c import fmi3_source
 
-__all__ = ["export_fmu", "FMUInfo", "KINDS", "platform_folder"]
+__all__ = ["export_fmu", "FMUInfo", "KINDS", "FMI_VERSIONS", "platform_folder"]
 
 #: FMU kinds: Model Exchange, Co-Simulation, or one FMU with both interfaces.
 KINDS = ("me", "cs", "both")
+
+#: The FMI versions :func:`export_fmu` writes.
+FMI_VERSIONS = ("2.0", "3.0")
 
 
 @dataclass(frozen=True)
@@ -38,31 +43,49 @@ class FMUInfo:
     ----------
     path : str
     kind : str
+    fmi_version : str
     identifier : str
         The FMU's model identifier (name of its shared library).
     guid : str
+        FMI 2.0 ``guid``, FMI 3.0 ``instantiationToken``.
     variables : tuple of str
-        Names in value-reference order.
+        Names in value-reference order (FMI 3.0 adds ``time`` after them).
     build_time : float
         Seconds spent generating, compiling and zipping.
     """
     path: str
     kind: str
+    fmi_version: str
     identifier: str
     guid: str
     variables: tuple
     build_time: float
 
 
-def platform_folder():
-    """The FMI 2.0 binaries folder of this platform (``linux64``, ``darwin64``, ``win64``)."""
-    bits = 8 * struct.calcsize("P")
+#: FMI 3.0 architecture names (standard, section 2.5.1.4 "Platform Tuple
+#: Definition") by ``platform.machine()``.
+_FMI3_ARCH = {"x86_64": "x86_64", "amd64": "x86_64", "i386": "x86", "i686": "x86",
+              "x86": "x86", "aarch64": "aarch64", "arm64": "aarch64", "armv7l": "aarch32",
+              "riscv64": "riscv64", "ppc64le": "ppc64", "ppc64": "ppc64"}
+
+
+def platform_folder(fmi_version="2.0"):
+    """The binaries folder of this platform: FMI 2.0 ``linux64``, ``darwin64``,
+    ``win64`` (32-bit: ``...32``); FMI 3.0 the platform tuple ``<arch>-<sys>``,
+    e.g. ``x86_64-linux``, ``aarch64-darwin``, ``x86_64-windows``."""
     system = platform.system()
     name = {"Linux": "linux", "Darwin": "darwin", "Windows": "win"}.get(system)
     if name is None:
-        raise ExportError(f"FMU export: platform {system!r} has no FMI 2.0 binaries folder; "
-                          f"expected Linux, Darwin or Windows")
-    return f"{name}{bits}"
+        raise ExportError(f"FMU export: platform {system!r} has no FMI {fmi_version} "
+                          f"binaries folder; expected Linux, Darwin or Windows")
+    if fmi_version == "2.0":
+        return f"{name}{8 * struct.calcsize('P')}"
+    machine = platform.machine()
+    arch = _FMI3_ARCH.get(machine.lower())
+    if arch is None:
+        raise ExportError(f"FMU export: machine {machine!r} has no FMI 3.0 architecture "
+                          f"name; expected one of {sorted(set(_FMI3_ARCH))}")
+    return f"{arch}-{'windows' if name == 'win' else name}"
 
 
 def _equations(model):
@@ -132,8 +155,8 @@ def _check_destination(path):
 
 def export_fmu(model, path, kind="both", outputs=None, params=None, x0=None, units=None,
                description=None, cc=None, cflags=("-O2", "-std=c99", "-fPIC", "-shared"),
-               stop_time=None):
-    """Export a model as an FMI 2.0 FMU for this platform.
+               stop_time=None, fmi_version="2.0"):
+    """Export a model as an FMI 2.0 or FMI 3.0 FMU for this platform.
 
     Parameters
     ----------
@@ -160,6 +183,11 @@ def export_fmu(model, path, kind="both", outputs=None, params=None, x0=None, uni
         C compiler (default :func:`bondgraph.numeric.compiled.find_compiler`).
     stop_time : float, optional
         ``DefaultExperiment`` stop time.
+    fmi_version : {"2.0", "3.0"}
+        The standard's version (default 2.0). FMI 3.0 FMUs have ``Float64``
+        variables, the independent variable ``time``, binaries in the
+        platform-tuple folder (``binaries/x86_64-linux/``) and a
+        ``sources/buildDescription.xml``.
 
     Returns
     -------
@@ -174,6 +202,9 @@ def export_fmu(model, path, kind="both", outputs=None, params=None, x0=None, uni
     start = time.perf_counter()
     if kind not in KINDS:
         raise ParameterError(f"export_fmu: kind={kind!r}; expected one of {list(KINDS)}")
+    if fmi_version not in FMI_VERSIONS:
+        raise ParameterError(f"export_fmu: fmi_version={fmi_version!r}; expected one of "
+                             f"{list(FMI_VERSIONS)}")
     path = _check_destination(path)
     eqs = _equations(model)
     from ...analysis.staged import check_supported
@@ -204,10 +235,11 @@ def export_fmu(model, path, kind="both", outputs=None, params=None, x0=None, uni
     model_c = c_source(eqs, prefix="bg", jacobian=False)
     outputs_c = _outputs_c(eqs, out_names)
     digest = uuid.uuid5(uuid.NAMESPACE_URL, "bondgraph:" + identifier + ":" + model_c
-                        + outputs_c + repr((p_values, x_start, kind)))
+                        + outputs_c + repr((p_values, x_start, kind, fmi_version)))
     guid = "{" + str(digest) + "}"
+    interface = fmi2_source if fmi_version == "2.0" else fmi3_source
     source = (model_c + INTEGRATOR_C
-              + fmi2_source(guid, kind, p_values, x_start, outputs_c, len(out_names)))
+              + interface(guid, kind, p_values, x_start, outputs_c, len(out_names)))
 
     variables, vr = [], 0
     for i, s in enumerate(eqs.state_names):
@@ -233,7 +265,9 @@ def export_fmu(model, path, kind="both", outputs=None, params=None, x0=None, uni
                                   description="stored energy" if s == "H" else "output"))
         vr += 1
     names = [v.name for v in variables]
-    dup = sorted({n for n in names if names.count(n) > 1})
+    # FMI 3.0 lists the independent variable "time" beside them.
+    taken = names + (["time"] if fmi_version == "3.0" else [])
+    dup = sorted({n for n in taken if taken.count(n) > 1})
     if dup:
         raise ParameterError(f"export_fmu: '{eqs.name}': variable names {dup} occur twice "
                              f"(an output named like a state or parameter); choose other "
@@ -242,13 +276,23 @@ def export_fmu(model, path, kind="both", outputs=None, params=None, x0=None, uni
     experiment = {"startTime": 0.0, "tolerance": 1e-6}
     if stop_time is not None:
         experiment["stopTime"] = float(stop_time)
-    xml = model_description(eqs.name, identifier, guid, variables, kind,
-                            tool=f"bondgraph {__version__}",
-                            description=description or f"bond-graph model '{eqs.name}'",
-                            source_file=f"{identifier}.c", default_experiment=experiment)
+    tool = f"bondgraph {__version__}"
+    description = description or f"bond-graph model '{eqs.name}'"
+    extra = {}
+    if fmi_version == "2.0":
+        xml = model_description(eqs.name, identifier, guid, variables, kind, tool=tool,
+                                description=description, source_file=f"{identifier}.c",
+                                default_experiment=experiment)
+    else:
+        xml = model_description_fmi3(eqs.name, identifier, guid, variables, vr, kind,
+                                     tool=tool, description=description,
+                                     default_experiment=experiment)
+        extra["sources/buildDescription.xml"] = build_description_fmi3(identifier,
+                                                                       f"{identifier}.c")
 
-    folder = platform_folder()
-    ext = {"linux": ".so", "darwin": ".dylib", "win": ".dll"}[folder.rstrip("0123456789")]
+    folder = platform_folder(fmi_version)
+    ext = {"linux": ".so", "darwin": ".dylib", "win": ".dll",
+           "windows": ".dll"}[folder.rstrip("0123456789").split("-")[-1]]
     with tempfile.TemporaryDirectory(prefix="bondgraph-fmu-") as tmp:
         src = os.path.join(tmp, f"{identifier}.c")
         lib = os.path.join(tmp, identifier + ext)
@@ -260,13 +304,16 @@ def export_fmu(model, path, kind="both", outputs=None, params=None, x0=None, uni
             zf.writestr("modelDescription.xml", xml)
             zf.write(lib, f"binaries/{folder}/{identifier}{ext}")
             zf.writestr(f"sources/{identifier}.c", source)
+            for member, text in extra.items():
+                zf.writestr(member, text)
     from ...results import atomic_write
     try:
         with atomic_write(path, "wb") as fh:
             fh.write(buf.getvalue())
     except OSError as exc:
         raise ExportError(f"cannot write the FMU to {path!r}: {exc}") from exc
-    return FMUInfo(path=path, kind=kind, identifier=identifier, guid=guid,
+    return FMUInfo(path=path, kind=kind, fmi_version=fmi_version, identifier=identifier,
+                   guid=guid,
                    variables=tuple(names), build_time=time.perf_counter() - start)
 
 

@@ -17,7 +17,8 @@ unknowns, both (the states are known: their start values are exact).
 import datetime
 import xml.etree.ElementTree as ET
 
-__all__ = ["Variable", "model_description"]
+__all__ = ["Variable", "fmt", "model_description", "root_element", "units_and_experiment",
+           "xml_text"]
 
 
 class Variable:
@@ -33,7 +34,7 @@ class Variable:
         self.derivative, self.unit, self.description = derivative, unit, description
 
 
-def _fmt(value):
+def fmt(value):
     return repr(float(value))
 
 
@@ -54,12 +55,8 @@ def model_description(model_name, identifier, guid, variables, kinds, tool, desc
     default_experiment : dict, optional
         ``startTime``, ``stopTime``, ``tolerance``.
     """
-    now = datetime.datetime.now(datetime.timezone.utc).replace(microsecond=0)
-    root = ET.Element("fmiModelDescription", {
-        "fmiVersion": "2.0", "modelName": model_name, "guid": guid,
-        "description": description, "generationTool": tool,
-        "generationDateAndTime": now.strftime("%Y-%m-%dT%H:%M:%SZ"),
-        "variableNamingConvention": "flat", "numberOfEventIndicators": "0"})
+    root = root_element("2.0", model_name, {"guid": guid}, description, tool)
+    root.set("numberOfEventIndicators", "0")
     for kind, tag, extra in (("me", "ModelExchange", {"completedIntegratorStepNotNeeded": "true"}),
                              ("cs", "CoSimulation",
                               {"canHandleVariableCommunicationStepSize": "true"})):
@@ -68,14 +65,7 @@ def model_description(model_name, identifier, guid, variables, kinds, tool, desc
             if source_file:
                 files = ET.SubElement(el, "SourceFiles")
                 ET.SubElement(files, "File", {"name": source_file})
-    units = sorted({v.unit for v in variables if v.unit})
-    if units:
-        defs = ET.SubElement(root, "UnitDefinitions")
-        for u in units:
-            ET.SubElement(defs, "Unit", {"name": u})
-    if default_experiment:
-        ET.SubElement(root, "DefaultExperiment",
-                      {k: _fmt(v) for k, v in default_experiment.items()})
+    units_and_experiment(root, variables, default_experiment)
     mv = ET.SubElement(root, "ModelVariables")
     index = {}
     for i, v in enumerate(variables, start=1):
@@ -89,7 +79,7 @@ def model_description(model_name, identifier, guid, variables, kinds, tool, desc
         sv = ET.SubElement(mv, "ScalarVariable", attrs)
         real = {}
         if v.start is not None:
-            real["start"] = _fmt(v.start)
+            real["start"] = fmt(v.start)
         if v.derivative is not None:
             real["derivative"] = str(index[v.derivative])
         if v.unit:
@@ -111,6 +101,33 @@ def model_description(model_name, identifier, guid, variables, kinds, tool, desc
         el = ET.SubElement(ms, "InitialUnknowns")
         for i in initial:
             ET.SubElement(el, "Unknown", {"index": str(i)})
+    return xml_text(root)
+
+
+def root_element(version, model_name, token, description, tool):
+    """``fmiModelDescription`` with the attributes both versions share;
+    ``token`` is ``{"guid": ...}`` (2.0) or ``{"instantiationToken": ...}`` (3.0)."""
+    now = datetime.datetime.now(datetime.timezone.utc).replace(microsecond=0)
+    return ET.Element("fmiModelDescription", {
+        "fmiVersion": version, "modelName": model_name, **token,
+        "description": description, "generationTool": tool,
+        "generationDateAndTime": now.strftime("%Y-%m-%dT%H:%M:%SZ"),
+        "variableNamingConvention": "flat"})
+
+
+def units_and_experiment(root, variables, default_experiment):
+    """``UnitDefinitions`` (every unit the variables use) and ``DefaultExperiment``."""
+    units = sorted({v.unit for v in variables if v.unit})
+    if units:
+        defs = ET.SubElement(root, "UnitDefinitions")
+        for u in units:
+            ET.SubElement(defs, "Unit", {"name": u})
+    if default_experiment:
+        ET.SubElement(root, "DefaultExperiment",
+                      {k: fmt(v) for k, v in default_experiment.items()})
+
+
+def xml_text(root):
     ET.indent(root, space="  ")
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") \
         + "\n"

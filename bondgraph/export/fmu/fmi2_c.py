@@ -8,20 +8,12 @@ FMU's functions are exported without a prefix, as FMI 2.0 requires of a
 binary FMU; the model's own functions keep the ``bg_`` prefix of
 :mod:`bondgraph.numeric.ccode`.
 
-Value references, in one contiguous range::
-
-    [0, nx)                 states x
-    [nx, 2nx)               their derivatives dx/dt
-    [2nx, 2nx+nu)           inputs u
-    [.., +np)               parameters p (tunable)
-    [.., +ny)               outputs y
-
-Co-Simulation steps with ``bg_integrate_rk45`` (the library's compiled
-Dormand–Prince loop, :mod:`bondgraph.numeric.integrators`) from one
-communication point to the next, inputs held constant over the step; the
-relative tolerance is the one given to ``fmi2SetupExperiment`` (default
-1e-6), the absolute tolerance ``atol_factor`` times it.
+The instance, its value references, the derivatives, get/set of the reals
+and the Co-Simulation step are shared with FMI 3.0
+(:mod:`bondgraph.export.fmu.core_c`); this module holds what is FMI 2.0's.
 """
+
+from .core_c import core_source, fill_template
 
 __all__ = ["FMI2_DECLARATIONS", "fmi2_source"]
 
@@ -75,99 +67,20 @@ typedef struct {
 #else
 #define BG_EXPORT __attribute__((visibility("default")))
 #endif
+
+/* What the shared core (core_c.py) needs of this interface. */
+#define FMU_CALLBACKS fmi2CallbackFunctions cb;
+#define FMU_TIME_VR 0
 """
 
 _TEMPLATE = r"""
 /* ---- FMI 2.0 implementation (bondgraph.export.fmu) ------------------------ */
-#include <stdio.h>
-#include <stdarg.h>
-
-#define FMU_NX BG_NX
-#define FMU_NU BG_NU
-#define FMU_NP BG_NP
-#define FMU_NY @NY@
-#define FMU_NZ BG_NZ
-#define VR_X 0
-#define VR_DX (VR_X + FMU_NX)
-#define VR_U (VR_DX + FMU_NX)
-#define VR_P (VR_U + FMU_NU)
-#define VR_Y (VR_P + FMU_NP)
-#define VR_END (VR_Y + FMU_NY)
-#define ONE(n) ((n) > 0 ? (n) : 1)
-
-static const char *FMU_GUID = "@GUID@";
-static const double FMU_P_DEFAULT[ONE(FMU_NP)] = {@P_DEFAULTS@};
-static const double FMU_X_START[ONE(FMU_NX)] = {@X_START@};
-
-@OUTPUTS@
-
-typedef enum { M_INSTANTIATED, M_INIT, M_EVENT, M_CONTINUOUS, M_STEP, M_TERMINATED,
-               M_ERROR } bg_mode;
-
-typedef struct {
-    fmi2CallbackFunctions cb;
-    char name[256];
-    fmi2Type type;
-    int logging;
-    bg_mode mode;
-    double t;
-    double x[ONE(FMU_NX)], dx[ONE(FMU_NX)], u[ONE(FMU_NU)], p[ONE(FMU_NP)];
-    double y[ONE(FMU_NY)], z[ONE(FMU_NZ)];
-    int dx_valid, y_valid;
-    double rtol;
-} bg_fmu;
-
-static void fmu_log(bg_fmu *c, fmi2Status s, const char *category, const char *fmt, ...)
+static void fmu_emit(bg_fmu *c, int status, const char *category, const char *msg)
 {
-    char msg[1024];
-    va_list ap;
-    if (!c || !c->cb.logger) return;
-    if (s == fmi2OK && !c->logging) return;
-    va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
-    va_end(ap);
-    c->cb.logger(c->cb.componentEnvironment, c->name, s, category, "%s", msg);
+    if (c->cb.logger)
+        c->cb.logger(c->cb.componentEnvironment, c->name, (fmi2Status)status, category, "%s",
+                     msg);
 }
-
-static const char *fmu_rc_text(int rc)
-{
-    if (rc == BG_NOT_SPD) return "the mass matrix is not positive definite at this state";
-    if (rc == BG_NEWTON_FAILED) return "Newton on the algebraic loop did not converge";
-    return "the right-hand side failed";
-}
-
-static fmi2Status fmu_derivatives(bg_fmu *c)
-{
-    if (c->dx_valid) return fmi2OK;
-    const int rc = bg_rhs(c->t, c->x, c->u, c->p, c->z, c->dx);
-    if (rc) {
-        fmu_log(c, fmi2Error, "logStatusError", "t = %g: %s", c->t, fmu_rc_text(rc));
-        return fmi2Error;
-    }
-    c->dx_valid = 1;
-    return fmi2OK;
-}
-
-static fmi2Status fmu_outputs(bg_fmu *c)
-{
-    if (c->y_valid) return fmi2OK;
-    if (FMU_NY == 0) { c->y_valid = 1; return fmi2OK; }
-    fmi2Status s = fmu_derivatives(c);     /* solves the algebraic unknowns into z */
-    if (s != fmi2OK) return s;
-    const int rc = bg_fmu_outputs(c->t, c->x, c->u, c->p, c->z, c->y);
-    if (rc) {
-        fmu_log(c, fmi2Error, "logStatusError", "t = %g: %s", c->t, fmu_rc_text(rc));
-        return fmi2Error;
-    }
-    c->y_valid = 1;
-    return fmi2OK;
-}
-
-static void fmu_touch(bg_fmu *c) { c->dx_valid = 0; c->y_valid = 0; }
-
-#define CHECK_C(fn) if (!c) return fmi2Error; \
-    if (c->mode == M_ERROR) { fmu_log(c, fmi2Error, "logStatusError", \
-        fn ": the instance is in the error state"); return fmi2Error; }
 
 /* ---- common functions ---- */
 BG_EXPORT const char *fmi2GetTypesPlatform(void) { return "default"; }
@@ -197,27 +110,22 @@ BG_EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2Stri
                               type == fmi2ModelExchange ? "Model Exchange" : "Co-Simulation");
         return NULL;
     }
-    if (!guid || strcmp(guid, FMU_GUID) != 0) {
+    if (!guid || strcmp(guid, FMU_TOKEN) != 0) {
         if (functions->logger)
             functions->logger(functions->componentEnvironment, name ? name : "?", fmi2Error,
                               "logStatusError", "GUID %s does not match this FMU's %s",
-                              guid ? guid : "(null)", FMU_GUID);
+                              guid ? guid : "(null)", FMU_TOKEN);
         return NULL;
     }
     bg_fmu *c = (bg_fmu *)functions->allocateMemory(1, sizeof(bg_fmu));
     if (!c) return NULL;
     memcpy((void *)&c->cb, functions, sizeof(fmi2CallbackFunctions));
     snprintf(c->name, sizeof c->name, "%s", name ? name : "bondgraph");
-    c->type = type;
+    c->is_me = type == fmi2ModelExchange;
     c->logging = logging;
     c->mode = M_INSTANTIATED;
-    c->t = 0.0;
-    for (int i = 0; i < FMU_NX; ++i) c->x[i] = FMU_X_START[i];
-    for (int i = 0; i < FMU_NU; ++i) c->u[i] = 0.0;
-    for (int i = 0; i < FMU_NP; ++i) c->p[i] = FMU_P_DEFAULT[i];
-    for (int i = 0; i < FMU_NZ; ++i) c->z[i] = 0.0;
+    fmu_start_values(c);
     c->rtol = 1e-6;
-    fmu_touch(c);
     return c;
 }
 
@@ -252,7 +160,7 @@ BG_EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component comp)
 {
     bg_fmu *c = (bg_fmu *)comp;
     CHECK_C("fmi2ExitInitializationMode")
-    c->mode = c->type == fmi2ModelExchange ? M_EVENT : M_STEP;
+    c->mode = c->is_me ? M_EVENT : M_STEP;
     fmu_touch(c);
     return fmu_derivatives(c);
 }
@@ -270,70 +178,17 @@ BG_EXPORT fmi2Status fmi2Reset(fmi2Component comp)
     bg_fmu *c = (bg_fmu *)comp;
     if (!c) return fmi2Error;
     c->mode = M_INSTANTIATED;
-    c->t = 0.0;
-    for (int i = 0; i < FMU_NX; ++i) c->x[i] = FMU_X_START[i];
-    for (int i = 0; i < FMU_NU; ++i) c->u[i] = 0.0;
-    for (int i = 0; i < FMU_NP; ++i) c->p[i] = FMU_P_DEFAULT[i];
-    for (int i = 0; i < FMU_NZ; ++i) c->z[i] = 0.0;
-    fmu_touch(c);
+    fmu_start_values(c);
     return fmi2OK;
 }
 
-BG_EXPORT fmi2Status fmi2GetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t n,
+BG_EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                  fmi2Real value[])
-{
-    bg_fmu *c = (bg_fmu *)comp;
-    CHECK_C("fmi2GetReal")
-    for (size_t k = 0; k < n; ++k) {
-        const fmi2ValueReference r = vr[k];
-        if (r < VR_DX) value[k] = c->x[r - VR_X];
-        else if (r < VR_U) {
-            if (fmu_derivatives(c) != fmi2OK) return fmi2Error;
-            value[k] = c->dx[r - VR_DX];
-        }
-        else if (r < VR_P) value[k] = c->u[r - VR_U];
-        else if (r < VR_Y) value[k] = c->p[r - VR_P];
-        else if (r < VR_END) {
-            if (fmu_outputs(c) != fmi2OK) return fmi2Error;
-            value[k] = c->y[r - VR_Y];
-        }
-        else {
-            fmu_log(c, fmi2Error, "logStatusError", "fmi2GetReal: no value reference %u "
-                    "(valid: 0..%d)", r, VR_END - 1);
-            return fmi2Error;
-        }
-    }
-    return fmi2OK;
-}
+{ return (fmi2Status)fmu_get_real((bg_fmu *)c, vr, n, value, "fmi2GetReal"); }
 
-BG_EXPORT fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t n,
+BG_EXPORT fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                  const fmi2Real value[])
-{
-    bg_fmu *c = (bg_fmu *)comp;
-    CHECK_C("fmi2SetReal")
-    for (size_t k = 0; k < n; ++k) {
-        const fmi2ValueReference r = vr[k];
-        if (r < VR_DX) c->x[r - VR_X] = value[k];
-        else if (r >= VR_U && r < VR_P) c->u[r - VR_U] = value[k];
-        else if (r >= VR_P && r < VR_Y) c->p[r - VR_P] = value[k];
-        else {
-            fmu_log(c, fmi2Error, "logStatusError", "fmi2SetReal: value reference %u is "
-                    "not a state, an input or a parameter", r);
-            return fmi2Error;
-        }
-    }
-    fmu_touch(c);
-    return fmi2OK;
-}
-
-static fmi2Status fmu_no_vars(fmi2Component comp, size_t n, const char *fn)
-{
-    bg_fmu *c = (bg_fmu *)comp;
-    if (!c) return fmi2Error;
-    if (n == 0) return fmi2OK;
-    fmu_log(c, fmi2Error, "logStatusError", "%s: the model has no such variables", fn);
-    return fmi2Error;
-}
+{ return (fmi2Status)fmu_set_real((bg_fmu *)c, vr, n, value, "fmi2SetReal"); }
 
 BG_EXPORT fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                     fmi2Integer v[])
@@ -353,13 +208,6 @@ BG_EXPORT fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr
 BG_EXPORT fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                    const fmi2String v[])
 { (void)vr; (void)v; return fmu_no_vars(c, n, "fmi2SetString"); }
-
-static fmi2Status fmu_unsupported(fmi2Component comp, const char *fn)
-{
-    bg_fmu *c = (bg_fmu *)comp;
-    fmu_log(c, fmi2Error, "logStatusError", "%s is not supported by this FMU", fn);
-    return fmi2Error;
-}
 
 BG_EXPORT fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s)
 { (void)s; return fmu_unsupported(c, "fmi2GetFMUstate"); }
@@ -433,38 +281,14 @@ BG_EXPORT fmi2Status fmi2SetTime(fmi2Component comp, fmi2Real t)
     return fmi2OK;
 }
 
-BG_EXPORT fmi2Status fmi2SetContinuousStates(fmi2Component comp, const fmi2Real x[], size_t n)
-{
-    bg_fmu *c = (bg_fmu *)comp;
-    CHECK_C("fmi2SetContinuousStates")
-    if (n != (size_t)FMU_NX) {
-        fmu_log(c, fmi2Error, "logStatusError", "fmi2SetContinuousStates: %zu states given; "
-                "the model has %d", n, FMU_NX);
-        return fmi2Error;
-    }
-    for (int i = 0; i < FMU_NX; ++i) c->x[i] = x[i];
-    fmu_touch(c);
-    return fmi2OK;
-}
+BG_EXPORT fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t n)
+{ return (fmi2Status)fmu_set_states((bg_fmu *)c, x, n, "fmi2SetContinuousStates"); }
 
-BG_EXPORT fmi2Status fmi2GetContinuousStates(fmi2Component comp, fmi2Real x[], size_t n)
-{
-    bg_fmu *c = (bg_fmu *)comp;
-    CHECK_C("fmi2GetContinuousStates")
-    if (n != (size_t)FMU_NX) return fmi2Error;
-    for (int i = 0; i < FMU_NX; ++i) x[i] = c->x[i];
-    return fmi2OK;
-}
+BG_EXPORT fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t n)
+{ return (fmi2Status)fmu_get_states((bg_fmu *)c, x, n, "fmi2GetContinuousStates"); }
 
-BG_EXPORT fmi2Status fmi2GetDerivatives(fmi2Component comp, fmi2Real dx[], size_t n)
-{
-    bg_fmu *c = (bg_fmu *)comp;
-    CHECK_C("fmi2GetDerivatives")
-    if (n != (size_t)FMU_NX) return fmi2Error;
-    if (fmu_derivatives(c) != fmi2OK) return fmi2Error;
-    for (int i = 0; i < FMU_NX; ++i) dx[i] = c->dx[i];
-    return fmi2OK;
-}
+BG_EXPORT fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real dx[], size_t n)
+{ return (fmi2Status)fmu_get_derivatives((bg_fmu *)c, dx, n, "fmi2GetDerivatives"); }
 
 BG_EXPORT fmi2Status fmi2GetEventIndicators(fmi2Component comp, fmi2Real ind[], size_t n)
 {
@@ -498,40 +322,10 @@ BG_EXPORT fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2Val
     return fmu_unsupported(c, "fmi2GetRealOutputDerivatives");
 }
 
-BG_EXPORT fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real t, fmi2Real h, fmi2Boolean noSet)
+BG_EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSet)
 {
-    bg_fmu *c = (bg_fmu *)comp;
     (void)noSet;
-    CHECK_C("fmi2DoStep")
-    if (!(h > 0)) {
-        fmu_log(c, fmi2Error, "logStatusError", "fmi2DoStep: step size %g; expected > 0", h);
-        return fmi2Error;
-    }
-    if (FMU_NX > 0) {
-        long u_n[ONE(FMU_NU)];
-        double u_t[ONE(FMU_NU)], atol[ONE(FMU_NX)];
-        for (int i = 0; i < FMU_NU; ++i) { u_n[i] = 1; u_t[i] = t; }
-        for (int i = 0; i < FMU_NX; ++i) atol[i] = @ATOL_FACTOR@ * c->rtol;
-        double t_end = t + h;
-        bg_solution sol;
-        memset(&sol, 0, sizeof sol);
-        const int status = bg_integrate_rk45(t, t_end, c->x, c->p, u_n, u_t, c->u, c->z,
-                                             c->rtol, atol, INFINITY, 0.0, 1, &t_end, &sol);
-        if (status < 0 || sol.n != 1) {
-            fmu_log(c, fmi2Error, "logStatusError", "fmi2DoStep from t = %g: %s", t,
-                    status == -2 ? fmu_rc_text(sol.rhs_code)
-                                 : status == -1 ? "the step size fell below the spacing of "
-                                                  "the numbers" : "out of memory");
-            bg_free_solution(&sol);
-            c->mode = M_ERROR;
-            return fmi2Error;
-        }
-        for (int i = 0; i < FMU_NX; ++i) c->x[i] = sol.y[i];
-        bg_free_solution(&sol);
-    }
-    c->t = t + h;
-    fmu_touch(c);
-    return fmi2OK;
+    return (fmi2Status)fmu_step((bg_fmu *)c, t, h, "fmi2DoStep");
 }
 
 BG_EXPORT fmi2Status fmi2CancelStep(fmi2Component c) { return fmu_unsupported(c, "fmi2CancelStep"); }
@@ -556,31 +350,19 @@ BG_EXPORT fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s
 """
 
 
-def _doubles(values):
-    return ", ".join(repr(float(v)) for v in values) or "0.0"
-
-
 def fmi2_source(guid, kinds, p_defaults, x_start, outputs_c, n_outputs, atol_factor=1e-3):
-    """The FMI 2.0 part of the FMU's C source.
+    """The FMI 2.0 part of the FMU's C source (declarations, the shared core,
+    the interface).
 
     Parameters
     ----------
     guid : str
     kinds : {"me", "cs", "both"}
-    p_defaults, x_start : sequence of float
-    outputs_c : str
-        C source defining ``static int bg_fmu_outputs(t, x, u, p, z, y)``.
-    n_outputs : int
-    atol_factor : float
-        Co-Simulation: absolute tolerance = ``atol_factor`` × relative tolerance.
+    p_defaults, x_start, outputs_c, n_outputs, atol_factor
+        See :func:`bondgraph.export.fmu.core_c.core_source`.
     """
     refused = {"me": "type != fmi2ModelExchange", "cs": "type != fmi2CoSimulation",
                "both": "0"}[kinds]
-    text = (_TEMPLATE.replace("@NY@", str(int(n_outputs)))
-            .replace("@GUID@", guid)
-            .replace("@P_DEFAULTS@", _doubles(p_defaults))
-            .replace("@X_START@", _doubles(x_start))
-            .replace("@OUTPUTS@", outputs_c)
-            .replace("@TYPE_REFUSED@", refused)
-            .replace("@ATOL_FACTOR@", repr(float(atol_factor))))
-    return FMI2_DECLARATIONS + text
+    return (FMI2_DECLARATIONS
+            + core_source(guid, p_defaults, x_start, outputs_c, n_outputs, atol_factor)
+            + fill_template(_TEMPLATE, TYPE_REFUSED=refused))
