@@ -7,10 +7,10 @@ Printed side by side in one run:
   code (once per equations), one linearisation at a point, and against it
   one central finite-difference Jacobian of the compiled right-hand side
   (2n compiled calls), with the largest row-scaled difference between them;
-* FMU export (generate C, compile, zip) of the mass-spring-damper, the DC
-  motor and Case 1, and the largest relative difference, over all states,
-  of FMPy's run of each FMU (Co-Simulation and Model Exchange) against the
-  library's own simulation (both at rtol 1e-10);
+* FMU export (generate C, compile, zip), FMI 2.0 and FMI 3.0, of the
+  mass-spring-damper, the DC motor and Case 1, and the largest relative
+  difference, over all states, of FMPy's run of each FMU (Co-Simulation and
+  Model Exchange) against the library's own simulation (both at rtol 1e-10);
 * the Campbell diagram: seconds per speed.
 
     PYTHONPATH=. python benchmarks/interop.py [--quick]
@@ -70,7 +70,6 @@ def linearisation(cache):
 
 
 def fmu_agreement(cache, quick):
-    import fmpy
     from bondgraph.export.fmu import export_fmu
     from models.demo import dc_motor, msd
     from models.drillstring import load
@@ -78,26 +77,31 @@ def fmu_agreement(cache, quick):
     cases = [("mass-spring-damper", derive_equations(msd()), None, 10.0),
              ("DC motor", derive_equations(dc_motor()), None, 2.0),
              ("Case 1 drill string", eqs1, num1, 0.1 if quick else 0.5)]
-    print("\nFMU export (FMI 2.0, ME + CS) and FMPy against the native run, rtol 1e-10")
-    print(f"  {'model':<22}{'build [s]':>10}{'CS max rel':>12}{'ME max rel':>12}")
+    print("\nFMU export (ME + CS) and FMPy against the native run, rtol 1e-10")
+    print(f"  {'model':<22}{'FMI':>5}{'build [s]':>10}{'CS max rel':>12}{'ME max rel':>12}")
     with tempfile.TemporaryDirectory() as tmp:
         for name, eqs, num, t_end in cases:
-            path = os.path.join(tmp, "m.fmu")
-            info = export_fmu(eqs, path, kind="both")
-            errs = []
-            for kind in ("CoSimulation", "ModelExchange"):
-                r = fmpy.simulate_fmu(path, fmi_type=kind, stop_time=t_end,
-                                      output_interval=t_end / 50, relative_tolerance=1e-10,
-                                      output=list(eqs.state_names))
-                res = simulate(num or eqs, (0.0, t_end), t_eval=r["time"], rtol=1e-10,
-                               atol=1e-12)
-                worst = 0.0
-                for s in eqs.state_names:
-                    scale = np.max(np.abs(res[s]))
-                    if scale > 1e-12:
-                        worst = max(worst, np.max(np.abs(r[s] - res[s])) / scale)
-                errs.append(worst)
-            print(f"  {name:<22}{info.build_time:10.2f}{errs[0]:12.1e}{errs[1]:12.1e}")
+            for version in ("2.0", "3.0"):
+                path = os.path.join(tmp, f"m{version}.fmu")
+                info = export_fmu(eqs, path, kind="both", fmi_version=version)
+                errs = [_worst_difference(path, kind, eqs, num, t_end)
+                        for kind in ("CoSimulation", "ModelExchange")]
+                print(f"  {name:<22}{version:>5}{info.build_time:10.2f}{errs[0]:12.1e}"
+                      f"{errs[1]:12.1e}")
+
+
+def _worst_difference(path, kind, eqs, num, t_end):
+    """Largest relative difference over the states of FMPy's run against ours."""
+    import fmpy
+    r = fmpy.simulate_fmu(path, fmi_type=kind, stop_time=t_end, output_interval=t_end / 50,
+                          relative_tolerance=1e-10, output=list(eqs.state_names))
+    res = simulate(num or eqs, (0.0, t_end), t_eval=r["time"], rtol=1e-10, atol=1e-12)
+    worst = 0.0
+    for s in eqs.state_names:
+        scale = np.max(np.abs(res[s]))
+        if scale > 1e-12:
+            worst = max(worst, np.max(np.abs(r[s] - res[s])) / scale)
+    return worst
 
 
 def campbell_cost(eqs, quick):

@@ -70,9 +70,19 @@ _FMI3_ARCH = {"x86_64": "x86_64", "amd64": "x86_64", "i386": "x86", "i686": "x86
 
 
 def platform_folder(fmi_version="2.0"):
-    """The binaries folder of this platform: FMI 2.0 ``linux64``, ``darwin64``,
-    ``win64`` (32-bit: ``...32``); FMI 3.0 the platform tuple ``<arch>-<sys>``,
-    e.g. ``x86_64-linux``, ``aarch64-darwin``, ``x86_64-windows``."""
+    """The binaries folder of this platform.
+
+    Parameters
+    ----------
+    fmi_version : {"2.0", "3.0"}
+        FMI 2.0: ``linux64``, ``darwin64``, ``win64`` (32-bit: ``...32``);
+        FMI 3.0: the platform tuple ``<arch>-<sys>``, e.g. ``x86_64-linux``,
+        ``aarch64-darwin``, ``x86_64-windows``.
+
+    Returns
+    -------
+    str
+    """
     system = platform.system()
     name = {"Linux": "linux", "Darwin": "darwin", "Windows": "win"}.get(system)
     if name is None:

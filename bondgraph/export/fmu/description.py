@@ -12,6 +12,9 @@ Variables, in value-reference order (the same order as in the C source,
 
 ``ModelStructure`` lists the outputs, the derivatives and, as initial
 unknowns, both (the states are known: their start values are exact).
+
+The root element, units and default experiment are written alike for FMI 3.0
+(:mod:`bondgraph.export.fmu.description_fmi3`).
 """
 
 import datetime
@@ -35,6 +38,7 @@ class Variable:
 
 
 def fmt(value):
+    """A float as the description writes it (shortest round-trip form)."""
     return repr(float(value))
 
 
@@ -128,6 +132,7 @@ def units_and_experiment(root, variables, default_experiment):
 
 
 def xml_text(root):
+    """The indented XML text of ``root`` with its declaration."""
     ET.indent(root, space="  ")
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") \
         + "\n"
