@@ -1,4 +1,5 @@
-"""FMI 2.0 FMUs run by FMPy agree with the library's own simulation."""
+"""FMI 2.0 FMUs run by FMPy agree with the library's own simulation (FMI 3.0:
+test_fmu3.py; the algebraic loop with an input here runs in both versions)."""
 
 import os
 import zipfile
@@ -118,7 +119,8 @@ def test_cli_writes_a_valid_fmu(cli, tmp_path):
     assert bad.returncode == 2 and "ending in .fmu" in bad.stderr
 
 
-def test_algebraic_loop_model_with_an_input(tmp_path):
+@pytest.mark.parametrize("fmi_version", ["2.0", "3.0"])
+def test_algebraic_loop_model_with_an_input(tmp_path, fmi_version):
     # The nonlinear loop (tests/core/test_errors.py): Newton on the algebraic
     # unknowns inside the FMU, warm-started from the previous call.
     from bondgraph import C, BondGraph, Input, One, R, Se, Zero
@@ -131,7 +133,7 @@ def test_algebraic_loop_model_with_an_input(tmp_path):
     eqs = derive_equations(bg)
     assert eqs.algebraic
     path = str(tmp_path / "nl.fmu")
-    export_fmu(eqs, path, kind="both", outputs=["f_R1", "H"])
+    export_fmu(eqs, path, kind="both", outputs=["f_R1", "H"], fmi_version=fmi_version)
     assert validate_fmu(path) == []
     for kind in ("CoSimulation", "ModelExchange"):
         r = run_fmu(path, kind, 3.0, ["q_cap", "f_R1"], start_values={"e": 2.0})

@@ -121,7 +121,8 @@ def test_co_simulation_step_and_instantiation_token(msd3, tmp_path):
     from fmpy.fmi3 import FMU3Slave
     eqs, path, _ = msd3
     fmu = _instance(path, FMU3Slave, tmp_path)
-    fmu.instantiate()
+    log = []
+    fmu.instantiate(logMessage=lambda env, status, cat, msg: log.append((status, msg)))
     fmu.enterInitializationMode(tolerance=1e-10)
     fmu.exitInitializationMode()
     for k in range(4):
@@ -131,6 +132,9 @@ def test_co_simulation_step_and_instantiation_token(msd3, tmp_path):
     res = simulate(eqs, (0.0, 1.0), t_eval=[1.0], rtol=TIGHT, atol=1e-12)
     np.testing.assert_allclose(fmu.getFloat64([0, 1]), [res["p_mass"][-1],
                                                         res["q_spring"][-1]], rtol=1e-8)
+    with pytest.raises(FMICallException):
+        fmu.doStep(1.0, 0.0)
+    assert log == [(3, b"fmi3DoStep: step size 0; expected > 0")]    # 3: fmi3Error
     fmu.terminate()
     fmu.freeInstance()
     # A wrong token is refused (no instance).
@@ -181,6 +185,15 @@ def test_cli_writes_an_fmi3_co_simulation_fmu(cli, tmp_path):
     assert validate_fmu(str(out)) == []
     md = fmpy.read_model_description(str(out))
     assert md.fmiVersion == "3.0" and md.modelExchange is None and md.coSimulation
+    # The interface the FMU does not offer refuses to instantiate.
+    from fmpy.fmi3 import FMU3Model
+    unzipped = fmpy.extract(str(out), str(tmp_path / "unzipped"))
+    me = FMU3Model(guid=md.guid, unzipDirectory=unzipped, modelIdentifier="msd",
+                   instanceName="t")
+    messages = []
+    with pytest.raises(Exception, match="instantiate"):
+        me.instantiate(logMessage=lambda env, status, cat, msg: messages.append(msg))
+    assert messages == [b"this FMU does not support Model Exchange"]
     bad = cli("fmu", "models.demo:msd", "-o", str(tmp_path / "x.fmu"), "--fmi", "1.0")
     assert bad.returncode == 2 and "--fmi" in bad.stderr
 

@@ -139,12 +139,12 @@ static int fmu_outputs(bg_fmu *c)
 
 #define CHECK_C(fn) if (!c) return FMU_ERROR; \
     if (c->mode == M_ERROR) { fmu_log(c, FMU_ERROR, "logStatusError", \
-        fn ": the instance is in the error state"); return FMU_ERROR; }
+        "%s: the instance is in the error state", fn); return FMU_ERROR; }
 
 static int fmu_get_real(bg_fmu *c, const unsigned int vr[], size_t n, double value[],
                         const char *fn)
 {
-    CHECK_C("get")
+    CHECK_C(fn)
     for (size_t k = 0; k < n; ++k) {
         const unsigned int r = vr[k];
         if (r < VR_DX) value[k] = c->x[r - VR_X];
@@ -171,7 +171,7 @@ static int fmu_get_real(bg_fmu *c, const unsigned int vr[], size_t n, double val
 static int fmu_set_real(bg_fmu *c, const unsigned int vr[], size_t n, const double value[],
                         const char *fn)
 {
-    CHECK_C("set")
+    CHECK_C(fn)
     for (size_t k = 0; k < n; ++k) {
         const unsigned int r = vr[k];
         if (r < VR_DX) c->x[r - VR_X] = value[k];
@@ -189,7 +189,7 @@ static int fmu_set_real(bg_fmu *c, const unsigned int vr[], size_t n, const doub
 
 static int fmu_check_nx(bg_fmu *c, size_t n, const char *fn)
 {
-    CHECK_C("states")
+    CHECK_C(fn)
     if (n != (size_t)FMU_NX) {
         fmu_log(c, FMU_ERROR, "logStatusError", "%s: %zu states given; the model has %d",
                 fn, n, FMU_NX);
@@ -240,7 +240,7 @@ static int fmu_unsupported(void *comp, const char *fn)
 /* One communication step [t, t + h] with the compiled RK45, inputs held. */
 static int fmu_step(bg_fmu *c, double t, double h, const char *fn)
 {
-    CHECK_C("step")
+    CHECK_C(fn)
     if (!(h > 0)) {
         fmu_log(c, FMU_ERROR, "logStatusError", "%s: step size %g; expected > 0", fn, h);
         return FMU_ERROR;
