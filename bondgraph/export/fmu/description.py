@@ -21,7 +21,7 @@ import datetime
 import xml.etree.ElementTree as ET
 
 __all__ = ["Variable", "fmt", "model_description", "root_element", "units_and_experiment",
-           "xml_text"]
+           "variable_attributes", "xml_text"]
 
 
 class Variable:
@@ -74,20 +74,8 @@ def model_description(model_name, identifier, guid, variables, kinds, tool, desc
     index = {}
     for i, v in enumerate(variables, start=1):
         index[v.name] = i
-        attrs = {"name": v.name, "valueReference": str(v.vr), "causality": v.causality,
-                 "variability": v.variability}
-        if v.description:
-            attrs["description"] = v.description
-        if v.initial:
-            attrs["initial"] = v.initial
+        attrs, real = variable_attributes(v, index.get(v.derivative))
         sv = ET.SubElement(mv, "ScalarVariable", attrs)
-        real = {}
-        if v.start is not None:
-            real["start"] = fmt(v.start)
-        if v.derivative is not None:
-            real["derivative"] = str(index[v.derivative])
-        if v.unit:
-            real["unit"] = v.unit
         ET.SubElement(sv, "Real", real)
     ms = ET.SubElement(root, "ModelStructure")
     outputs = [index[v.name] for v in variables if v.causality == "output"]
@@ -106,6 +94,28 @@ def model_description(model_name, identifier, guid, variables, kinds, tool, desc
         for i in initial:
             ET.SubElement(el, "Unknown", {"index": str(i)})
     return xml_text(root)
+
+
+def variable_attributes(v, derivative_ref=None):
+    """The attributes of one variable: those of the variable itself (name,
+    value reference, causality, variability, description, initial) and those
+    of its type (start, derivative, unit); ``derivative_ref`` is the index
+    (FMI 2.0) or value reference (FMI 3.0) of the state ``v`` is the
+    derivative of."""
+    attrs = {"name": v.name, "valueReference": str(v.vr), "causality": v.causality,
+             "variability": v.variability}
+    if v.description:
+        attrs["description"] = v.description
+    if v.initial:
+        attrs["initial"] = v.initial
+    real = {}
+    if v.start is not None:
+        real["start"] = fmt(v.start)
+    if v.derivative is not None:
+        real["derivative"] = str(derivative_ref)
+    if v.unit:
+        real["unit"] = v.unit
+    return attrs, real
 
 
 def root_element(version, model_name, token, description, tool):

@@ -15,7 +15,7 @@ and 2.4.8 "Model Structure").
 
 import xml.etree.ElementTree as ET
 
-from .description import fmt, root_element, units_and_experiment, xml_text
+from .description import root_element, units_and_experiment, variable_attributes, xml_text
 
 __all__ = ["model_description_fmi3", "build_description_fmi3"]
 
@@ -55,20 +55,8 @@ def model_description_fmi3(model_name, identifier, token, variables, time_vr, ki
                                   "description": "simulation time"})
     vr_of = {v.name: v.vr for v in variables}
     for v in variables:
-        attrs = {"name": v.name, "valueReference": str(v.vr)}
-        if v.description:
-            attrs["description"] = v.description
-        attrs["causality"] = v.causality
-        attrs["variability"] = v.variability
-        if v.unit:
-            attrs["unit"] = v.unit
-        if v.start is not None:
-            attrs["start"] = fmt(v.start)
-        if v.derivative is not None:
-            attrs["derivative"] = str(vr_of[v.derivative])
-        if v.initial:
-            attrs["initial"] = v.initial
-        ET.SubElement(mv, "Float64", attrs)
+        attrs, typed = variable_attributes(v, vr_of.get(v.derivative))
+        ET.SubElement(mv, "Float64", {**attrs, **typed})
     ms = ET.SubElement(root, "ModelStructure")
     outputs = [v.vr for v in variables if v.causality == "output"]
     derivs = [v.vr for v in variables if v.derivative is not None]
