@@ -99,8 +99,9 @@ def _generator_version():
 class _CompilerRun:
     """One compiler process, started at once and waited for later."""
 
-    def __init__(self, cc, args, source, src_path):
-        Path(src_path).write_text(source)
+    def __init__(self, cc, args, source=None, src_path=None):
+        if source is not None:
+            Path(src_path).write_text(source)
         self.cc = cc
         self.proc = subprocess.Popen([cc, *args], stdout=subprocess.PIPE,
                                      stderr=subprocess.PIPE, text=True)
@@ -112,9 +113,10 @@ class _CompilerRun:
                                  f"{err[-4000:]}")
 
     def cancel(self):
-        if self.proc.poll() is None:
+        """Stop the compiler if it still runs (the other unit failed)."""
+        if self.proc.returncode is None:
             self.proc.kill()
-        self.proc.communicate()
+            self.proc.communicate()
 
 
 def compile_shared(source, out_path, cc=None, cflags=DEFAULT_CFLAGS, loops=None):
@@ -149,7 +151,7 @@ def compile_shared(source, out_path, cc=None, cflags=DEFAULT_CFLAGS, loops=None)
             finally:
                 first.cancel()
             _CompilerRun(cc, [*cflags, "-o", str(tmp_out), str(tmp / "model.o"),
-                              str(tmp / "loops.o"), "-lm"], "", tmp / "link.c").wait()
+                              str(tmp / "loops.o"), "-lm"]).wait()
         shutil.move(str(tmp_out), str(out_path))
     return out_path
 

@@ -112,3 +112,25 @@ def test_finite_difference_jacobian_option():
                                atol=1e-8)
     with pytest.raises(ValueError, match="expected 'auto', 'analytic' or 'fd'"):
         numeric_model(eqs, "compiled", jacobian="symbolic")
+
+
+def test_two_unit_compile_reports_either_unit_and_leaves_nothing(tmp_path):
+    # The loops compile in a process of their own while the model's source is
+    # generated: a failure of either unit, or of the generation, is reported
+    # and stops the other compiler; nothing reaches the destination.
+    from bondgraph.exceptions import BondGraphError
+    out = tmp_path / "model.so"
+    good = "int bg_ok(void) { return 0; }\n"
+    with pytest.raises(BondGraphError, match="compiling the generated C code failed"):
+        compiled_mod.compile_shared(lambda: "int bg_rhs( {", out, loops=good)
+    with pytest.raises(BondGraphError, match="compiling the generated C code failed"):
+        compiled_mod.compile_shared(lambda: good, out, loops="int bg_loop( {")
+
+    def generation_fails():
+        raise RuntimeError("generation failed")
+    with pytest.raises(RuntimeError, match="generation failed"):
+        compiled_mod.compile_shared(generation_fails, out, loops=good)
+    assert not out.exists()
+    compiled_mod.compile_shared(lambda: "int bg_two(void) { return 2; }\n", out, loops=good)
+    import ctypes
+    assert ctypes.CDLL(str(out)).bg_two() == 2
