@@ -242,7 +242,7 @@ def export_fmu(model, path, kind="both", outputs=None, params=None, x0=None, uni
     p_values = [float(values[n]) for n in eqs.parameter_names]
 
     identifier = safe_identifier(eqs.name)
-    model_c = c_source(eqs, prefix="bg", jacobian=False)
+    model_c = c_source(eqs, prefix="bg", jacobian=True)
     outputs_c = _outputs_c(eqs, out_names)
     digest = uuid.uuid5(uuid.NAMESPACE_URL, "bondgraph:" + identifier + ":" + model_c
                         + outputs_c + repr((p_values, x_start, kind, fmi_version)))

@@ -1,6 +1,7 @@
 """C shared by the FMI 2.0 and FMI 3.0 interfaces: the instance, its value
 references, the derivatives and outputs, get/set of the real variables and
-one Co-Simulation step.
+one Co-Simulation step, the directional derivatives and the FMU state
+(get, set, serialise).
 
 Both standards number their status codes alike (OK 0, Warning 1, Discard 2,
 Error 3, Fatal 4), so the shared functions return ``int`` with these values
@@ -11,6 +12,8 @@ defines, before this part:
 * ``FMU_CALLBACKS``: the members of the instance that hold its callbacks;
 * ``FMU_TIME_VR``: 1 if the independent variable time has the value
   reference ``VR_END`` (FMI 3.0), else 0;
+* ``FMU_CALLOC(c, n)``, ``FMU_FREE(c, ptr)``: memory of the FMU states
+  (FMI 2.0: the importer's callbacks);
 
 and after it ``fmu_emit(c, status, category, message)``, which passes one
 formatted message to the importer's logger.
@@ -74,6 +77,9 @@ typedef struct {
     double y[ONE(FMU_NY)], z[ONE(FMU_NZ)];
     int dx_valid, y_valid;
     double rtol;
+    /* d(dx/dt)/dx at the current point (bg_jacobian), kept until a value changes. */
+    double jac[ONE(FMU_NX * FMU_NX)];
+    int jac_valid;
 } bg_fmu;
 
 static void fmu_emit(bg_fmu *c, int status, const char *category, const char *msg);
@@ -97,7 +103,7 @@ static const char *fmu_rc_text(int rc)
     return "the right-hand side failed";
 }
 
-static void fmu_touch(bg_fmu *c) { c->dx_valid = 0; c->y_valid = 0; }
+static void fmu_touch(bg_fmu *c) { c->dx_valid = 0; c->y_valid = 0; c->jac_valid = 0; }
 
 /* Start values: time 0, the states' starts, inputs 0, the parameters' defaults. */
 static void fmu_start_values(bg_fmu *c)
@@ -269,6 +275,280 @@ static int fmu_step(bg_fmu *c, double t, double h, const char *fn)
     }
     c->t = t + h;
     fmu_touch(c);
+    return FMU_OK;
+}
+
+/* ---- directional derivatives ---------------------------------------------- */
+/* eps^(1/3): the central-difference step relative to the variables' size, at
+   which truncation and rounding errors balance (~1e-10 relative). */
+#define FMU_FD_STEP 6.0554544523933395e-06
+
+/* dx/dt (and the outputs, if y) at (x, u), the current time and parameters;
+   the instance is not changed (Newton starts from a copy of its z). */
+static int fmu_eval_at(bg_fmu *c, const double *x, const double *u, double *dx, double *y)
+{
+    double z[ONE(FMU_NZ)];
+    memcpy(z, c->z, sizeof z);
+    int rc = bg_rhs(c->t, x, u, c->p, z, dx);
+    if (!rc && y && FMU_NY > 0) rc = bg_fmu_outputs(c->t, x, u, c->p, z, y);
+    return rc;
+}
+
+/* Central difference along the direction (sx, su) of (x, u), added to ddx
+   (if not NULL) and dy: (F(w + h s) - F(w - h s)) / 2h, with h scaled so
+   that the largest component of h s is FMU_FD_STEP max(1, |w_j|). */
+static int fmu_fd_along(bg_fmu *c, const double *sx, const double *su, double *ddx,
+                        double *dy)
+{
+    double smax = 0.0, wmax = 1.0;
+    for (int i = 0; i < FMU_NX; ++i)
+        if (sx && sx[i] != 0.0) {
+            if (fabs(sx[i]) > smax) smax = fabs(sx[i]);
+            if (fabs(c->x[i]) > wmax) wmax = fabs(c->x[i]);
+        }
+    for (int i = 0; i < FMU_NU; ++i)
+        if (su && su[i] != 0.0) {
+            if (fabs(su[i]) > smax) smax = fabs(su[i]);
+            if (fabs(c->u[i]) > wmax) wmax = fabs(c->u[i]);
+        }
+    if (smax == 0.0) return BG_OK;
+    const double h = FMU_FD_STEP * wmax / smax;
+    double xp[ONE(FMU_NX)], up[ONE(FMU_NU)], fp[ONE(FMU_NX)], fm[ONE(FMU_NX)];
+    double yp[ONE(FMU_NY)], ym[ONE(FMU_NY)];
+    for (int sgn = 1; sgn >= -1; sgn -= 2) {
+        for (int i = 0; i < FMU_NX; ++i) xp[i] = c->x[i] + (sx ? sgn * h * sx[i] : 0.0);
+        for (int i = 0; i < FMU_NU; ++i) up[i] = c->u[i] + (su ? sgn * h * su[i] : 0.0);
+        const int rc = fmu_eval_at(c, xp, up, sgn > 0 ? fp : fm, sgn > 0 ? yp : ym);
+        if (rc) return rc;
+    }
+    if (ddx) for (int i = 0; i < FMU_NX; ++i) ddx[i] += (fp[i] - fm[i]) / (2.0 * h);
+    for (int i = 0; i < FMU_NY; ++i) dy[i] += (yp[i] - ym[i]) / (2.0 * h);
+    return BG_OK;
+}
+
+/* sensitivity = J seed, J = d(unknowns)/d(knowns) at the current point.
+   Unknowns: state derivatives and outputs; knowns: states and inputs.
+   d(dx/dt)/dx is the model's generated Jacobian (bg_jacobian: analytic, or
+   central differences for models with algebraic unknowns or Max/Min);
+   what depends on the inputs, and the outputs, are central differences
+   along the seed (FMU_FD_STEP). */
+static int fmu_directional(bg_fmu *c, const unsigned int unknowns[], size_t n_unknowns,
+                           const unsigned int knowns[], size_t n_knowns, const double seed[],
+                           double sensitivity[], const char *fn)
+{
+    CHECK_C(fn)
+    double sx[ONE(FMU_NX)], su[ONE(FMU_NU)], ddx[ONE(FMU_NX)], dy[ONE(FMU_NY)];
+    int any_x = 0, any_u = 0, want_dx = 0, want_y = 0;
+    for (int i = 0; i < FMU_NX; ++i) { sx[i] = 0.0; ddx[i] = 0.0; }
+    for (int i = 0; i < FMU_NU; ++i) su[i] = 0.0;
+    for (int i = 0; i < FMU_NY; ++i) dy[i] = 0.0;
+    for (size_t k = 0; k < n_knowns; ++k) {
+        const unsigned int r = knowns[k];
+        if (r < VR_DX) { sx[r - VR_X] += seed[k]; any_x |= seed[k] != 0.0; }
+        else if (r >= VR_U && r < VR_P) { su[r - VR_U] += seed[k]; any_u |= seed[k] != 0.0; }
+        else {
+            fmu_log(c, FMU_ERROR, "logStatusError", "%s: the known %u is not a state "
+                    "(0..%d) or an input (%d..%d)", fn, r, VR_DX - 1, VR_U, VR_P - 1);
+            return FMU_ERROR;
+        }
+    }
+    for (size_t k = 0; k < n_unknowns; ++k) {
+        const unsigned int r = unknowns[k];
+        if (r >= VR_DX && r < VR_U) want_dx = 1;
+        else if (r >= VR_Y && r < VR_END) want_y = 1;
+        else {
+            fmu_log(c, FMU_ERROR, "logStatusError", "%s: the unknown %u is not a state "
+                    "derivative (%d..%d) or an output (%d..%d)", fn, r, VR_DX, VR_U - 1,
+                    VR_Y, VR_END - 1);
+            return FMU_ERROR;
+        }
+    }
+    /* At the current point: solves the algebraic unknowns (Newton's warm start). */
+    if (fmu_derivatives(c) != FMU_OK) return FMU_ERROR;
+    int rc = BG_OK;
+    if (want_dx && any_x) {
+        if (!c->jac_valid) {
+            double z[ONE(FMU_NZ)];
+            memcpy(z, c->z, sizeof z);
+            rc = bg_jacobian(c->t, c->x, c->u, c->p, z, c->jac);
+            c->jac_valid = rc == BG_OK;
+        }
+        if (!rc)
+            for (int i = 0; i < FMU_NX; ++i)
+                for (int j = 0; j < FMU_NX; ++j) ddx[i] += c->jac[i * FMU_NX + j] * sx[j];
+    }
+    if (!rc && any_u && (want_dx || want_y)) rc = fmu_fd_along(c, NULL, su, ddx, dy);
+    if (!rc && any_x && want_y) rc = fmu_fd_along(c, sx, NULL, NULL, dy);
+    if (rc) {
+        fmu_log(c, FMU_ERROR, "logStatusError", "%s at t = %g: %s", fn, c->t, fmu_rc_text(rc));
+        return FMU_ERROR;
+    }
+    for (size_t k = 0; k < n_unknowns; ++k) {
+        const unsigned int r = unknowns[k];
+        sensitivity[k] = r < VR_U ? ddx[r - VR_DX] : dy[r - VR_Y];
+    }
+    return FMU_OK;
+}
+
+/* ---- FMU state ------------------------------------------------------------ */
+/* Everything that determines the future of an instance. A Co-Simulation step
+   starts the integrator afresh (its first step size is chosen from the state),
+   so no integrator memory is carried between steps. The serialized form is
+   this struct's bytes: for this FMU (its instantiation token) on a platform
+   with this layout (size and byte-order mark) only. */
+#define FMU_STATE_MAGIC 0x42474653u     /* "BGFS" */
+#define FMU_STATE_ORDER 0x01020304u
+
+typedef struct {
+    unsigned int magic, order, size;
+    char token[64];
+    int is_me, mode, dx_valid, y_valid;
+    double t, rtol;
+    double x[ONE(FMU_NX)], dx[ONE(FMU_NX)], u[ONE(FMU_NU)], p[ONE(FMU_NP)];
+    double y[ONE(FMU_NY)], z[ONE(FMU_NZ)];
+} fmu_state;
+
+static int fmu_state_check(bg_fmu *c, const fmu_state *s, size_t n, const char *fn)
+{
+    if (n != sizeof(fmu_state)) {
+        fmu_log(c, FMU_ERROR, "logStatusError", "%s: the FMU state has %zu bytes; this "
+                "FMU's have %zu", fn, n, sizeof(fmu_state));
+        return FMU_ERROR;
+    }
+    if (s->magic != FMU_STATE_MAGIC || s->order != FMU_STATE_ORDER
+            || s->size != sizeof(fmu_state)) {
+        fmu_log(c, FMU_ERROR, "logStatusError", "%s: not an FMU state of a bondgraph FMU on "
+                "this platform", fn);
+        return FMU_ERROR;
+    }
+    if (strncmp(s->token, FMU_TOKEN, sizeof s->token) != 0) {
+        fmu_log(c, FMU_ERROR, "logStatusError", "%s: the FMU state belongs to another FMU "
+                "(instantiation token %.63s; this FMU's is %s)", fn, s->token, FMU_TOKEN);
+        return FMU_ERROR;
+    }
+    if (s->is_me != c->is_me) {
+        fmu_log(c, FMU_ERROR, "logStatusError", "%s: the FMU state is of a %s instance; this "
+                "one is %s", fn, s->is_me ? "Model Exchange" : "Co-Simulation",
+                c->is_me ? "Model Exchange" : "Co-Simulation");
+        return FMU_ERROR;
+    }
+    return FMU_OK;
+}
+
+static int fmu_get_state(bg_fmu *c, void **state, const char *fn)
+{
+    if (!c) return FMU_ERROR;
+    if (!state) {
+        fmu_log(c, FMU_ERROR, "logStatusError", "%s: no place for the FMU state (NULL)", fn);
+        return FMU_ERROR;
+    }
+    fmu_state *s = (fmu_state *)*state;
+    if (!s) s = (fmu_state *)FMU_CALLOC(c, sizeof(fmu_state));
+    if (!s) {
+        fmu_log(c, FMU_ERROR, "logStatusError", "%s: out of memory", fn);
+        return FMU_ERROR;
+    }
+    memset(s, 0, sizeof *s);              /* padding too: serialized bytes are defined */
+    s->magic = FMU_STATE_MAGIC;
+    s->order = FMU_STATE_ORDER;
+    s->size = (unsigned int)sizeof *s;
+    snprintf(s->token, sizeof s->token, "%s", FMU_TOKEN);
+    s->is_me = c->is_me;
+    s->mode = (int)c->mode;
+    s->dx_valid = c->dx_valid;
+    s->y_valid = c->y_valid;
+    s->t = c->t;
+    s->rtol = c->rtol;
+    memcpy(s->x, c->x, sizeof s->x);
+    memcpy(s->dx, c->dx, sizeof s->dx);
+    memcpy(s->u, c->u, sizeof s->u);
+    memcpy(s->p, c->p, sizeof s->p);
+    memcpy(s->y, c->y, sizeof s->y);
+    memcpy(s->z, c->z, sizeof s->z);
+    *state = s;
+    return FMU_OK;
+}
+
+static int fmu_set_state(bg_fmu *c, const void *state, const char *fn)
+{
+    if (!c) return FMU_ERROR;
+    const fmu_state *s = (const fmu_state *)state;
+    if (!s) {
+        fmu_log(c, FMU_ERROR, "logStatusError", "%s: no FMU state given (NULL)", fn);
+        return FMU_ERROR;
+    }
+    if (fmu_state_check(c, s, s->size, fn) != FMU_OK) return FMU_ERROR;
+    c->mode = (bg_mode)s->mode;
+    c->t = s->t;
+    c->rtol = s->rtol;
+    memcpy(c->x, s->x, sizeof s->x);
+    memcpy(c->dx, s->dx, sizeof s->dx);
+    memcpy(c->u, s->u, sizeof s->u);
+    memcpy(c->p, s->p, sizeof s->p);
+    memcpy(c->y, s->y, sizeof s->y);
+    memcpy(c->z, s->z, sizeof s->z);
+    fmu_touch(c);
+    c->dx_valid = s->dx_valid;
+    c->y_valid = s->y_valid;
+    return FMU_OK;
+}
+
+static int fmu_free_state(bg_fmu *c, void **state)
+{
+    if (!c) return FMU_ERROR;
+    if (state && *state) {
+        FMU_FREE(c, *state);
+        *state = NULL;
+    }
+    return FMU_OK;
+}
+
+static int fmu_state_size(bg_fmu *c, const void *state, size_t *n, const char *fn)
+{
+    if (!c) return FMU_ERROR;
+    const fmu_state *s = (const fmu_state *)state;
+    if (!s || fmu_state_check(c, s, s->size, fn) != FMU_OK) {
+        if (!s) fmu_log(c, FMU_ERROR, "logStatusError", "%s: no FMU state given (NULL)", fn);
+        return FMU_ERROR;
+    }
+    *n = sizeof(fmu_state);
+    return FMU_OK;
+}
+
+static int fmu_serialize(bg_fmu *c, const void *state, unsigned char *bytes, size_t n,
+                         const char *fn)
+{
+    size_t need = 0;
+    if (fmu_state_size(c, state, &need, fn) != FMU_OK) return FMU_ERROR;
+    if (n < need) {
+        fmu_log(c, FMU_ERROR, "logStatusError", "%s: %zu bytes given; the FMU state needs "
+                "%zu", fn, n, need);
+        return FMU_ERROR;
+    }
+    memcpy(bytes, state, need);
+    return FMU_OK;
+}
+
+static int fmu_deserialize(bg_fmu *c, const unsigned char *bytes, size_t n, void **state,
+                           const char *fn)
+{
+    if (!c) return FMU_ERROR;
+    fmu_state tmp;
+    if (!bytes || !state) {
+        fmu_log(c, FMU_ERROR, "logStatusError", "%s: no bytes or no place for the FMU state "
+                "(NULL)", fn);
+        return FMU_ERROR;
+    }
+    if (n == sizeof tmp) memcpy(&tmp, bytes, n);
+    if (fmu_state_check(c, &tmp, n, fn) != FMU_OK) return FMU_ERROR;
+    fmu_state *s = (fmu_state *)*state;
+    if (!s) s = (fmu_state *)FMU_CALLOC(c, sizeof(fmu_state));
+    if (!s) {
+        fmu_log(c, FMU_ERROR, "logStatusError", "%s: out of memory", fn);
+        return FMU_ERROR;
+    }
+    memcpy(s, &tmp, sizeof tmp);
+    *state = s;
     return FMU_OK;
 }
 """

@@ -61,9 +61,12 @@ def model_description(model_name, identifier, guid, variables, kinds, tool, desc
     """
     root = root_element("2.0", model_name, {"guid": guid}, description, tool)
     root.set("numberOfEventIndicators", "0")
+    caps = {"canGetAndSetFMUstate": "true", "canSerializeFMUstate": "true",
+            "providesDirectionalDerivative": "true"}
     for kind, tag, extra in (("me", "ModelExchange", {"completedIntegratorStepNotNeeded": "true"}),
                              ("cs", "CoSimulation",
                               {"canHandleVariableCommunicationStepSize": "true"})):
+        extra = {**extra, **caps}
         if kinds in (kind, "both"):
             el = ET.SubElement(root, tag, {"modelIdentifier": identifier, **extra})
             if source_file:

@@ -39,15 +39,18 @@ def model_description_fmi3(model_name, identifier, token, variables, time_vr, ki
         ``startTime``, ``stopTime``, ``tolerance``.
     """
     root = root_element("3.0", model_name, {"instantiationToken": token}, description, tool)
-    # No events, no FMU state, no directional derivatives: the defaults of the
-    # other capability flags (false) say so.
+    # FMU state (serialisable) and directional derivatives; no events, no
+    # adjoint derivatives: the defaults of the other capability flags (false).
+    caps = {"canGetAndSetFMUState": "true", "canSerializeFMUState": "true",
+            "providesDirectionalDerivatives": "true"}
     if kinds in ("me", "both"):
         ET.SubElement(root, "ModelExchange", {"modelIdentifier": identifier,
-                                              "needsCompletedIntegratorStep": "false"})
+                                              "needsCompletedIntegratorStep": "false",
+                                              **caps})
     if kinds in ("cs", "both"):
         ET.SubElement(root, "CoSimulation", {"modelIdentifier": identifier,
                                              "canHandleVariableCommunicationStepSize": "true",
-                                             "hasEventMode": "false"})
+                                             "hasEventMode": "false", **caps})
     units_and_experiment(root, variables, default_experiment)
     mv = ET.SubElement(root, "ModelVariables")
     ET.SubElement(mv, "Float64", {"name": "time", "valueReference": str(time_vr),

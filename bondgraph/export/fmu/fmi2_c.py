@@ -71,6 +71,8 @@ typedef struct {
 /* What the shared core (core_c.py) needs of this interface. */
 #define FMU_CALLBACKS fmi2CallbackFunctions cb;
 #define FMU_TIME_VR 0
+#define FMU_CALLOC(c, n) ((c)->cb.allocateMemory(1, (n)))
+#define FMU_FREE(c, ptr) ((c)->cb.freeMemory(ptr))
 """
 
 _TEMPLATE = r"""
@@ -210,25 +212,31 @@ BG_EXPORT fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[
 { (void)vr; (void)v; return fmu_no_vars(c, n, "fmi2SetString"); }
 
 BG_EXPORT fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s)
-{ (void)s; return fmu_unsupported(c, "fmi2GetFMUstate"); }
+{ return (fmi2Status)fmu_get_state((bg_fmu *)c, s, "fmi2GetFMUstate"); }
 BG_EXPORT fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s)
-{ (void)s; return fmu_unsupported(c, "fmi2SetFMUstate"); }
+{ return (fmi2Status)fmu_set_state((bg_fmu *)c, s, "fmi2SetFMUstate"); }
 BG_EXPORT fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s)
-{ (void)s; return fmu_unsupported(c, "fmi2FreeFMUstate"); }
+{ return (fmi2Status)fmu_free_state((bg_fmu *)c, s); }
 BG_EXPORT fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t *n)
-{ (void)s; (void)n; return fmu_unsupported(c, "fmi2SerializedFMUstateSize"); }
+{ return (fmi2Status)fmu_state_size((bg_fmu *)c, s, n, "fmi2SerializedFMUstateSize"); }
 BG_EXPORT fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byte b[],
                                            size_t n)
-{ (void)s; (void)b; (void)n; return fmu_unsupported(c, "fmi2SerializeFMUstate"); }
+{
+    return (fmi2Status)fmu_serialize((bg_fmu *)c, s, (unsigned char *)b, n,
+                                     "fmi2SerializeFMUstate");
+}
 BG_EXPORT fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte b[], size_t n,
                                              fmi2FMUstate *s)
-{ (void)s; (void)b; (void)n; return fmu_unsupported(c, "fmi2DeSerializeFMUstate"); }
+{
+    return (fmi2Status)fmu_deserialize((bg_fmu *)c, (const unsigned char *)b, n, s,
+                                       "fmi2DeSerializeFMUstate");
+}
 BG_EXPORT fmi2Status fmi2GetDirectionalDerivative(fmi2Component c,
         const fmi2ValueReference u[], size_t nu, const fmi2ValueReference k[], size_t nk,
         const fmi2Real dk[], fmi2Real du[])
 {
-    (void)u; (void)nu; (void)k; (void)nk; (void)dk; (void)du;
-    return fmu_unsupported(c, "fmi2GetDirectionalDerivative");
+    return (fmi2Status)fmu_directional((bg_fmu *)c, u, nu, k, nk, dk, du,
+                                       "fmi2GetDirectionalDerivative");
 }
 
 /* ---- Model Exchange ---- */

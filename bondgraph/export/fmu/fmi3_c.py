@@ -13,9 +13,9 @@ The instance, its value references, the derivatives, get/set of the reals
 and the Co-Simulation step are shared with FMI 2.0
 (:mod:`bondgraph.export.fmu.core_c`); the independent variable ``time``
 takes the value reference after the outputs. What the model does not use
-(integer, boolean, string, binary and clock variables; FMU states,
-directional and adjoint derivatives, variable dependencies, configuration
-mode, clocks, intermediate update, Scheduled Execution) is exported as the
+(integer, boolean, string, binary and clock variables; adjoint
+derivatives, variable dependencies, configuration mode, clocks,
+intermediate update, Scheduled Execution) is exported as the
 standard requires and answers ``fmi3Error`` (a get or set of no variables
 is ``fmi3OK``).
 """
@@ -77,6 +77,8 @@ typedef void (*fmi3UnlockPreemptionCallback)(void);
 /* What the shared core (core_c.py) needs of this interface. */
 #define FMU_CALLBACKS fmi3InstanceEnvironment env; fmi3LogMessageCallback log_message;
 #define FMU_TIME_VR 1
+#define FMU_CALLOC(c, n) calloc(1, (n))
+#define FMU_FREE(c, ptr) free(ptr)
 """
 
 _TEMPLATE = r"""
@@ -292,15 +294,6 @@ BG_EXPORT fmi3Status fmi3SetClock(fmi3Instance inst, const fmi3ValueReference vr
 UNSUPPORTED(fmi3GetNumberOfVariableDependencies, fmi3ValueReference r, size_t *n)
 UNSUPPORTED(fmi3GetVariableDependencies, fmi3ValueReference r, size_t e[],
             fmi3ValueReference k[], size_t ek[], fmi3DependencyKind d[], size_t n)
-UNSUPPORTED(fmi3GetFMUState, fmi3FMUState *s)
-UNSUPPORTED(fmi3SetFMUState, fmi3FMUState s)
-UNSUPPORTED(fmi3FreeFMUState, fmi3FMUState *s)
-UNSUPPORTED(fmi3SerializedFMUStateSize, fmi3FMUState s, size_t *n)
-UNSUPPORTED(fmi3SerializeFMUState, fmi3FMUState s, fmi3Byte b[], size_t n)
-UNSUPPORTED(fmi3DeserializeFMUState, const fmi3Byte b[], size_t n, fmi3FMUState *s)
-UNSUPPORTED(fmi3GetDirectionalDerivative, const fmi3ValueReference u[], size_t nu,
-            const fmi3ValueReference k[], size_t nk, const fmi3Float64 seed[], size_t ns,
-            fmi3Float64 sens[], size_t nsens)
 UNSUPPORTED(fmi3GetAdjointDerivative, const fmi3ValueReference u[], size_t nu,
             const fmi3ValueReference k[], size_t nk, const fmi3Float64 seed[], size_t ns,
             fmi3Float64 sens[], size_t nsens)
@@ -322,6 +315,37 @@ UNSUPPORTED(fmi3SetShiftFraction, const fmi3ValueReference r[], size_t n,
 UNSUPPORTED(fmi3ActivateModelPartition, fmi3ValueReference clock, fmi3Float64 t)
 UNSUPPORTED(fmi3GetOutputDerivatives, const fmi3ValueReference r[], size_t n,
             const fmi3Int32 orders[], fmi3Float64 v[], size_t nv)
+
+BG_EXPORT fmi3Status fmi3GetFMUState(fmi3Instance inst, fmi3FMUState *s)
+{ return (fmi3Status)fmu_get_state((bg_fmu *)inst, s, "fmi3GetFMUState"); }
+BG_EXPORT fmi3Status fmi3SetFMUState(fmi3Instance inst, fmi3FMUState s)
+{ return (fmi3Status)fmu_set_state((bg_fmu *)inst, s, "fmi3SetFMUState"); }
+BG_EXPORT fmi3Status fmi3FreeFMUState(fmi3Instance inst, fmi3FMUState *s)
+{ return (fmi3Status)fmu_free_state((bg_fmu *)inst, s); }
+BG_EXPORT fmi3Status fmi3SerializedFMUStateSize(fmi3Instance inst, fmi3FMUState s, size_t *n)
+{ return (fmi3Status)fmu_state_size((bg_fmu *)inst, s, n, "fmi3SerializedFMUStateSize"); }
+BG_EXPORT fmi3Status fmi3SerializeFMUState(fmi3Instance inst, fmi3FMUState s, fmi3Byte b[],
+                                           size_t n)
+{ return (fmi3Status)fmu_serialize((bg_fmu *)inst, s, b, n, "fmi3SerializeFMUState"); }
+BG_EXPORT fmi3Status fmi3DeserializeFMUState(fmi3Instance inst, const fmi3Byte b[], size_t n,
+                                             fmi3FMUState *s)
+{ return (fmi3Status)fmu_deserialize((bg_fmu *)inst, b, n, s, "fmi3DeserializeFMUState"); }
+
+BG_EXPORT fmi3Status fmi3GetDirectionalDerivative(fmi3Instance inst,
+        const fmi3ValueReference unknowns[], size_t nUnknowns,
+        const fmi3ValueReference knowns[], size_t nKnowns, const fmi3Float64 seed[],
+        size_t nSeed, fmi3Float64 sensitivity[], size_t nSensitivity)
+{
+    AS_C
+    if (c && (nSeed != nKnowns || nSensitivity != nUnknowns)) {    /* scalars only */
+        fmu_log(c, FMU_ERROR, "logStatusError", "fmi3GetDirectionalDerivative: %zu seeds for "
+                "%zu knowns, %zu sensitivities for %zu unknowns; expected one each (all "
+                "variables are scalars)", nSeed, nKnowns, nSensitivity, nUnknowns);
+        return fmi3Error;
+    }
+    return (fmi3Status)fmu_directional(c, unknowns, nUnknowns, knowns, nKnowns, seed,
+                                       sensitivity, "fmi3GetDirectionalDerivative");
+}
 
 BG_EXPORT fmi3Status fmi3EnterConfigurationMode(fmi3Instance inst)
 { return (fmi3Status)fmu_unsupported(inst, "fmi3EnterConfigurationMode"); }
