@@ -183,16 +183,22 @@ def test_dc_motor_input_sensitivities(fmus, tmp_path, version):
     D = np.array([[0.0], [0.0], [1.0], [0.0]])
     for cs in (False, True):
         inst = Instance(path, cs, tmp_path / f"u{cs}")
+        inst.set([4], [V])
         if cs:
             inst.step(0.0, 0.01)                  # a communication point after a step
             x = inst.get([0, 1])
             C[3] = [x[0] / La, x[1] / J]
         else:
             inst.set([0, 1], x)
-        inst.set([4], [V])
         unknowns, knowns = [2, 3, 10, 11, 12, 13], [0, 1, 4]
         full = inst.jacobian(unknowns, knowns)
         np.testing.assert_allclose(full, np.block([[A, B], [C, D]]), rtol=1e-9, atol=1e-10)
+        # The dependencies of ModelStructure are the nonzero pattern.
+        md = fmpy.read_model_description(path)
+        deps = {u.variable.valueReference: sorted(d.valueReference for d in u.dependencies)
+                for u in md.derivatives + md.outputs}
+        assert deps == {r: [k for k, a in zip(knowns, row) if abs(a) > 1e-12]
+                        for r, row in zip(unknowns, full)}
         if not cs:
             np.testing.assert_allclose(full, _fd_columns(inst, unknowns, knowns), rtol=1e-7,
                                        atol=1e-8)
@@ -280,4 +286,31 @@ def test_model_exchange_state_round_trip(fmus, tmp_path, version):
     inst.set_state(s)
     assert inst.get([0, 1, 2, 3, 10, 13]).tobytes() == before.tobytes()
     inst.free_state(s)
+    inst.close()
+
+
+def test_algebraic_loop_derivatives_match_exact_linearisation(tmp_path):
+    # Newton on the loop inside the FMU, no analytic Jacobian: differences along
+    # the seed, against the library's exact linearisation (implicit-function
+    # theorem through the algebraic stage).
+    from bondgraph import C, BondGraph, Input, One, R, Se, Zero, linearize
+    law = lambda f: f**3 + f  # noqa: E731
+    bg = BondGraph("nl")
+    bg.add(Se("src", Input("e")), One("j"), R("R1", law=law), R("R2", law=law), Zero("z"),
+           C("cap", 0.5))
+    for a, b in (("src", "j"), ("j", "R1"), ("j", "R2"), ("j", "z"), ("z", "cap")):
+        bg.connect(a, b)
+    eqs = derive_equations(bg)
+    path = str(tmp_path / "nl.fmu")
+    export_fmu(eqs, path, kind="me", outputs=["f_R1", "H"], fmi_version="3.0")
+    with zipfile.ZipFile(path) as zf:
+        assert "#define FMU_JAC_ANALYTIC 0" in zf.read("sources/nl.c").decode()
+    inst = Instance(path, False, tmp_path / "u")
+    # x: q_cap (0); der (1); input e (2); parameter (3); outputs f_R1 (4), H (5).
+    x0, e = 0.4, 2.0
+    inst.set([0, 2], [x0, e])
+    lin = linearize(eqs, x0=[x0], u0={"e": e}, outputs=["f_R1", "H"])
+    exact = np.block([[lin.A, lin.B], [lin.C, lin.D]])
+    full = inst.jacobian([1, 4, 5], [0, 2])
+    np.testing.assert_allclose(full, exact, rtol=1e-9, atol=1e-12)
     inst.close()

@@ -18,13 +18,14 @@ import zipfile
 from dataclasses import dataclass
 
 from ...exceptions import ExportError, MissingSymbolError, ParameterError
-from ...numeric.ccode import _block, _CPrinter, c_source, c_symbol_table
+from ...numeric.ccode import _block, _CPrinter, _jacobian_kind, c_source, c_symbol_table
 from ...numeric.codegen import check_symbols, safe_identifier
 from ...numeric.integrators import INTEGRATOR_C
 from .description import Variable, model_description
 from .description_fmi3 import build_description_fmi3, model_description_fmi3
 from .fmi2_c import fmi2_source
 from .fmi3_c import fmi3_source
+from .structure import dependencies
 
 __all__ = ["export_fmu", "FMUInfo", "KINDS", "FMI_VERSIONS", "platform_folder"]
 
@@ -242,14 +243,19 @@ def export_fmu(model, path, kind="both", outputs=None, params=None, x0=None, uni
     p_values = [float(values[n]) for n in eqs.parameter_names]
 
     identifier = safe_identifier(eqs.name)
-    model_c = c_source(eqs, prefix="bg", jacobian=True)
+    # The analytic Jacobian where the model gets one (directional derivatives
+    # d(der x)/dx); otherwise none: a finite-difference Jacobian would cost 2n
+    # right-hand sides where a difference along the seed costs two.
+    jac_analytic = _jacobian_kind(eqs, "auto") == "analytic"
+    model_c = c_source(eqs, prefix="bg", jacobian="analytic" if jac_analytic else False)
     outputs_c = _outputs_c(eqs, out_names)
     digest = uuid.uuid5(uuid.NAMESPACE_URL, "bondgraph:" + identifier + ":" + model_c
                         + outputs_c + repr((p_values, x_start, kind, fmi_version)))
     guid = "{" + str(digest) + "}"
     interface = fmi2_source if fmi_version == "2.0" else fmi3_source
     source = (model_c + INTEGRATOR_C
-              + interface(guid, kind, p_values, x_start, outputs_c, len(out_names)))
+              + interface(guid, kind, p_values, x_start, outputs_c, len(out_names),
+                        jac_analytic=jac_analytic))
 
     variables, vr = [], 0
     for i, s in enumerate(eqs.state_names):
@@ -275,6 +281,9 @@ def export_fmu(model, path, kind="both", outputs=None, params=None, x0=None, uni
                                   description="stored energy" if s == "H" else "output"))
         vr += 1
     names = [v.name for v in variables]
+    out_exprs = [eqs.energy if n == "H" else eqs.outputs[n] for n in out_names]
+    deps = dict(zip([f"der({s})" for s in eqs.state_names] + out_names,
+                    dependencies(eqs, list(eqs.rhs) + out_exprs)))
     # FMI 3.0 lists the independent variable "time" beside them.
     taken = names + (["time"] if fmi_version == "3.0" else [])
     dup = sorted({n for n in taken if taken.count(n) > 1})
@@ -292,11 +301,11 @@ def export_fmu(model, path, kind="both", outputs=None, params=None, x0=None, uni
     if fmi_version == "2.0":
         xml = model_description(eqs.name, identifier, guid, variables, kind, tool=tool,
                                 description=description, source_file=f"{identifier}.c",
-                                default_experiment=experiment)
+                                default_experiment=experiment, dependencies=deps)
     else:
         xml = model_description_fmi3(eqs.name, identifier, guid, variables, vr, kind,
                                      tool=tool, description=description,
-                                     default_experiment=experiment)
+                                     default_experiment=experiment, dependencies=deps)
         extra["sources/buildDescription.xml"] = build_description_fmi3(identifier,
                                                                        f"{identifier}.c")
 

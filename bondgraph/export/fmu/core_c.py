@@ -49,6 +49,7 @@ _CORE = r"""
 #define FMU_NP BG_NP
 #define FMU_NY @NY@
 #define FMU_NZ BG_NZ
+#define FMU_JAC_ANALYTIC @JAC_ANALYTIC@
 #define VR_X 0
 #define VR_DX (VR_X + FMU_NX)
 #define VR_U (VR_DX + FMU_NX)
@@ -78,7 +79,7 @@ typedef struct {
     int dx_valid, y_valid;
     double rtol;
     /* d(dx/dt)/dx at the current point (bg_jacobian), kept until a value changes. */
-    double jac[ONE(FMU_NX * FMU_NX)];
+    double jac[FMU_JAC_ANALYTIC ? ONE(FMU_NX * FMU_NX) : 1];
     int jac_valid;
 } bg_fmu;
 
@@ -328,10 +329,12 @@ static int fmu_fd_along(bg_fmu *c, const double *sx, const double *su, double *d
 
 /* sensitivity = J seed, J = d(unknowns)/d(knowns) at the current point.
    Unknowns: state derivatives and outputs; knowns: states and inputs.
-   d(dx/dt)/dx is the model's generated Jacobian (bg_jacobian: analytic, or
-   central differences for models with algebraic unknowns or Max/Min);
-   what depends on the inputs, and the outputs, are central differences
-   along the seed (FMU_FD_STEP). */
+   With an analytic model Jacobian (FMU_JAC_ANALYTIC), d(dx/dt)/dx seed is
+   bg_jacobian times the seed; the rest are central differences along the
+   seed. Models whose Jacobian would itself be central differences (algebraic
+   unknowns, Max/Min, big expressions) take the difference along the whole
+   seed: for a unit seed it is that Jacobian's column, for any seed it costs
+   two right-hand sides instead of 2 NX. */
 static int fmu_directional(bg_fmu *c, const unsigned int unknowns[], size_t n_unknowns,
                            const unsigned int knowns[], size_t n_knowns, const double seed[],
                            double sensitivity[], const char *fn)
@@ -366,6 +369,7 @@ static int fmu_directional(bg_fmu *c, const unsigned int unknowns[], size_t n_un
     /* At the current point: solves the algebraic unknowns (Newton's warm start). */
     if (fmu_derivatives(c) != FMU_OK) return FMU_ERROR;
     int rc = BG_OK;
+#if FMU_JAC_ANALYTIC
     if (want_dx && any_x) {
         if (!c->jac_valid) {
             double z[ONE(FMU_NZ)];
@@ -379,6 +383,9 @@ static int fmu_directional(bg_fmu *c, const unsigned int unknowns[], size_t n_un
     }
     if (!rc && any_u && (want_dx || want_y)) rc = fmu_fd_along(c, NULL, su, ddx, dy);
     if (!rc && any_x && want_y) rc = fmu_fd_along(c, sx, NULL, NULL, dy);
+#else
+    if ((any_x || any_u) && (want_dx || want_y)) rc = fmu_fd_along(c, sx, su, ddx, dy);
+#endif
     if (rc) {
         fmu_log(c, FMU_ERROR, "logStatusError", "%s at t = %g: %s", fn, c->t, fmu_rc_text(rc));
         return FMU_ERROR;
@@ -565,7 +572,8 @@ def fill_template(template, **values):
     return template
 
 
-def core_source(guid, p_defaults, x_start, outputs_c, n_outputs, atol_factor=1e-3):
+def core_source(guid, p_defaults, x_start, outputs_c, n_outputs, atol_factor=1e-3,
+                jac_analytic=False):
     """The shared part of the FMU's C source.
 
     Parameters
@@ -578,7 +586,12 @@ def core_source(guid, p_defaults, x_start, outputs_c, n_outputs, atol_factor=1e-
     n_outputs : int
     atol_factor : float
         Co-Simulation: absolute tolerance = ``atol_factor`` × relative tolerance.
+    jac_analytic : bool
+        The model's C defines an analytic ``bg_jacobian`` (``c_source(...,
+        jacobian="analytic")``); the directional derivatives use it for
+        d(dx/dt)/dx, else central differences along the seed.
     """
     return fill_template(_CORE, NY=int(n_outputs), GUID=guid, P_DEFAULTS=_doubles(p_defaults),
                          X_START=_doubles(x_start), OUTPUTS=outputs_c,
-                         ATOL_FACTOR=repr(float(atol_factor)))
+                         ATOL_FACTOR=repr(float(atol_factor)),
+                         JAC_ANALYTIC=int(bool(jac_analytic)))

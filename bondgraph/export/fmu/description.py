@@ -10,8 +10,11 @@ Variables, in value-reference order (the same order as in the C source,
     parameters      causality="parameter" variability="tunable"     initial="exact"
     outputs         causality="output"    variability="continuous"  initial="calculated"
 
-``ModelStructure`` lists the outputs, the derivatives and, as initial
+``ModelStructure`` lists the outputs and the derivatives, each with the
+states and inputs it depends on (``dependencies``), and, as initial
 unknowns, both (the states are known: their start values are exact).
+The capability flags: FMU state get/set and serialisation, directional
+derivatives.
 
 The root element, units and default experiment are written alike for FMI 3.0
 (:mod:`bondgraph.export.fmu.description_fmi3`).
@@ -20,8 +23,8 @@ The root element, units and default experiment are written alike for FMI 3.0
 import datetime
 import xml.etree.ElementTree as ET
 
-__all__ = ["Variable", "fmt", "model_description", "root_element", "units_and_experiment",
-           "variable_attributes", "xml_text"]
+__all__ = ["Variable", "dependency_attribute", "fmt", "model_description", "root_element",
+           "units_and_experiment", "variable_attributes", "xml_text"]
 
 
 class Variable:
@@ -43,7 +46,7 @@ def fmt(value):
 
 
 def model_description(model_name, identifier, guid, variables, kinds, tool, description="",
-                      source_file=None, default_experiment=None):
+                      source_file=None, default_experiment=None, dependencies=None):
     """The XML text.
 
     Parameters
@@ -58,6 +61,10 @@ def model_description(model_name, identifier, guid, variables, kinds, tool, desc
         Name of the C file shipped under ``sources/``.
     default_experiment : dict, optional
         ``startTime``, ``stopTime``, ``tolerance``.
+    dependencies : dict, optional
+        ``{unknown name: [known names]}`` for the outputs and derivatives
+        (:func:`bondgraph.export.fmu.structure.dependencies`); an unknown
+        not in it depends on all knowns (no ``dependencies`` attribute).
     """
     root = root_element("2.0", model_name, {"guid": guid}, description, tool)
     root.set("numberOfEventIndicators", "0")
@@ -83,20 +90,27 @@ def model_description(model_name, identifier, guid, variables, kinds, tool, desc
     ms = ET.SubElement(root, "ModelStructure")
     outputs = [index[v.name] for v in variables if v.causality == "output"]
     derivs = [index[v.name] for v in variables if v.derivative is not None]
-    if outputs:
-        el = ET.SubElement(ms, "Outputs")
-        for i in outputs:
-            ET.SubElement(el, "Unknown", {"index": str(i)})
-    if derivs:
-        el = ET.SubElement(ms, "Derivatives")
-        for i in derivs:
-            ET.SubElement(el, "Unknown", {"index": str(i)})
+    name_of = {i: n for n, i in index.items()}
+    for tag, refs in (("Outputs", outputs), ("Derivatives", derivs)):
+        if refs:
+            el = ET.SubElement(ms, tag)
+            for i in refs:
+                ET.SubElement(el, "Unknown", {"index": str(i), **dependency_attribute(
+                    dependencies, name_of[i], index)})
     initial = sorted(outputs + derivs)
     if initial:
         el = ET.SubElement(ms, "InitialUnknowns")
         for i in initial:
             ET.SubElement(el, "Unknown", {"index": str(i)})
     return xml_text(root)
+
+
+def dependency_attribute(dependencies, name, ref_of):
+    """``{"dependencies": "..."}`` of the unknown ``name`` (its knowns by
+    ``ref_of``: index in FMI 2.0, value reference in FMI 3.0), or ``{}``."""
+    if not dependencies or name not in dependencies:
+        return {}
+    return {"dependencies": " ".join(str(ref_of[k]) for k in dependencies[name])}
 
 
 def variable_attributes(v, derivative_ref=None):

@@ -10,18 +10,20 @@ state's value reference, and ``ModelStructure`` lists ``<Output>``,
 ``<ContinuousStateDerivative>`` and ``<InitialUnknown>`` (outputs and
 derivatives; the states are known, their start values exact) by value
 reference (FMI 3.0 standard, sections 2.4.7 "Definition of Model Variables"
-and 2.4.8 "Model Structure").
+and 2.4.8 "Model Structure"); outputs and derivatives carry the states and
+inputs they depend on (``dependencies``).
 """
 
 import xml.etree.ElementTree as ET
 
-from .description import root_element, units_and_experiment, variable_attributes, xml_text
+from .description import (dependency_attribute, root_element, units_and_experiment,
+                          variable_attributes, xml_text)
 
 __all__ = ["model_description_fmi3", "build_description_fmi3"]
 
 
 def model_description_fmi3(model_name, identifier, token, variables, time_vr, kinds, tool,
-                           description="", default_experiment=None):
+                           description="", default_experiment=None, dependencies=None):
     """The XML text.
 
     Parameters
@@ -37,6 +39,9 @@ def model_description_fmi3(model_name, identifier, token, variables, time_vr, ki
         ``generationTool``.
     default_experiment : dict, optional
         ``startTime``, ``stopTime``, ``tolerance``.
+    dependencies : dict, optional
+        ``{unknown name: [known names]}`` of the outputs and derivatives (see
+        :func:`~bondgraph.export.fmu.description.model_description`).
     """
     root = root_element("3.0", model_name, {"instantiationToken": token}, description, tool)
     # FMU state (serialisable) and directional derivatives; no events, no
@@ -63,10 +68,13 @@ def model_description_fmi3(model_name, identifier, token, variables, time_vr, ki
     ms = ET.SubElement(root, "ModelStructure")
     outputs = [v.vr for v in variables if v.causality == "output"]
     derivs = [v.vr for v in variables if v.derivative is not None]
-    for tag, refs in (("Output", outputs), ("ContinuousStateDerivative", derivs),
-                      ("InitialUnknown", sorted(outputs + derivs))):
+    name_of = {v.vr: v.name for v in variables}
+    for tag, refs, deps in (("Output", outputs, dependencies),
+                            ("ContinuousStateDerivative", derivs, dependencies),
+                            ("InitialUnknown", sorted(outputs + derivs), None)):
         for r in refs:
-            ET.SubElement(ms, tag, {"valueReference": str(r)})
+            ET.SubElement(ms, tag, {"valueReference": str(r),
+                                    **dependency_attribute(deps, name_of[r], vr_of)})
     return xml_text(root)
 
 
