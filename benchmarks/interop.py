@@ -11,6 +11,12 @@ Printed side by side in one run:
   mass-spring-damper, the DC motor and Case 1, and the largest relative
   difference, over all states, of FMPy's run of each FMU (Co-Simulation and
   Model Exchange) against the library's own simulation (both at rtol 1e-10);
+* FMU directional derivatives (FMI 2.0 Model Exchange, through FMPy): the
+  full Jacobian of the derivatives and outputs by directional derivatives
+  (one call per state) against central differences of the FMU's own
+  derivatives (two set/get per state), both against the exact
+  linearisation; for the DC motor (analytic model Jacobian) and Case 1
+  (differences along the seed inside the FMU);
 * the Campbell diagram: seconds per speed.
 
     PYTHONPATH=. python benchmarks/interop.py [--quick]
@@ -104,6 +110,69 @@ def _worst_difference(path, kind, eqs, num, t_end):
     return worst
 
 
+def directional_derivatives(cache):
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Model
+    from bondgraph.export.fmu import export_fmu
+    from models.demo import dc_motor
+    from models.drillstring import load
+    _, eqs1, _ = load(cache_root=cache)
+    motor = derive_equations(dc_motor(V=None))
+    cases = [("DC motor", motor, ["omega", "current", "e_La", "H"],
+              np.array([0.2, 0.003]), {"V": 12.0}),
+             ("Case 1 drill string", eqs1, ["H"], case1_point(eqs1), {})]
+    print("\nFMU directional derivatives (FMI 2.0 ME, FMPy): Jacobian of [der x; y] by x, u")
+    print(f"  {'model':<22}{'n':>4}{'dd [ms]':>10}{'fd [ms]':>10}{'dd/fd':>7}"
+          f"{'dd err':>10}{'fd err':>10}")
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, eqs, outs, x, u in cases:
+            path = os.path.join(tmp, "m.fmu")
+            export_fmu(eqs, path, kind="me", outputs=outs)
+            md = read_model_description(path)
+            fmu = FMU2Model(guid=md.guid, unzipDirectory=extract(path, os.path.join(tmp, "u")),
+                            modelIdentifier=md.modelExchange.modelIdentifier, instanceName="b")
+            fmu.instantiate()
+            fmu.setupExperiment(startTime=0.0)
+            fmu.enterInitializationMode()
+            fmu.exitInitializationMode()
+            fmu.enterContinuousTimeMode()
+            nx, nu = len(eqs.states), len(eqs.inputs)
+            vr_u = [2 * nx + i for i in range(nu)]
+            fmu.setReal(list(range(nx)) + vr_u, list(x) + [u[n] for n in eqs.input_names])
+            y0 = 2 * nx + nu + len(eqs.parameters)
+            unknowns = list(range(nx, 2 * nx)) + list(range(y0, y0 + len(outs)))
+            knowns = list(range(nx)) + vr_u
+            lin = linearize(eqs, x0=x, u0=u, outputs=outs)
+            exact = np.block([[lin.A, lin.B], [lin.C, lin.D]])
+            reps = 5
+            t0 = time.perf_counter()
+            for _ in range(reps):
+                fmu.setReal([0], [x[0]])        # a new point: the FMU's caches are stale
+                dd = np.column_stack([fmu.getDirectionalDerivative(unknowns, [k], [1.0])
+                                      for k in knowns])
+            t_dd = (time.perf_counter() - t0) / reps
+            t0 = time.perf_counter()
+            w = np.array(fmu.getReal(knowns))
+            for _ in range(reps):
+                fd = np.empty_like(dd)
+                for j, k in enumerate(knowns):
+                    h = 1e-6 * max(1.0, abs(w[j]))
+                    fmu.setReal([k], [w[j] + h])
+                    fp = np.array(fmu.getReal(unknowns))
+                    fmu.setReal([k], [w[j] - h])
+                    fm = np.array(fmu.getReal(unknowns))
+                    fmu.setReal([k], [w[j]])
+                    fd[:, j] = (fp - fm) / (2 * h)
+            t_fd = (time.perf_counter() - t0) / reps
+            fmu.terminate()
+            fmu.freeInstance()
+            scale = np.maximum(np.abs(exact).max(axis=1, keepdims=True), 1e-300)
+            err = lambda J: np.max(np.abs(J - exact) / scale)  # noqa: E731
+            print(f"  {name:<22}{len(knowns):4d}{t_dd * 1e3:10.2f}{t_fd * 1e3:10.2f}"
+                  f"{t_dd / t_fd:7.2f}{err(dd):10.1e}{err(fd):10.1e}")
+    print("  (err: largest row-scaled difference from the exact linearisation)")
+
+
 def campbell_cost(eqs, quick):
     from models.campbell import campbell
     speeds = np.linspace(0.0, 20.0, 5 if quick else 21)
@@ -123,6 +192,7 @@ def main():
     with tempfile.TemporaryDirectory(prefix="bg-interop-bench-") as cache:
         eqs = linearisation(cache)
         fmu_agreement(cache, args.quick)
+        directional_derivatives(cache)
         campbell_cost(eqs, args.quick)
 
 

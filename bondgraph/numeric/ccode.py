@@ -279,12 +279,12 @@ def _jacobian_kind(eqs, jacobian):
     # SymPy differentiates Max/Min/Piecewise slowly (the drill string's wall
     # contact: 30 s) and big trees superlinearly; such models get the
     # finite-difference Jacobian, which costs 2n compiled right-hand sides.
-    size = 0
-    for e in exprs:
-        e = sympy.sympify(e)
-        if e.has(sympy.Max, sympy.Min, sympy.Piecewise):
-            return "fd"
-        size += sum(1 for _ in sympy.preorder_traversal(e))
+    # (All expressions are searched for Max/Min/Piecewise before any is
+    # counted: counting the nodes is the slow part, 0.3 s on the drill string.)
+    exprs = [sympy.sympify(e) for e in exprs]
+    if any(e.has(sympy.Max, sympy.Min, sympy.Piecewise) for e in exprs):
+        return "fd"
+    size = sum(1 for e in exprs for _ in sympy.preorder_traversal(e))
     return "analytic" if size <= 20000 else "fd"
 
 
