@@ -137,6 +137,9 @@ def test_msd_directional_derivatives(fmus, tmp_path, version):
     flag = "providesDirectionalDerivatives" if version == "3.0" else \
         "providesDirectionalDerivative"
     assert xml.count(f'{flag}="true"') == 2
+    # An explicit model: every block of the derivatives exact (no differences).
+    with zipfile.ZipFile(path) as zf:
+        assert "#define FMU_EXACT_PARTIALS 1" in zf.read("sources/msd.c").decode()
     log = []
     inst = Instance(path, False, tmp_path / "u", log)
     # States (0, 1) = (p_mass, q_spring); der (2, 3); outputs x (8), H (9).
@@ -148,14 +151,14 @@ def test_msd_directional_derivatives(fmus, tmp_path, version):
         A = inst.jacobian([2, 3], [0, 1])
         np.testing.assert_allclose(A, [[-R / I, -1 / C], [1 / I, 0.0]], rtol=1e-14, atol=0)
         Cy = inst.jacobian([8, 9], [0, 1])
-        np.testing.assert_allclose(Cy, [[0.0, 1.0], [p / I, q / C]], rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose(Cy, [[0.0, 1.0], [p / I, q / C]], rtol=1e-14, atol=0)
         np.testing.assert_allclose(np.vstack([A, Cy]),
                                    _fd_columns(inst, [2, 3, 8, 9], [0, 1]), rtol=1e-7,
                                    atol=1e-9)
         # The seed vector: J s, in any order of unknowns and knowns.
         s = np.array([2.0, -0.5])
         np.testing.assert_allclose(inst.dd([9, 3, 2], [1, 0], s[::-1]),
-                                   (np.vstack([Cy[1], A[1], A[0]]) @ s), rtol=1e-9)
+                                   (np.vstack([Cy[1], A[1], A[0]]) @ s), rtol=1e-14)
     # Only state derivatives and outputs are unknowns, states and inputs knowns.
     with pytest.raises(FMICallException):
         inst.dd([2], [4], [1.0])
@@ -192,7 +195,7 @@ def test_dc_motor_input_sensitivities(fmus, tmp_path, version):
             inst.set([0, 1], x)
         unknowns, knowns = [2, 3, 10, 11, 12, 13], [0, 1, 4]
         full = inst.jacobian(unknowns, knowns)
-        np.testing.assert_allclose(full, np.block([[A, B], [C, D]]), rtol=1e-9, atol=1e-10)
+        np.testing.assert_allclose(full, np.block([[A, B], [C, D]]), rtol=1e-14, atol=0)
         # The dependencies of ModelStructure are the nonzero pattern.
         md = fmpy.read_model_description(path)
         deps = {u.variable.valueReference: sorted(d.valueReference for d in u.dependencies)
@@ -313,4 +316,39 @@ def test_algebraic_loop_derivatives_match_exact_linearisation(tmp_path):
     exact = np.block([[lin.A, lin.B], [lin.C, lin.D]])
     full = inst.jacobian([1, 4, 5], [0, 2])
     np.testing.assert_allclose(full, exact, rtol=1e-9, atol=1e-12)
+    inst.close()
+
+
+def test_mass_matrix_model_derivatives_match_exact_linearisation(tmp_path):
+    # The cart pendulum (Lagrangian IC-field, M(θ) v = p): the analytic
+    # Jacobian through the mass-matrix stage for d(der x)/dx, differences
+    # along the seed for the input and the energy; against `linearize`.
+    import sympy
+    from bondgraph import BondGraph, ICField, Input, Se, linearize
+    Mc, m, l, g = sympy.symbols("M m l g", positive=True)
+    field = ICField("cp", ["x", "theta"],
+                    mass_matrix=lambda q: [[Mc + m, m * l * sympy.cos(q[1])],
+                                           [m * l * sympy.cos(q[1]), m * l**2]],
+                    potential=lambda q: -m * g * l * sympy.cos(q[1]))
+    bg = BondGraph("cart_pendulum")
+    bg.add(field, Se("F", Input("F")), Se("hinge", 0))
+    bg.connect("F", "cp.x")
+    bg.connect("hinge", "cp.theta")
+    eqs = derive_equations(bg)
+    params = {"M": 1.5, "m": 0.4, "l": 0.7, "g": 9.81}
+    path = str(tmp_path / "cp.fmu")
+    export_fmu(eqs, path, kind="me", outputs=["H"], params=params, fmi_version="2.0")
+    with zipfile.ZipFile(path) as zf:
+        src = zf.read("sources/cart_pendulum.c").decode()
+    assert "#define FMU_JAC_ANALYTIC 1" in src and "#define FMU_EXACT_PARTIALS 0" in src
+    inst = Instance(path, False, tmp_path / "u")
+    nx = len(eqs.states)
+    x, F = np.array([0.2, 0.9, 0.5, -0.3]), 0.7
+    vr_u, vr_h = 2 * nx, 2 * nx + 1 + len(eqs.parameters)
+    inst.set(list(range(nx)) + [vr_u], list(x) + [F])
+    lin = linearize(eqs, x, u0=[F], params=params, outputs=["H"])
+    exact = np.block([[lin.A, lin.B], [lin.C, lin.D]])
+    full = inst.jacobian(list(range(nx, 2 * nx)) + [vr_h], list(range(nx)) + [vr_u])
+    np.testing.assert_allclose(full[:nx, :nx], lin.A, rtol=1e-13, atol=1e-14)
+    np.testing.assert_allclose(full, exact, rtol=1e-9, atol=1e-11)
     inst.close()

@@ -25,6 +25,7 @@ from .description import Variable, model_description
 from .description_fmi3 import build_description_fmi3, model_description_fmi3
 from .fmi2_c import fmi2_source
 from .fmi3_c import fmi3_source
+from .partials_c import exact_partials, partials_c
 from .structure import dependencies
 
 __all__ = ["export_fmu", "FMUInfo", "KINDS", "FMI_VERSIONS", "platform_folder"]
@@ -249,13 +250,17 @@ def export_fmu(model, path, kind="both", outputs=None, params=None, x0=None, uni
     jac_analytic = _jacobian_kind(eqs, "auto") == "analytic"
     model_c = c_source(eqs, prefix="bg", jacobian="analytic" if jac_analytic else False)
     outputs_c = _outputs_c(eqs, out_names)
+    out_exprs = [eqs.energy if n == "H" else eqs.outputs[n] for n in out_names]
+    # Explicit models: the inputs' and outputs' partial derivatives exact too.
+    partials = partials_c(eqs, out_exprs) if exact_partials(eqs, jac_analytic) else None
     digest = uuid.uuid5(uuid.NAMESPACE_URL, "bondgraph:" + identifier + ":" + model_c
-                        + outputs_c + repr((p_values, x_start, kind, fmi_version)))
+                        + outputs_c + (partials or "")
+                        + repr((p_values, x_start, kind, fmi_version)))
     guid = "{" + str(digest) + "}"
     interface = fmi2_source if fmi_version == "2.0" else fmi3_source
     source = (model_c + INTEGRATOR_C
               + interface(guid, kind, p_values, x_start, outputs_c, len(out_names),
-                        jac_analytic=jac_analytic))
+                        jac_analytic=jac_analytic, partials_c=partials))
 
     variables, vr = [], 0
     for i, s in enumerate(eqs.state_names):
@@ -281,7 +286,6 @@ def export_fmu(model, path, kind="both", outputs=None, params=None, x0=None, uni
                                   description="stored energy" if s == "H" else "output"))
         vr += 1
     names = [v.name for v in variables]
-    out_exprs = [eqs.energy if n == "H" else eqs.outputs[n] for n in out_names]
     deps = dict(zip([f"der({s})" for s in eqs.state_names] + out_names,
                     dependencies(eqs, list(eqs.rhs) + out_exprs)))
     # FMI 3.0 lists the independent variable "time" beside them.

@@ -50,6 +50,7 @@ _CORE = r"""
 #define FMU_NY @NY@
 #define FMU_NZ BG_NZ
 #define FMU_JAC_ANALYTIC @JAC_ANALYTIC@
+#define FMU_EXACT_PARTIALS @EXACT@
 #define VR_X 0
 #define VR_DX (VR_X + FMU_NX)
 #define VR_U (VR_DX + FMU_NX)
@@ -63,6 +64,8 @@ static const double FMU_P_DEFAULT[ONE(FMU_NP)] = {@P_DEFAULTS@};
 static const double FMU_X_START[ONE(FMU_NX)] = {@X_START@};
 
 @OUTPUTS@
+
+@PARTIALS@
 
 typedef enum { M_INSTANTIATED, M_INIT, M_EVENT, M_CONTINUOUS, M_STEP, M_TERMINATED,
                M_ERROR } bg_mode;
@@ -80,6 +83,10 @@ typedef struct {
     double rtol;
     /* d(dx/dt)/dx at the current point (bg_jacobian), kept until a value changes. */
     double jac[FMU_JAC_ANALYTIC ? ONE(FMU_NX * FMU_NX) : 1];
+    /* and, for explicit models, d(dx/dt)/du, dy/dx, dy/du (bg_fmu_partials) */
+    double pB[FMU_EXACT_PARTIALS ? ONE(FMU_NX * FMU_NU) : 1];
+    double pC[FMU_EXACT_PARTIALS ? ONE(FMU_NY * FMU_NX) : 1];
+    double pD[FMU_EXACT_PARTIALS ? ONE(FMU_NY * FMU_NU) : 1];
     int jac_valid;
 } bg_fmu;
 
@@ -329,9 +336,11 @@ static int fmu_fd_along(bg_fmu *c, const double *sx, const double *su, double *d
 
 /* sensitivity = J seed, J = d(unknowns)/d(knowns) at the current point.
    Unknowns: state derivatives and outputs; knowns: states and inputs.
-   With an analytic model Jacobian (FMU_JAC_ANALYTIC), d(dx/dt)/dx seed is
-   bg_jacobian times the seed; the rest are central differences along the
-   seed. Models whose Jacobian would itself be central differences (algebraic
+   Explicit models (FMU_EXACT_PARTIALS: no mass matrix, no algebraic loop,
+   analytic Jacobian) have every block exact: bg_jacobian and
+   bg_fmu_partials, computed once per point. With an analytic model
+   Jacobian only (FMU_JAC_ANALYTIC), d(dx/dt)/dx seed is bg_jacobian times
+   the seed; the rest are central differences along the seed. Models whose Jacobian would itself be central differences (algebraic
    unknowns, Max/Min, big expressions) take the difference along the whole
    seed: for a unit seed it is that Jacobian's column, for any seed it costs
    two right-hand sides instead of 2 NX. */
@@ -369,7 +378,26 @@ static int fmu_directional(bg_fmu *c, const unsigned int unknowns[], size_t n_un
     /* At the current point: solves the algebraic unknowns (Newton's warm start). */
     if (fmu_derivatives(c) != FMU_OK) return FMU_ERROR;
     int rc = BG_OK;
-#if FMU_JAC_ANALYTIC
+#if FMU_EXACT_PARTIALS
+    if (!c->jac_valid) {
+        double z[ONE(FMU_NZ)];
+        memcpy(z, c->z, sizeof z);
+        rc = bg_jacobian(c->t, c->x, c->u, c->p, z, c->jac);
+        if (!rc) rc = bg_fmu_partials(c->t, c->x, c->u, c->p, c->pB, c->pC, c->pD);
+        c->jac_valid = rc == BG_OK;
+    }
+    if (!rc) {
+        for (int i = 0; i < FMU_NX; ++i) {
+            for (int j = 0; j < FMU_NX; ++j) ddx[i] += c->jac[i * FMU_NX + j] * sx[j];
+            for (int j = 0; j < FMU_NU; ++j) ddx[i] += c->pB[i * FMU_NU + j] * su[j];
+        }
+        for (int i = 0; i < FMU_NY; ++i) {
+            for (int j = 0; j < FMU_NX; ++j) dy[i] += c->pC[i * FMU_NX + j] * sx[j];
+            for (int j = 0; j < FMU_NU; ++j) dy[i] += c->pD[i * FMU_NU + j] * su[j];
+        }
+    }
+    (void)any_x; (void)any_u; (void)want_dx; (void)want_y; (void)fmu_fd_along;
+#elif FMU_JAC_ANALYTIC
     if (want_dx && any_x) {
         if (!c->jac_valid) {
             double z[ONE(FMU_NZ)];
@@ -573,7 +601,7 @@ def fill_template(template, **values):
 
 
 def core_source(guid, p_defaults, x_start, outputs_c, n_outputs, atol_factor=1e-3,
-                jac_analytic=False):
+                jac_analytic=False, partials_c=None):
     """The shared part of the FMU's C source.
 
     Parameters
@@ -590,8 +618,13 @@ def core_source(guid, p_defaults, x_start, outputs_c, n_outputs, atol_factor=1e-
         The model's C defines an analytic ``bg_jacobian`` (``c_source(...,
         jacobian="analytic")``); the directional derivatives use it for
         d(dx/dt)/dx, else central differences along the seed.
+    partials_c : str, optional
+        C source defining ``static int bg_fmu_partials(t, x, u, p, B, C, D)``
+        (:func:`bondgraph.export.fmu.partials_c.partials_c`; needs
+        ``jac_analytic``): every block of the directional derivatives exact.
     """
     return fill_template(_CORE, NY=int(n_outputs), GUID=guid, P_DEFAULTS=_doubles(p_defaults),
                          X_START=_doubles(x_start), OUTPUTS=outputs_c,
                          ATOL_FACTOR=repr(float(atol_factor)),
-                         JAC_ANALYTIC=int(bool(jac_analytic)))
+                         JAC_ANALYTIC=int(bool(jac_analytic)),
+                         EXACT=int(partials_c is not None), PARTIALS=partials_c or "")

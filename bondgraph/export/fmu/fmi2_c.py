@@ -359,7 +359,7 @@ BG_EXPORT fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s
 
 
 def fmi2_source(guid, kinds, p_defaults, x_start, outputs_c, n_outputs, atol_factor=1e-3,
-                jac_analytic=False):
+                jac_analytic=False, partials_c=None):
     """The FMI 2.0 part of the FMU's C source (declarations, the shared core,
     the interface).
 
@@ -367,12 +367,12 @@ def fmi2_source(guid, kinds, p_defaults, x_start, outputs_c, n_outputs, atol_fac
     ----------
     guid : str
     kinds : {"me", "cs", "both"}
-    p_defaults, x_start, outputs_c, n_outputs, atol_factor, jac_analytic
+    p_defaults, x_start, outputs_c, n_outputs, atol_factor, jac_analytic, partials_c
         See :func:`bondgraph.export.fmu.core_c.core_source`.
     """
     refused = {"me": "type != fmi2ModelExchange", "cs": "type != fmi2CoSimulation",
                "both": "0"}[kinds]
     return (FMI2_DECLARATIONS
             + core_source(guid, p_defaults, x_start, outputs_c, n_outputs, atol_factor,
-                          jac_analytic)
+                          jac_analytic, partials_c)
             + fill_template(_TEMPLATE, TYPE_REFUSED=refused))

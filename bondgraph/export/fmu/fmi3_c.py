@@ -472,7 +472,7 @@ BG_EXPORT fmi3Status fmi3DoStep(fmi3Instance inst, fmi3Float64 t, fmi3Float64 h,
 
 
 def fmi3_source(token, kinds, p_defaults, x_start, outputs_c, n_outputs, atol_factor=1e-3,
-                jac_analytic=False):
+                jac_analytic=False, partials_c=None):
     """The FMI 3.0 part of the FMU's C source (declarations, the shared core,
     the interface).
 
@@ -481,11 +481,11 @@ def fmi3_source(token, kinds, p_defaults, x_start, outputs_c, n_outputs, atol_fa
     token : str
         The ``instantiationToken``.
     kinds : {"me", "cs", "both"}
-    p_defaults, x_start, outputs_c, n_outputs, atol_factor, jac_analytic
+    p_defaults, x_start, outputs_c, n_outputs, atol_factor, jac_analytic, partials_c
         See :func:`bondgraph.export.fmu.core_c.core_source`.
     """
     return (FMI3_DECLARATIONS
             + core_source(token, p_defaults, x_start, outputs_c, n_outputs, atol_factor,
-                          jac_analytic)
+                          jac_analytic, partials_c)
             + fill_template(_TEMPLATE, ME_REFUSED=int(kinds == "cs"),
                             CS_REFUSED=int(kinds == "me")))
