@@ -30,6 +30,10 @@ def fmus(tmp_path_factory):
     for version in VERSIONS:
         out["msd", version] = str(root / f"msd{version}.fmu")
         export_fmu(m, out["msd", version], kind="both", fmi_version=version)
+        # The same model with another start value: another FMU (token).
+        out["msd'", version] = str(root / f"msd_other{version}.fmu")
+        export_fmu(m, out["msd'", version], kind="both", fmi_version=version,
+                   params={"C_spring": 0.5})
         out["motor", version] = str(root / f"motor{version}.fmu")
         export_fmu(motor, out["motor", version], kind="both", fmi_version=version,
                    outputs=["omega", "current", "e_La", "H"])
@@ -257,13 +261,16 @@ def test_foreign_or_damaged_state_refused(fmus, tmp_path, version):
         inst.deserialize(theirs)
     assert log[-1].decode() == (f"{fn}: the FMU state has {len(theirs)} bytes; this FMU's "
                                 f"have {len(ours)}")
-    # Same size, another FMU's token (a second export with other start values
-    # would have one): refused by the token.
-    md = fmpy.read_model_description(fmus["msd", version])
-    forged = ours.replace(md.guid.encode(), b"{" + b"0" * (len(md.guid) - 2) + b"}")
+    # Same layout and size, another FMU: refused by the instantiation token.
+    other = Instance(fmus["msd'", version], True, tmp_path / "o2", log)
+    theirs = other.serialize(other.get_state())
+    other.close()
+    assert len(theirs) == len(ours)
     with pytest.raises(FMICallException):
-        inst.deserialize(forged)
-    assert log[-1].decode().startswith(f"{fn}: the FMU state belongs to another FMU")
+        inst.deserialize(theirs)
+    md = fmpy.read_model_description(fmus["msd'", version])
+    assert log[-1].decode().startswith(f"{fn}: the FMU state belongs to another FMU "
+                                       f"(instantiation token {md.guid}; this FMU's is ")
     with pytest.raises(FMICallException):
         inst.deserialize(b"\0" * len(ours))
     assert "not an FMU state of a bondgraph FMU" in log[-1].decode()
