@@ -189,9 +189,12 @@ class CampbellDiagram:
                      "damped_frequency_rad_s\n")
             for i, w in enumerate(self.speeds):
                 for k in range(self.natural_frequency.shape[1]):
-                    fh.write(f"{w!r},{k},{self.groups[i, k]},"
-                             f"{self.natural_frequency[i, k]!r},{self.damping_ratio[i, k]!r},"
-                             f"{self.damped_frequency[i, k]!r}\n")
+                    # repr of a Python float: the shortest round-trip digits
+                    # (a numpy scalar's repr is "np.float64(...)" under numpy 2).
+                    values = (w, self.natural_frequency[i, k], self.damping_ratio[i, k],
+                              self.damped_frequency[i, k])
+                    w_, wn, zeta, wd = (repr(float(v)) for v in values)
+                    fh.write(f"{w_},{k},{self.groups[i, k]},{wn},{zeta},{wd}\n")
         return path
 
     def plot(self, path=None, title="Campbell diagram", max_frequency=None):

@@ -100,4 +100,10 @@ def test_campbell_example_writes_table_and_figure(tmp_path):
     rows = (tmp_path / "campbell.csv").read_text().splitlines()
     assert rows[0].startswith("speed_rad_s,mode,group")
     assert len(rows) > 2 * 10
+    # Every field but the group is a plain number (not "np.float64(...)").
+    fields = [row.split(",") for row in rows[1:]]
+    speeds = sorted({float(f[0]) for f in fields})
+    assert speeds == [0.0, 5.0]
+    numbers = np.array([[float(x) for x in f[3:]] for f in fields])
+    assert numbers.shape == (len(fields), 3)
     assert (tmp_path / "campbell.png").stat().st_size > 0
