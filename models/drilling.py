@@ -332,6 +332,13 @@ def load(backend="auto", use_cache=True, cache_root=None, jacobian="fd1", **opti
                        else None)
     case = got.payload
     case.options = dict(o)
+    if float(o["wob"]) != case.loads.wob:
+        # The weight on bit is a parameter, not in the cache key: a model
+        # built (or cached) at another WOB gets this one's equilibrium and the
+        # refusals the build makes (above the buoyed weight, buckling; note D2).
+        from components.drillstring.equilibrium import axial_loads, refuse_buckled
+        case.loads = axial_loads(case.layout, float(o["wob"]))
+        refuse_buckled(case.loads, case.buckling, n_x=o["n_x"])
     load.last = dict(from_cache=got.from_cache, seconds=dict(got.seconds), total=got.total,
                      backend=got.backend, library_from_cache=got.library_from_cache)
     return case, got.equations, got.numeric

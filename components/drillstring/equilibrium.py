@@ -35,7 +35,7 @@ from .section import ParameterError
 # cached drilling model's payload holds AxialLoads, and loading it must not
 # import SciPy.
 
-__all__ = ["AxialLoads", "axial_loads", "BucklingError", "check_buckling",
+__all__ = ["AxialLoads", "axial_loads", "BucklingError", "check_buckling", "refuse_buckled",
            "frequencies_by_direction"]
 
 
@@ -145,6 +145,34 @@ def check_buckling(energy, loads: AxialLoads, stabilisers=(), elements=400):
         F1 = energy.tip_slope_gram()[:n, :n]
         vals = eigh(Kw, F1, eigvals_only=True)
         model_critical = float(vals[vals > 0].min()) if np.any(vals > 0) else 0.0
+    checked = dict(critical_bit_load=float(critical), critical_bit_load_model=model_critical,
+                   supports=supports)
+    refuse_buckled(loads, checked, n_x=n)
+    return checked
+
+
+def refuse_buckled(loads: AxialLoads, checked: dict, n_x: int | None = None) -> None:
+    """Refuse ``loads.wob`` above the critical bit loads found by :func:`check_buckling`.
+
+    Parameters
+    ----------
+    loads : AxialLoads
+        The equilibrium at the weight on bit to check.
+    checked : dict
+        What :func:`check_buckling` returned for this string (its critical
+        loads [N] do not depend on the weight on bit): a cached model checks a
+        new weight on bit against it without the eigenproblems.
+    n_x : int, optional
+        Number of lateral modes, for the message.
+
+    Raises
+    ------
+    BucklingError
+        ``loads.wob`` above either critical load.
+    """
+    layout = loads.layout
+    critical, model_critical = checked["critical_bit_load"], checked["critical_bit_load_model"]
+    stabilisers = [z for z in checked["supports"] if z != float(layout.L)]
     compressed = [s.name for s, a, b in zip(layout.sections, layout.depths[:-1],
                                              layout.depths[1:]) if b > loads.neutral_point]
     where = (f"the compressed part runs from the neutral point at z = "
@@ -153,16 +181,14 @@ def check_buckling(energy, loads: AxialLoads, stabilisers=(), elements=400):
     if loads.wob > critical:
         raise BucklingError(
             f"the string buckles under wob = {loads.wob / 1e3:.1f} kN: its critical bit load "
-            f"with lateral supports at the bit and at {list(stabilisers) or 'no stabilisers'} "
+            f"with lateral supports at the bit and at {stabilisers or 'no stabilisers'} "
             f"is {critical / 1e3:.1f} kN; {where}. Lower wob, add stabilisers or use "
             f"stiffer drill collars")
     if loads.wob > model_critical:
         raise BucklingError(
             f"the modal model buckles under wob = {loads.wob / 1e3:.1f} kN: its own critical "
-            f"bit load with n_x = {n} lateral modes is {model_critical / 1e3:.1f} kN; "
+            f"bit load with n_x = {n_x} lateral modes is {model_critical / 1e3:.1f} kN; "
             f"{where}")
-    return dict(critical_bit_load=float(critical), critical_bit_load_model=model_critical,
-                supports=supports)
 
 
 def frequencies_by_direction(energy, mass, wob=0.0, axial_stiffness=0.0, count=4):

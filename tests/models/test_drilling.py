@@ -175,3 +175,27 @@ def test_bad_options_are_refused_by_name(options, match):
     from bondgraph.exceptions import ParameterError
     with pytest.raises(ParameterError, match=match):
         drilling.build(**options)
+
+
+def test_a_cached_model_at_another_wob_gets_its_equilibrium_and_refusals(vw):
+    """The weight on bit is a parameter (not in the cache key): loading the
+    built model at another WOB recomputes the equilibrium and refuses what
+    :func:`drilling.build` refuses, with the critical load of the build."""
+    from components.drillstring.equilibrium import BucklingError
+    from bondgraph.exceptions import ParameterError
+    case0 = vw[0]
+    W, critical = case0.loads.buoyed_weight, case0.buckling["critical_bit_load"]
+    case = drilling.load(wob=50e3)[0]
+    assert case.loads.wob == 50e3
+    assert case.loads.hook_load == pytest.approx(W - 50e3, rel=1e-15)
+    # Both neutral points lie in the collars (buoyed weight w per length): a
+    # lighter WOB moves the neutral point down, towards the bit, by ΔWOB / w.
+    w = case.layout.buoyed_weight_per_length[-1]
+    assert case.loads.neutral_section == case0.loads.neutral_section == "drill collars"
+    assert case.loads.neutral_point - case0.loads.neutral_point == pytest.approx(
+        (case0.loads.wob - 50e3) / w, rel=1e-12)
+    with pytest.raises(BucklingError, match=rf"buckles under wob = 200.0 kN: .* is "
+                                            rf"{critical / 1e3:.1f} kN"):
+        drilling.load(wob=200e3)
+    with pytest.raises(ParameterError, match=r"wob=2e\+06 N is above the string's buoyed"):
+        drilling.load(wob=2e6)
