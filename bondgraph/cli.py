@@ -9,7 +9,7 @@
     bondgraph sweep MODEL --grid NAME=START:STOP:COUNT ... --out DIR   (bondgraph.sweep.command)
     bondgraph fmu MODEL -o FILE.fmu [--kind me|cs|both] [--fmi 2.0|3.0]
 
-``CASE`` is a registered case study (``case1``, ``case2``, ``case3``), a
+``CASE`` is a registered case study (``case1``, ``case2``, ``case3``, ``drilling``), a
 ``module:function`` factory or a model file; ``MODEL`` is a model file
 (``*.json``, see :mod:`bondgraph.export.json_model`), a registered case (its
 ``build()``) or a ``module:function`` factory returning a BondGraph.
@@ -571,7 +571,8 @@ def _parser():
                 description="Bond-graph models: run case studies, check causality, print "
                             "state equations, draw graphs.",
                 epilog="MODEL is a model file (*.json), a registered case (case1, case2, "
-                       "case3) or a module:function factory returning a BondGraph.")
+                       "case3, drilling) or a module:function factory returning a "
+                       "BondGraph.")
     p.add_argument("--version", action="version",
                    version=f"bondgraph {__version__} (Python {sys.version.split()[0]})",
                    help="print the version and exit")
@@ -586,8 +587,8 @@ def _parser():
                                    "its defaults (--set t_end=.., points=.., method=.., "
                                    "parameter, state or input values) and write states.csv "
                                    "and states.png.")
-    r.add_argument("case", metavar="CASE", help="case1, case2, case3, module:function or a "
-                                                "model file")
+    r.add_argument("case", metavar="CASE", help="case1, case2, case3, drilling, "
+                                                "module:function or a model file")
     r.add_argument("--out", metavar="DIR", help="output directory (default out/<name>)")
     r.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
     r.set_defaults(func=_cmd_run)

@@ -45,6 +45,15 @@ def test_every_command_has_help(command, capsys):
     assert f"usage: bondgraph {command[0]}" in out
 
 
+def test_help_names_every_registered_case(capsys):
+    from models import CASES
+    _, top, _ = call(["--help"], capsys)
+    _, run, _ = call(["run", "--help"], capsys)
+    for text in (top, run):
+        listed = re.findall(r"\b(case\d|drilling)\b", text)
+        assert sorted(set(listed)) == sorted(CASES)
+
+
 @pytest.mark.parametrize("model", ["models.demo:msd", "FILE"])
 def test_check_prints_the_report(model, model_file, cli, capsys):
     if model == "FILE":
