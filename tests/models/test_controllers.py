@@ -139,7 +139,7 @@ def test_steady_drilling_is_held_by_the_bit_torque(models):
 def test_linear_onset_matches_the_simulated_onset_with_the_stiff_pi(models):
     """The rightmost torsional eigenvalue about steady drilling crosses the
     imaginary axis where a small perturbation of steady drilling starts to grow
-    in the switching simulation (within 10 %; measured 36.8 and 36.9 rpm), at
+    in the switching simulation (within 10 %; measured 36.78 and 36.80-36.85 rpm), at
     about the string's fundamental torsional frequency (a Hopf bifurcation)."""
     case, eqs, num = models["pi"]
     linear = stick_slip.linear_onset(case, eqs, num, 30.0, 45.0, tol=0.25)
@@ -156,7 +156,7 @@ def test_softtorque_keeps_the_torsional_modes_stable_where_the_pi_is_not(models)
     case, eqs, num = models["softtorque"]
     for rpm in (pi_onset, 40.0, 60.0, 120.0):
         assert stick_slip.torsional_stability(case, eqs, num, rpm).real < 0
-    # Its own onset is lower (measured 32.2 rpm linear, 30.6 simulated).
+    # Its own onset is lower (measured 32.1 rpm linear, 30.6 simulated).
     assert stick_slip.linear_onset(case, eqs, num, 20.0, pi_onset, tol=0.5) < 0.92 * pi_onset
 
 
