@@ -15,9 +15,10 @@
 ``build()``) or a ``module:function`` factory returning a BondGraph.
 
 Exit status: 0 on success; 2 for bad arguments (one line on standard error,
-with a "did you mean" for a misspelt command, option, choice, case or
-parameter name); 1 when the library reports an error (its message; the
-traceback with ``--debug``) and when ``check`` finds a causal conflict.
+with a "did you mean" for a misspelt command, option, choice or parameter
+name); 1 when the library reports an error (its message, with a "did you
+mean" for a misspelt case name; the traceback with ``--debug``) and when
+``check`` finds a causal conflict.
 
 A registered case's graph and state equations are kept in the model cache
 (:func:`bondgraph.numeric.cache.cached_model`) under its name, its build
