@@ -32,7 +32,10 @@ from bondgraph.sweep.plots import plot_map  # noqa: E402
 MODEL = "models.drilling:load"
 #: The operating window of the map.
 RPM = (40.0, 200.0)          # top-drive speed [rev/min]
-WOB = (20e3, 200e3)          # weight on bit [N]
+# Weight on bit [N], below the default string's critical bit load (158 kN with
+# its stabilisers, note D2 of docs/physics.md): a point above it is refused by
+# the model and recorded as failed, not simulated.
+WOB = (20e3, 150e3)
 LABELS = {"rpm": "top-drive speed [rev/min]", "wob": "weight on bit [N]",
           "severity": "stick-slip severity (ω_max − ω_min) / 2ω_mean"}
 

@@ -49,7 +49,8 @@ from components.drillstring.section import PipeSection
 # imported by build(): a warm load() runs the cached model without it.
 
 __all__ = ["build", "load", "run", "main", "DEFAULTS", "SECTIONS", "TUNABLE",
-           "initial_state", "stick_slip_severity", "bit_speed_statistics", "layout_for"]
+           "initial_state", "loads_at", "stick_slip_severity", "bit_speed_statistics",
+           "layout_for"]
 
 IN = 0.0254
 
@@ -336,9 +337,7 @@ def load(backend="auto", use_cache=True, cache_root=None, jacobian="fd1", **opti
         # The weight on bit is a parameter, not in the cache key: a model
         # built (or cached) at another WOB gets this one's equilibrium and the
         # refusals the build makes (above the buoyed weight, buckling; note D2).
-        from components.drillstring.equilibrium import axial_loads, refuse_buckled
-        case.loads = axial_loads(case.layout, float(o["wob"]))
-        refuse_buckled(case.loads, case.buckling, n_x=o["n_x"])
+        case.loads = loads_at(case, float(o["wob"]))
     load.last = dict(from_cache=got.from_cache, seconds=dict(got.seconds), total=got.total,
                      backend=got.backend, library_from_cache=got.library_from_cache)
     return case, got.equations, got.numeric
@@ -367,15 +366,34 @@ def parameters(case, **options):
     return out
 
 
+def loads_at(case, wob):
+    """The axial loads of ``case``'s string at the weight on bit ``wob`` [N],
+    refused as the build refuses them (note D2): ``wob`` above the string's
+    buoyed weight (ParameterError) or above its critical bit loads
+    (:class:`~components.drillstring.equilibrium.BucklingError`, checked against
+    the critical loads the build found: no eigenproblem)."""
+    from components.drillstring.equilibrium import axial_loads, refuse_buckled
+    loads = axial_loads(case.layout, float(wob))
+    refuse_buckled(loads, case.buckling, n_x=case.options["n_x"])
+    return loads
+
+
 def initial_state(case, eqs, num, params=None):
     """The drilling equilibrium at rest: the axial modal deflection under
     gravity, hook load and the bit's reaction (``dp/dt = 0`` for the axial
     coordinates, solved by Newton on the model's own rates), the rock's
-    penetration for the velocity-weakening law, everything else at rest."""
+    penetration for the velocity-weakening law, everything else at rest.
+
+    A weight on bit (``params["W_ob"]``) the string cannot carry or that
+    buckles it is refused by name (:func:`loads_at`): a parameter study that
+    sets it per point records such points as failed instead of simulating a
+    string that would have buckled."""
     names = eqs.state_names
     x0 = np.zeros(len(names))
+    wob = (params or {}).get("W_ob", case.options["wob"])
+    if float(wob) != case.loads.wob:
+        loads_at(case, wob)
     if case.rock_preload is not None:
-        wob = (params or {}).get("W_ob", case.options["wob"])
         x0[names.index("q_string.rock")] = wob / case.options["rock_stiffness"]
     qz = [i for i, n in enumerate(names) if n.startswith("q_string.ds.qz")]
     pz = [names.index("p" + names[i][1:]) for i in qz]

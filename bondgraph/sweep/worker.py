@@ -117,6 +117,10 @@ class _Prepared:
         self.x_index = [(j, num.state_names.index(n)) for j, n in self.swept["state"]]
 
     def vectors(self, rows):
+        """``(P, Y0, refused)``: parameter and initial-state rows, and the
+        points (row index -> message) whose initial state the case refused
+        (e.g. a weight on bit that buckles the string): they are not run."""
+        refused = {}
         P = np.tile(self.p0, (len(rows), 1))
         Y0 = np.tile(self.y00, (len(rows), 1))
         for j, i in self.p_index:
@@ -128,8 +132,11 @@ class _Prepared:
         if self.initial is not None:
             names = self.num.parameter_names
             for k in range(len(rows)):
-                Y0[k] = self.initial(self.num, dict(zip(names, P[k])))
-        return P, Y0
+                try:
+                    Y0[k] = self.initial(self.num, dict(zip(names, P[k])))
+                except POINT_ERRORS as exc:
+                    refused[k] = f"initial state refused: {exc}"
+        return P, Y0, refused
 
     def inputs_of(self, row):
         if not self.swept["input"]:
@@ -247,14 +254,17 @@ def run_chunk(job, index, rows):
         loaded = _source.load(job.source, _options_of(job, rows[members[0]]))
         start = time.perf_counter()
         prep = _Prepared(job, loaded)
-        P, Y0 = prep.vectors(rows[members])
-        if prep.batch_possible():
-            results = _batch_results(prep, P, Y0, rows[members])
+        P, Y0, refused = prep.vectors(rows[members])
+        run = [i for i in range(len(members)) if i not in refused]
+        results = dict(refused)
+        if run and prep.batch_possible():
+            results.update(zip(run, _batch_results(prep, P[run], Y0[run], rows[members[run]])))
             paths.add("batch")
-        else:
-            results = [_point(prep, P[i], Y0[i], prep.inputs_of(rows[k]))
-                       for i, k in enumerate(members)]
+        elif run:
+            results.update((i, _point(prep, P[i], Y0[i], prep.inputs_of(rows[members[i]])))
+                           for i in run)
             paths.add("point")
+        results = [results[i] for i in range(len(members))]
         for k, res in zip(members, results):
             if isinstance(res, str):
                 errors[int(index[k])] = res

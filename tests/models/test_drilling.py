@@ -86,6 +86,22 @@ def test_a_warm_start_imports_neither_sympy_nor_scipy(vw):
     assert got["preload"] == case.rock_preload
     assert got["energy"] == list(case.energy.names) and len(got["energy"]) == 18
 
+
+def test_a_sweep_records_a_buckling_weight_on_bit_as_failed(vw):
+    """The weight on bit is set per point without a rebuild; a point above the
+    string's critical bit load is refused by its initial state (note D2) and
+    recorded with the buckling message, the other points run."""
+    from bondgraph.sweep import Grid, sweep
+    case = vw[0]
+    critical = case.buckling["critical_bit_load"]
+    wobs = [0.5 * critical, 1.1 * critical]
+    res = sweep("models.drilling:load", Grid({"wob": wobs}),
+                [("severity", drilling.stick_slip_severity)], t_end=0.1, points=6,
+                executor="serial")
+    assert list(res.ok) == [True, False] and res.n_failed == 1
+    assert "initial state refused" in res.errors[1] and "buckles" in res.errors[1]
+    assert f"{1.1 * critical / 1e3:.1f} kN" in res.errors[1]
+
 @pytest.mark.parametrize("rpm", [20.0, 40.0])
 def test_stick_slip_limit_cycle_at_40_rpm_and_below(vw, rpm):
     res = run(vw, rpm)
