@@ -104,9 +104,12 @@ def test_mass_matrix_not_positive_definite_is_reported_by_the_structured_solve()
 
 
 @needs_cc
-# The Taylor rotation of the thin-walled variant (3 s more) under `slow`.
+# The Taylor rotation of the eccentric sections (4.7 s and 3 s more) under
+# `slow`: the Taylor path is checked on the ring, the eccentric sections with
+# the exact rotation.
 @pytest.mark.parametrize("cross_section, rotation", [
-    ("ring", "exact"), ("ring", "taylor"), ("paper", "exact"), ("paper", "taylor"),
+    ("ring", "exact"), ("ring", "taylor"), ("paper", "exact"),
+    pytest.param("paper", "taylor", marks=pytest.mark.slow),
     (0.01, "exact"), pytest.param(0.01, "taylor", marks=pytest.mark.slow)])
 def test_structured_solve_agrees_with_dense_cholesky(cross_section, rotation):
     """The compiled structured solve (G by forward solves: the "auto" choice of
