@@ -104,13 +104,14 @@ def test_mass_matrix_not_positive_definite_is_reported_by_the_structured_solve()
 
 
 @needs_cc
-# The Taylor rotation of the eccentric sections (4.7 s and 3 s more) under
-# `slow`: the Taylor path is checked on the ring, the eccentric sections with
-# the exact rotation.
+# The default run checks the Taylor path on the ring and an eccentric section
+# (the paper's) with the exact rotation; the other eccentric variants (4.7, 3.1
+# and 3 s) run under `slow`.
 @pytest.mark.parametrize("cross_section, rotation", [
     ("ring", "exact"), ("ring", "taylor"), ("paper", "exact"),
     pytest.param("paper", "taylor", marks=pytest.mark.slow),
-    (0.01, "exact"), pytest.param(0.01, "taylor", marks=pytest.mark.slow)])
+    pytest.param(0.01, "exact", marks=pytest.mark.slow),
+    pytest.param(0.01, "taylor", marks=pytest.mark.slow)])
 def test_structured_solve_agrees_with_dense_cholesky(cross_section, rotation):
     """The compiled structured solve (G by forward solves: the "auto" choice of
     the cached model; and by monomial sums) against the dense Cholesky of the
