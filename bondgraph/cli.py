@@ -36,7 +36,6 @@ import json
 import math
 import os
 import re
-import signal
 import sys
 import traceback
 
@@ -683,11 +682,11 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{prog}: error: {exc}", file=sys.stderr)
             return 1
     except KeyboardInterrupt:
+        _interrupt.taken()
         print(f"{prog}: interrupted", file=sys.stderr)
         return 130
     finally:
-        if previous is not None:
-            signal.signal(signal.SIGINT, previous)
+        _interrupt.restore(previous)
 
 
 if __name__ == "__main__":

@@ -159,6 +159,38 @@ def test_ctrl_c_inside_string_compiled_code_still_exits_130(tmp_path):
     assert proc.stderr.strip() == "bondgraph run: interrupted"
     assert not (tmp_path / "out").exists()
 
+
+SWALLOWING_FACTORY = """
+import signal, sys
+sys.path.insert(0, "tests/hostile")
+from models_hostile import msd
+
+
+def swallowed(**options):
+    try:                      # a library that swallows the interrupt
+        signal.raise_signal(signal.SIGINT)
+    except BaseException:
+        pass
+    return msd()
+"""
+
+
+@pytest.mark.skipif(not hasattr(signal, "setitimer"), reason="needs SIGALRM")
+def test_an_interrupt_a_library_swallows_is_delivered_again(tmp_path):
+    # CPython 3.11 wraps a KeyboardInterrupt raised in __set_name__ into a
+    # RuntimeError, which matplotlib's import catches: a Ctrl-C was lost, and
+    # the run went on (seen in ~1 of 500 interrupts). The command line raises
+    # it again until main() has it; without that this run never ends.
+    (tmp_path / "swallow.py").write_text(SWALLOWING_FACTORY)
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(tmp_path), ROOT]))
+    proc = subprocess.run([sys.executable, "-m", "bondgraph", "run", "swallow:swallowed",
+                           "--set", "t_end=1e7", "--set", "points=10",
+                           "--out", str(tmp_path / "out")], cwd=ROOT, env=env, text=True,
+                          capture_output=True, timeout=120)
+    assert proc.returncode == 130, proc.stderr
+    assert proc.stderr.strip().splitlines()[-1] == "bondgraph run: interrupted"
+    assert not (tmp_path / "out").exists()
+
 WRITER = """
 import sys, time
 from bondgraph.results import atomic_write
