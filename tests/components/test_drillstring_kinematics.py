@@ -177,7 +177,10 @@ def test_paper_and_eccentricity_rbar_agree_with_exact_rotation():
                                atol=1e-12 * sec.mu * sec.L)
 
 
-@pytest.mark.parametrize("cross_section", ["ring", "paper"])
+# The paper section (4 s of symbolic build) under `slow`: the rotation's
+# approximation is the same, and the ring shows it in the section's own inertia.
+@pytest.mark.parametrize("cross_section", [
+    "ring", pytest.param("paper", marks=pytest.mark.slow)])
 def test_taylor_rotation_close_at_small_twist_wrong_at_large(cross_section):
     ex, ta = energy(cross_section, "exact"), energy(cross_section, "taylor")
     fe, ft = mass_function(ex), mass_function(ta)

@@ -28,10 +28,12 @@ def _random_states(eqs, k=5, seed=0):
 
 
 @needs_cc
-# The Taylor rotation of the paper section (4.4 s to compile) under `slow`: the
-# generator does not depend on the rotation, which the ring variant covers.
+# The Taylor rotation (2.6 s for the ring, 4.4 s for the paper section) under
+# `slow`: the generator does not depend on the rotation, which the kinematics
+# tests check against the exact one.
 @pytest.mark.parametrize("cross_section,rotation", [
-    ("ring", "exact"), ("paper", "exact"), ("ring", "taylor"),
+    ("ring", "exact"), ("paper", "exact"),
+    pytest.param("ring", "taylor", marks=pytest.mark.slow),
     pytest.param("paper", "taylor", marks=pytest.mark.slow)])
 def test_compiled_agrees_with_numpy_on_random_states(cross_section, rotation):
     _, eqs, num = ds.load(backend="compiled", cross_section=cross_section,
