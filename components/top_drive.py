@@ -110,15 +110,7 @@ class TopDrive(BondGraph):
             self.add(I("derivative", K * t_d))
             self.connect("speed", "derivative")
         self.connect("speed", "gear.p1")
-        if coupling is None:
-            self.expose("shaft", "gear.p2")
-        else:
-            _check_number(name, "coupling", coupling, True)
-            self.add(Zero("coupling"), C("spring", 1.0 / coupling), One("shaft_speed"))
-            self.connect("gear.p2", "coupling")
-            self.connect("coupling", "spring")
-            self.connect("coupling", "shaft_speed")
-            self.expose("shaft", "shaft_speed")
+        _expose_shaft(self, name, coupling)
 
     def _setpoint(self, name, setpoint):
         if callable(setpoint) and not isinstance(setpoint, sympy.Basic):
@@ -155,6 +147,20 @@ def _check_number(name, pname, value, positive):
             or not math.isfinite(value) or (positive and value <= 0) or value < 0:
         want = "a positive number" if positive else "a number >= 0"
         raise ParameterError(f"top drive '{name}': {pname}={value!r}; expected {want}")
+
+
+def _expose_shaft(drive, name, coupling):
+    """Expose the gear's output as the port ``shaft``: directly (a rigid
+    connection), or through a torsional spring of stiffness ``coupling``."""
+    if coupling is None:
+        drive.expose("shaft", "gear.p2")
+        return
+    _check_number(name, "coupling", coupling, True)
+    drive.add(Zero("coupling"), C("spring", 1.0 / coupling), One("shaft_speed"))
+    drive.connect("gear.p2", "coupling")
+    drive.connect("coupling", "spring")
+    drive.connect("coupling", "shaft_speed")
+    drive.expose("shaft", "shaft_speed")
 
 
 class ControlledTopDrive(BondGraph):
@@ -208,15 +214,7 @@ class ControlledTopDrive(BondGraph):
             self.connect("speed", "derivative")
         self.connect("speed", "gear.p1")
         controller.build(self, float(setpoint))
-        if coupling is None:
-            self.expose("shaft", "gear.p2")
-        else:
-            _check_number(name, "coupling", coupling, True)
-            self.add(Zero("coupling"), C("spring", 1.0 / coupling), One("shaft_speed"))
-            self.connect("gear.p2", "coupling")
-            self.connect("coupling", "spring")
-            self.connect("coupling", "shaft_speed")
-            self.expose("shaft", "shaft_speed")
+        _expose_shaft(self, name, coupling)
         self.setpoint_function = None
 
     def inputs(self) -> dict:

@@ -44,6 +44,7 @@ from sympy.printing.c import C99CodePrinter
 
 from .cmass import factor_code, mass_c_source, mass_plan
 from .codegen import check_symbols, safe_identifier, stage_entries, symbol_table
+from .stages import sparse_jacobian as _sparse_jacobian
 
 __all__ = ["c_source", "c_header", "c_symbol_table"]
 
@@ -244,21 +245,6 @@ def _upper_entries(eqs):
     """Nonzero upper-triangle entries of M (row-major C targets) and the momenta."""
     n = len(eqs.velocities)
     return stage_entries(eqs, lambda i, j: f"M[{i*n + j}]")
-
-
-def _sparse_jacobian(exprs, wrt):
-    """``[(row, col, d expr_row / d wrt_col)]`` for the nonzero entries only:
-    each expression is differentiated by the symbols it contains, which keeps
-    big sparse models (a chain of 200 bodies) fast to differentiate."""
-    index = {s: j for j, s in enumerate(wrt)}
-    out = []
-    for i, e in enumerate(exprs):
-        e = sympy.sympify(e)
-        for s in sorted(e.free_symbols & set(index), key=lambda s: index[s]):
-            d = sympy.diff(e, s)
-            if d != 0:
-                out.append((i, index[s], d))
-    return out
 
 
 def _jacobian_kind(eqs, jacobian):

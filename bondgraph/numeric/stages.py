@@ -21,10 +21,14 @@ from dataclasses import dataclass
 
 import sympy
 
-__all__ = ["switching_parts", "delay_parts", "SwitchingParts", "DelayParts"]
+__all__ = ["switching_parts", "delay_parts", "SwitchingParts", "DelayParts",
+           "sparse_jacobian"]
 
 
-def _sparse(exprs, wrt):
+def sparse_jacobian(exprs, wrt):
+    """``[(row, col, d expr_row / d wrt_col)]`` for the nonzero entries only:
+    each expression is differentiated by the symbols it contains, which keeps
+    big sparse models (a chain of 200 bodies) fast to differentiate."""
     index = {s: j for j, s in enumerate(wrt)}
     out = []
     for i, e in enumerate(exprs):
@@ -56,13 +60,13 @@ def switching_parts(eqs):
     taus = [sw.symbol for sw in eqs.switching]
     xs, vs = list(eqs.states), list(eqs.velocities)
     phi = [sw.flow for sw in eqs.switching]
-    R = _sparse(list(eqs.rhs), taus)
-    Fx = _sparse(phi, xs)
-    Fv = _sparse(phi, vs) if vs else []
+    R = sparse_jacobian(list(eqs.rhs), taus)
+    Fx = sparse_jacobian(phi, xs)
+    Fv = sparse_jacobian(phi, vs) if vs else []
     W = []
     if vs and Fv:
         Mv = eqs.mass_matrix * sympy.Matrix(vs)
-        W = _sparse([eqs.momenta[i] - Mv[i] for i in range(len(vs))], xs)
+        W = sparse_jacobian([eqs.momenta[i] - Mv[i] for i in range(len(vs))], xs)
     return SwitchingParts(phi=phi, phi_t=[sympy.diff(f, eqs.time) for f in phi],
                           slip=[sw.slip for sw in eqs.switching],
                           static=[sw.static for sw in eqs.switching],

@@ -79,7 +79,7 @@ from numbers import Integral
 import numpy as np
 import sympy as sp
 
-from .axisymmetric import AxisymmetricMass
+from .axisymmetric import AxisymmetricMass, _quad as _quad_form
 from .basis import ModalBasis
 from .layout import StringLayout, as_layout
 from .modes import MODE_INDICES, lateral_shapes, sine_shapes
@@ -348,18 +348,6 @@ class StringEnergy:
 
 def _comb(values, syms) -> sp.Expr:
     return sp.Add(*[sp.Float(float(c)) * x for c, x in zip(values, syms) if c != 0.0])
-
-
-def _quad_form(A, syms) -> sp.Expr:
-    terms = []
-    n = len(syms)
-    for i in range(n):
-        if A[i, i] != 0.0:
-            terms.append(sp.Float(float(A[i, i])) * syms[i] ** 2)
-        for j in range(i + 1, n):
-            if A[i, j] != 0.0:
-                terms.append(sp.Float(float(2.0 * A[i, j])) * syms[i] * syms[j])
-    return sp.Add(*terms)
 
 
 def _check_count(name: str, value) -> int:
