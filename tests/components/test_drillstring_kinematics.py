@@ -202,6 +202,9 @@ def test_taylor_rotation_close_at_small_twist_wrong_at_large(cross_section):
     assert rel(1.5) > 1e-2
 
 
+# Three symbolic builds of the paper section (6 s): under `slow`; the default
+# run checks the node rule on the twist integrals themselves (below).
+@pytest.mark.slow
 def test_quadrature_node_convergence_paper_section():
     q = random_q(np.random.default_rng(2), twist=2.0)
     ref = np.array(mass_function(energy("paper", quad_nodes=32))(q), dtype=float)
