@@ -6,10 +6,12 @@ only requirement is a C compiler (``$BONDGRAPH_CC``, ``$CC``, else ``cc``,
 ``gcc`` or ``clang`` on the PATH). Without one, :func:`compiled_model` warns
 once with :class:`CompilerWarning` and returns the numpy model.
 
-It is built from two translation units: the integration loops, which need
-only the model's sizes, are compiled in a process of their own while the
-model's code is generated, then linked with it (the 18-DOF drill string's cold
-build 1.24 s instead of 1.62 s on two cores).
+It is built from two translation units: the integration loops, the same for
+every model (they read its sizes from constants its unit defines), and the
+model's code. The loops' object is compiled once per compiler and flags and
+kept (in the process, and signed in the model cache), so that a model's
+cold build compiles only its own code; when it must be compiled, it is in a
+process of its own while the model's code is generated.
 
 The library holds the right-hand side, its analytic Jacobian (see
 :mod:`bondgraph.numeric.ccode`), the C integration loop
@@ -39,7 +41,8 @@ from ..cache import store as _cache
 from ..cache.library import open_library
 from . import options as _opts
 from .implicit import BDF_DEFAULTS, IMPLICIT_METHODS
-from .integrators import C_METHODS, STATUS_MESSAGES, CSolution, loops_header, loops_source
+from .integrators import (C_METHODS, STATUS_MESSAGES, CSolution, loops_glue, loops_header,
+                          loops_source)
 from .model import NumericModel, with_input_derivatives
 from .static_c import c_files_digest
 from .toolchain import (DEFAULT_CFLAGS, CompilerWarning, _compiler_id, compile_shared,
@@ -102,16 +105,22 @@ def build_library(eqs, cflags=DEFAULT_CFLAGS, use_cache=True, cache_root=None,
                                    image=image, identity=meta["library_hmac"])
     from .ccode import c_source            # SymPy: only when a library is generated
     start = time.perf_counter()
-    loops = loops_source()
+    loops, loops_key, loops_object = _loops_object(cc, cflags, use_cache, cache_root)
     generated = []
 
     def model_source():
-        generated.append(c_source(eqs, prefix="bg", jacobian=jacobian, mass_solve=mass_solve))
+        generated.append(c_source(eqs, prefix="bg", jacobian=jacobian, mass_solve=mass_solve)
+                         + loops_glue(eqs, jacobian=jacobian not in (False, None)))
         return generated[0]
+
+    def keep(obj):
+        _LOOPS_OBJECTS[loops_key] = obj
+        if use_cache:
+            _cache.store_entry(loops_key, obj, cache_root, folder="objects")
 
     with tempfile.TemporaryDirectory(prefix="bondgraph-build-") as tmp:
         built = compile_shared(model_source, Path(tmp) / "model.so", cc, cflags,
-                               loops=loops_header(eqs) + loops)
+                               loops=loops, loops_object=loops_object, keep_loops_object=keep)
         # The library as one translation unit (what `sources` shows, and what
         # compiles alone): the model's code, then the loops.
         source = generated[0] + loops
@@ -134,6 +143,25 @@ def build_library(eqs, cflags=DEFAULT_CFLAGS, use_cache=True, cache_root=None,
     return SimpleNamespace(path=None, source=source, from_cache=False, key=key,
                            build_time=elapsed, temporary=True, image=image,
                            identity=hashlib.sha256(image).hexdigest())
+
+
+#: The loops' compiled object per (source digest, compiler, flags), for the
+#: builds of this process.
+_LOOPS_OBJECTS = {}
+
+
+def _loops_object(cc, cflags, use_cache, cache_root):
+    """The loops' C, its key, and its compiled object if one is at hand (this
+    process's, else the model cache's: read only if its tag verifies)."""
+    text = loops_header() + loops_source()
+    key = ("loops", hashlib.sha256(text.encode()).hexdigest(), _compiler_id(cc),
+           tuple(cflags))
+    obj = _LOOPS_OBJECTS.get(key)
+    if obj is None and use_cache:
+        hit, value = _cache.load_entry(key, cache_root, folder="objects")
+        if hit and isinstance(value, bytes):
+            obj = _LOOPS_OBJECTS[key] = value
+    return text, key, obj
 
 
 _dbl, _vp = ctypes.c_double, ctypes.c_void_p

@@ -22,14 +22,16 @@ Arbitrary Python callables cannot be called from the loop: the ``simulate``
 wrapper then uses ``solve_ivp`` with the compiled right-hand side instead.
 
 The loop's C is ``bondgraph/numeric/csrc/rk45.c``; it compiles as it is after
-:func:`loops_header` (the model's sizes and prototypes).
+:func:`loops_header` (the prototypes of the model's functions and its sizes,
+as constants the model's unit defines, :func:`loops_glue`): one object of
+the loops, compiled once per compiler and flags, is linked into every model.
 """
 
 import ctypes
 
 from .static_c import c_file
 
-__all__ = ["CSolution", "C_METHODS", "LOOP_FILES", "loops_header", "loops_source"]
+__all__ = ["CSolution", "C_METHODS", "LOOP_FILES", "loops_glue", "loops_header", "loops_source"]
 
 #: Methods whose stepping loop runs in C.
 C_METHODS = ("RK45",)
@@ -60,20 +62,42 @@ class CSolution(ctypes.Structure):
 
 
 
-def loops_header(eqs) -> str:
+_SIG = "double t, const double *x, const double *u, const double *p"
+
+
+def loops_header() -> str:
     """What the loops (this module's, :mod:`~bondgraph.numeric.implicit`'s and
     :mod:`~bondgraph.numeric.batch`'s) need of a model to compile on their own:
-    its sizes and the prototypes of the functions they call."""
-    sig = "double t, const double *x, const double *u, const double *p"
-    lines = ["#include <math.h>", "#include <string.h>",
-             f"#define BG_NX {len(eqs.states)}", f"#define BG_NU {len(eqs.inputs)}",
-             f"#define BG_NZ {len(eqs.algebraic)}", f"#define BG_ND {len(eqs.delays)}",
-             f"int bg_rhs({sig}, double *z, double *dx);",
-             f"int bg_jacobian({sig}, double *z, double *J);"]
-    if eqs.delays:
-        lines += [f"int bg_history_reset({sig});",
-                  f"int bg_history_push({sig}, const double *dx);",
-                  f"int bg_history_overran({sig});"]
+    the same for every model, so that one compiled object of the loops serves
+    them all (:func:`~bondgraph.numeric.toolchain.compile_shared`). The sizes
+    are constants the model's unit defines (:func:`loops_glue`)."""
+    return "\n".join([
+        "#include <math.h>", "#include <string.h>",
+        "extern const int bg_nx, bg_nu, bg_nz, bg_nd;",
+        f"int bg_rhs({_SIG}, double *z, double *dx);",
+        f"int bg_jacobian({_SIG}, double *z, double *J);",
+        f"int bg_history_reset({_SIG});",
+        f"int bg_history_push({_SIG}, const double *dx);",
+        f"int bg_history_overran({_SIG});"]) + "\n"
+
+
+def loops_glue(eqs, jacobian=True) -> str:
+    """What a model's unit adds for the loops: its sizes, and the functions
+    the loops name that this model has not (the history of a model without
+    delays, the Jacobian of one built without), which the loops never call
+    for it (``bg_nd == 0``; the BDF is not offered without a Jacobian)."""
+    lines = ["/* For the integration loops (bondgraph.numeric.integrators). */",
+             f"const int bg_nx = {len(eqs.states)}, bg_nu = {len(eqs.inputs)}, "
+             f"bg_nz = {len(eqs.algebraic)}, bg_nd = {len(eqs.delays)};"]
+    unused = "(void)t; (void)x; (void)u; (void)p;"
+    if not jacobian:
+        lines.append(f"int bg_jacobian({_SIG}, double *z, double *J) "
+                     f"{{ {unused} (void)z; (void)J; return -1; }}")
+    if not eqs.delays:
+        lines += [f"int bg_history_reset({_SIG}) {{ {unused} return 0; }}",
+                  f"int bg_history_push({_SIG}, const double *dx) "
+                  f"{{ {unused} (void)dx; return 0; }}",
+                  f"int bg_history_overran({_SIG}) {{ {unused} return 0; }}"]
     return "\n".join(lines) + "\n"
 
 
@@ -86,6 +110,5 @@ LOOP_FILES = ("rk45.c", "bdf.c", "batch.c")
 
 def loops_source() -> str:
     """The C of the integration loops (:data:`LOOP_FILES`), compiled after
-    :func:`loops_header` (or after a model's own source, which defines the
-    same)."""
+    :func:`loops_header`."""
     return "".join(c_file(name) for name in LOOP_FILES)

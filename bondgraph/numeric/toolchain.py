@@ -75,15 +75,17 @@ class _CompilerRun:
             self.proc.communicate()
 
 
-def compile_shared(source, out_path, cc=None, cflags=DEFAULT_CFLAGS, loops=None):
+def compile_shared(source, out_path, cc=None, cflags=DEFAULT_CFLAGS, loops=None,
+                   loops_object=None, keep_loops_object=None):
     """Compile C ``source`` to the shared library ``out_path``.
 
     ``source`` may be a callable that returns it. With ``loops`` (the source of
     a second translation unit: the integration loops, which need only the
-    model's sizes and prototypes), that unit is compiled first and in a
-    process of its own, while ``source()`` is generated and compiled: on two
-    cores the compiler's 0.3 s for the loops is hidden behind the code
-    generation of a big model.
+    prototypes of the model's functions), that unit is compiled first and in
+    a process of its own, while ``source()`` is generated and compiled, and
+    its object is handed to ``keep_loops_object`` (bytes); or, given as
+    ``loops_object`` (the bytes of an earlier compilation with the same
+    compiler and flags), it is only linked.
     """
     cc = cc or find_compiler()
     if cc is None:
@@ -97,16 +99,24 @@ def compile_shared(source, out_path, cc=None, cflags=DEFAULT_CFLAGS, loops=None)
                          text, tmp / "model.c").wait()
         else:
             objects = [cflag for cflag in cflags if cflag != "-shared"] + ["-c"]
-            first = _CompilerRun(cc, [*objects, "-o", str(tmp / "loops.o"),
-                                      str(tmp / "loops.c")], loops, tmp / "loops.c")
+            first = None
+            if loops_object is not None:
+                (tmp / "loops.o").write_bytes(loops_object)
+            else:
+                first = _CompilerRun(cc, [*objects, "-o", str(tmp / "loops.o"),
+                                          str(tmp / "loops.c")], loops, tmp / "loops.c")
             try:
                 text = source() if callable(source) else source
                 _CompilerRun(cc, [*objects, "-o", str(tmp / "model.o"), str(tmp / "model.c")],
                              text, tmp / "model.c").wait()
-                first.wait()
+                if first is not None:
+                    first.wait()
             finally:
-                first.cancel()
+                if first is not None:
+                    first.cancel()
             _CompilerRun(cc, [*cflags, "-o", str(tmp_out), str(tmp / "model.o"),
                               str(tmp / "loops.o"), "-lm"]).wait()
+            if first is not None and keep_loops_object is not None:
+                keep_loops_object((tmp / "loops.o").read_bytes())
         shutil.move(str(tmp_out), str(out_path))
     return out_path

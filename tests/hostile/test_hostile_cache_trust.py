@@ -191,6 +191,34 @@ def test_planted_shared_library_is_never_opened(private_cache, tmp_path):
 
 
 @needs_cc
+def test_a_planted_loops_object_is_never_linked(private_cache, tmp_path, monkeypatch):
+    """The integration loops' object, compiled once and kept in the cache for
+    every model's link, is read only when its tag verifies: an object planted
+    in its slot (a constructor that would run when the library is opened) is
+    a miss; the loops are compiled again and the model runs."""
+    from bondgraph.numeric import compiled as compiled_mod
+    monkeypatch.setattr(compiled_mod, "_LOOPS_OBJECTS", {})
+    compiled_model(derive_equations(msd()))
+    [blob] = (private_cache / "objects").glob("*.pickle")
+    marker = tmp_path / "pwned"
+    src = tmp_path / "evil.c"
+    src.write_text(EVIL_C.replace("MARKER", str(marker)).replace("bg_rhs", "bg_unused"))
+    obj = tmp_path / "evil.o"
+    subprocess.run([find_compiler(), "-c", "-fPIC", "-o", str(obj), str(src)], check=True)
+    blob.write_bytes(pickle.dumps(obj.read_bytes()))
+    monkeypatch.setattr(compiled_mod, "_LOOPS_OBJECTS", {})
+    eqs = derive_equations(msd())
+    with pytest.warns(CacheWarning):        # another library key, the same loops
+        model = compiled_model(eqs, jacobian="fd")
+    assert not model.build.from_cache and not marker.exists()
+    from bondgraph.simulate import simulate
+    r = simulate(model, (0.0, 2.0), solver="c", t_eval=[2.0])
+    ref = simulate(NumericModel(eqs), (0.0, 2.0), t_eval=[2.0])
+    assert r.solver.path != ref.solver.path
+    np.testing.assert_allclose(r.x[:, -1], ref.x[:, -1], rtol=1e-5, atol=1e-8)
+
+
+@needs_cc
 def test_a_library_name_outside_the_entry_is_refused(private_cache, tmp_path):
     eqs = derive_equations(msd())
     first = compiled_model(eqs)

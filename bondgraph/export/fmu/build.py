@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from ...exceptions import ExportError, MissingSymbolError, ParameterError
 from ...numeric.ccode import _block, _CPrinter, _jacobian_kind, c_source, c_symbol_table
 from ...numeric.codegen import check_symbols, safe_identifier
+from ...numeric.integrators import loops_glue
 from ...numeric.static_c import c_file
 from .description import Variable, check_xml_text, model_description
 from .description_fmi3 import build_description_fmi3, model_description_fmi3
@@ -271,7 +272,7 @@ def export_fmu(model, path, kind="both", outputs=None, params=None, x0=None, uni
                         + repr((p_values, x_start, kind, fmi_version)))
     guid = "{" + str(digest) + "}"
     interface = fmi2_source if fmi_version == "2.0" else fmi3_source
-    source = (model_c + c_file("rk45.c")
+    source = (model_c + loops_glue(eqs, jacobian=jac_analytic) + c_file("rk45.c")
               + interface(guid, kind, p_values, x_start, outputs_c, len(out_names),
                         jac_analytic=jac_analytic, partials_c=partials))
 

@@ -192,10 +192,11 @@ int bg_integrate_bdf(double t0, double t1, const double *y0, const double *p,
                      double rtol, const double *atol, double max_step, double first_step,
                      long n_eval, const double *t_eval, const double *opts, bg_solution *sol)
 {
-    const int n = BG_NX;
+    const int n = bg_nx;
     const long jac_max_age = opts ? (long)opts[0] : 0;
     const double lu_tol = opts ? opts[1] : 0.0;
-    bg_ctx c = {p, u_n, u_t, u_v, {0}, z, 0, 0};
+    double u_now[bg_nu > 0 ? bg_nu : 1];
+    bg_ctx c = {p, u_n, u_t, u_v, u_now, z, 0, 0};
     bg_bdf_ws w;
     double gamma[BG_BDF_MAX_ORDER + 1], alpha[BG_BDF_MAX_ORDER + 1];
     double err_const[BG_BDF_MAX_ORDER + 2];

@@ -1,7 +1,8 @@
 /* ---- Integrators (bondgraph.numeric.integrators) ------------------------- */
-/* Static C (bondgraph.numeric.static_c), compiled after loops_header(): BG_NX,
-   BG_NU, BG_ND, bg_rhs and (BG_ND > 0) bg_history_reset/push/overran,
-   <math.h>, <string.h>. */
+/* Static C (bondgraph.numeric.static_c), compiled after loops_header(): the
+   model's sizes bg_nx, bg_nu, bg_nd as constants the model's unit defines (so
+   that one object of the loops serves every model), bg_rhs,
+   bg_history_reset/push/overran (stubs without delays), <math.h>, <string.h>. */
 #include <stdlib.h>
 
 typedef struct {
@@ -14,7 +15,7 @@ typedef struct {
 typedef struct {
     const double *p;
     const long *u_n; const double *u_t; const double *u_v;
-    double u[BG_NU > 0 ? BG_NU : 1];
+    double *u;                  /* bg_nu values: the caller's buffer */
     double *z;
     long nfev;
     int rc;
@@ -23,7 +24,7 @@ typedef struct {
 static void bg_inputs(bg_ctx *c, double t)
 {
     long off = 0;
-    for (int i = 0; i < BG_NU; ++i) {
+    for (int i = 0; i < bg_nu; ++i) {
         const long L = c->u_n[i];
         const double *T = c->u_t + off, *V = c->u_v + off;
         if (L == 1 || t <= T[0]) c->u[i] = V[0];
@@ -56,13 +57,13 @@ static int bg_push(bg_solution *s, double t, const double *y)
         double *nt = (double *)realloc(s->t, sizeof(double) * cap);
         if (!nt) return -3;
         s->t = nt;
-        double *ny = (double *)realloc(s->y, sizeof(double) * cap * (BG_NX > 0 ? BG_NX : 1));
+        double *ny = (double *)realloc(s->y, sizeof(double) * cap * (bg_nx > 0 ? bg_nx : 1));
         if (!ny) return -3;
         s->y = ny;
         s->cap = cap;
     }
     s->t[s->n] = t;
-    for (int i = 0; i < BG_NX; ++i) s->y[s->n * BG_NX + i] = y[i];
+    for (int i = 0; i < bg_nx; ++i) s->y[s->n * bg_nx + i] = y[i];
     s->n++;
     return 0;
 }
@@ -115,9 +116,9 @@ int bg_integrate_rk45(double t0, double t1, const double *y0, const double *p,
                       double rtol, const double *atol, double max_step, double first_step,
                       long n_eval, const double *t_eval, bg_solution *sol)
 {
-    enum { N = BG_NX > 0 ? BG_NX : 1 };
-    const int n = BG_NX;
-    bg_ctx c = {p, u_n, u_t, u_v, {0}, z, 0, 0};
+    const int n = bg_nx, N = bg_nx > 0 ? bg_nx : 1;
+    double u_now[bg_nu > 0 ? bg_nu : 1];
+    bg_ctx c = {p, u_n, u_t, u_v, u_now, z, 0, 0};
     double y[N], y_new[N], f[N], K[7][N], ytmp[N], scale[N], err[N];
     long ie = 0;
     sol->status = 0; sol->rhs_code = 0; sol->nsteps = sol->nrejected = 0;
@@ -128,13 +129,13 @@ int bg_integrate_rk45(double t0, double t1, const double *y0, const double *p,
     sol->t_last = t0;
 #define BG_FAIL_RHS { sol->status = -2; sol->rhs_code = c.rc; sol->nfev = c.nfev; \
                       sol->t_last = t; return sol->status; }
-#if BG_ND > 0
-    /* Delayed values: the history starts at (t0, y0) (bondgraph.numeric.history). */
-    bg_inputs(&c, t);
-    { const int hrc = bg_history_reset(t, y, c.u, p);
-      if (hrc) { sol->status = hrc == -3 ? -3 : -2; sol->rhs_code = hrc; sol->t_last = t;
-                 return sol->status; } }
-#endif
+    if (bg_nd > 0) {
+        /* Delayed values: the history starts at (t0, y0) (bondgraph.numeric.history). */
+        bg_inputs(&c, t);
+        const int hrc = bg_history_reset(t, y, c.u, p);
+        if (hrc) { sol->status = hrc == -3 ? -3 : -2; sol->rhs_code = hrc; sol->t_last = t;
+                   return sol->status; }
+    }
     if (bg_f(&c, t, y, f)) BG_FAIL_RHS
     bg_note_nonfinite(sol, n, t, y, f);
     double h_abs;
@@ -204,13 +205,13 @@ int bg_integrate_rk45(double t0, double t1, const double *y0, const double *p,
             sol->nrejected++;
         }
         sol->nsteps++;
-#if BG_ND > 0
-        bg_inputs(&c, t_new);
-        if (bg_history_overran(t_new, y_new, c.u, p)) {
-            sol->status = -4; sol->nfev = c.nfev; sol->t_last = t; return -4;
+        if (bg_nd > 0) {
+            bg_inputs(&c, t_new);
+            if (bg_history_overran(t_new, y_new, c.u, p)) {
+                sol->status = -4; sol->nfev = c.nfev; sol->t_last = t; return -4;
+            }
+            if (bg_history_push(t_new, y_new, c.u, p, K[6])) { sol->status = -3; return -3; }
         }
-        if (bg_history_push(t_new, y_new, c.u, p, K[6])) { sol->status = -3; return -3; }
-#endif
         if (n_eval == 0) {
             if (bg_push(sol, t_new, y_new)) { sol->status = -3; return -3; }
         } else {
