@@ -5,21 +5,22 @@ Between two stations ``(MD_1, I_1, A_1)`` and ``(MD_2, I_2, A_2)`` the minimum-
 curvature method takes the path to be the circular arc of length
 ``Delta = MD_2 - MD_1`` that is tangent to both station directions ``t_1``,
 ``t_2`` (unit vectors, north-east-down). Its dogleg ``beta`` is the angle between
-them,
+them::
 
     cos(beta) = cos(I_2 - I_1) - sin I_1 sin I_2 (1 - cos(A_2 - A_1)),
 
 (computed here as ``2 atan2(|t_2 - t_1|, |t_2 + t_1|)``, which keeps its digits
 at small and large angles alike), the curvature ``kappa = beta / Delta``, and the
-station positions follow from the ratio factor ``RF = (2/beta) tan(beta/2)``,
+station positions follow from the ratio factor ``RF = (2/beta) tan(beta/2)``::
 
     Delta p = Delta / 2 (t_1 + t_2) RF
 
-(Sawaryn & Thorogood 2005, SPE-84246, give the vector form; the classical
-component form is in DRILLING.md section 8). Inside an arc, at the fraction
+(Sawaryn & Thorogood 2005, SPE-84246, give this vector form; componentwise it is
+``Delta N = Delta/2 (sin I_1 cos A_1 + sin I_2 cos A_2) RF`` and likewise for east and
+TVD). Inside an arc, at the fraction
 ``s`` of its length (angle ``phi = s beta`` turned), the tangent is the
 spherical interpolation ``t = [sin(beta - phi) t_1 + sin(phi) t_2] / sin(beta)``
-and the position its integral,
+and the position its integral::
 
     p(s) = p_1 + Delta / (beta sin beta) [(cos(beta - phi) - cos beta) t_1
                                           + (1 - cos phi) t_2],
@@ -110,8 +111,14 @@ normal, binormal : ndarray (..., 3)
 
 
 def _sinc(x):
-    """``sin(x)/x`` (1 at 0): NumPy's sinc is normalised by pi."""
-    return np.sinc(np.asarray(x) / np.pi)
+    """``sin(x)/x`` (1 at 0). NumPy's sinc is normalised by pi and three times slower."""
+    x = np.asarray(x, dtype=float)
+    return np.divide(np.sin(x), x, out=np.ones_like(x), where=x != 0)
+
+
+def _norm(v):
+    """Row norms of an (n, 3) array (faster than ``np.linalg.norm(v, axis=1)``)."""
+    return np.sqrt(np.einsum("ij,ij->i", v, v))
 
 
 def _direction(inc, azi):
@@ -217,8 +224,6 @@ class Trajectory:
         Dogleg of each interval [rad].
     interval_curvature : ndarray (n - 1,)
         ``dogleg / Delta MD`` [1/m].
-    md_total : float
-        MD of the last station [m].
 
     Raises
     ------
@@ -363,7 +368,17 @@ class Trajectory:
         c1 = (1 - s) * _sinc(b * (1 - s)) / sb
         c2 = s * _sinc(b * s) / sb
         t = c1[:, None] * self.tangents[k] + c2[:, None] * self.tangents[k + 1]
-        return t / np.linalg.norm(t, axis=1)[:, None]
+        return t / _norm(t)[:, None]
+
+    def _position(self, k, s):
+        b = self.dogleg[k]
+        length = self._length[k]
+        sb = _sinc(b)
+        half = _sinc(b * s / 2)
+        c1 = length * s * (1 - s / 2) * _sinc(b * (1 - s / 2)) * half / sb
+        c2 = length * s * s / 2 * half * half / sb
+        return (self.positions[k] + c1[:, None] * self.tangents[k]
+                + c2[:, None] * self.tangents[k + 1])
 
     def _angles(self, t, k, s):
         horiz = np.hypot(t[:, 0], t[:, 1])
@@ -396,20 +411,13 @@ class Trajectory:
             A depth outside the survey or not finite.
         """
         shape, flat, k, s = self._locate(md)
-        b = self.dogleg[k]
-        length = self._length[k]
-        sb = _sinc(b)
-        half = _sinc(b * s / 2)
-        c1 = length * s * (1 - s / 2) * _sinc(b * (1 - s / 2)) * half / sb
-        c2 = length * s * s / 2 * half * half / sb
-        t1, t2 = self.tangents[k], self.tangents[k + 1]
-        pos = self.positions[k] + c1[:, None] * t1 + c2[:, None] * t2
+        pos = self._position(k, s)
+        t1 = self.tangents[k]
         t = self._tangent(k, s)
         inc, azi = self._angles(t, k, s)
         kappa = self.interval_curvature[k]
         # The frame turns with the tangent: the smallest rotation t1 -> t on the arc.
-        rot = _smallest_rotation(t1, t)
-        normal = _orthonormal(np.einsum("nij,nj->ni", rot, self._frames[k]), t)
+        normal = _orthonormal(_rotate(t1, t, self._frames[k]), t)
         binormal = np.cross(t, normal)
 
         def shaped(a, vec=False):
@@ -420,6 +428,38 @@ class Trajectory:
             inclination=shaped(inc), azimuth=shaped(azi), curvature=shaped(kappa),
             dogleg_severity=shaped(np.degrees(kappa) * 30.0), normal=shaped(normal, True),
             binormal=shaped(binormal, True))
+
+    def position_at(self, md: ArrayLike) -> np.ndarray:
+        """North, east, TVD [m] at measured depths (the query's shape + (3,)).
+
+        Parameters
+        ----------
+        md : float or array_like
+            [m].
+
+        Returns
+        -------
+        ndarray
+        """
+        shape, _, k, s = self._locate(md)
+        return self._position(k, s).reshape(shape + (3,))
+
+    def position_and_tangent_at(self, md: ArrayLike) -> tuple:
+        """Positions and unit tangents at measured depths, in one look-up.
+
+        Parameters
+        ----------
+        md : float or array_like
+            [m].
+
+        Returns
+        -------
+        (ndarray, ndarray)
+            Each of the query's shape + (3,).
+        """
+        shape, _, k, s = self._locate(md)
+        return (self._position(k, s).reshape(shape + (3,)),
+                self._tangent(k, s).reshape(shape + (3,)))
 
     def tangent_at(self, md: ArrayLike) -> np.ndarray:
         """Unit tangents at measured depths (the query's shape + (3,)).
@@ -481,8 +521,17 @@ def _smallest_rotation(a, b):
     return np.eye(3) + k + (k @ k) / (1.0 + c)[:, None, None]
 
 
+def _rotate(a, b, v):
+    """``v`` turned by the smallest rotation taking ``a`` to ``b`` (row by row), the
+    vector form of :func:`_smallest_rotation`."""
+    w = np.cross(a, b)
+    c = np.einsum("ij,ij->i", a, b)
+    wv = np.cross(w, v)
+    return v + wv + np.cross(w, wv) / (1.0 + c)[:, None]
+
+
 def _orthonormal(normal, tangent):
     """Remove the rounding that lets ``normal`` drift off the plane normal to the
     tangent, and rescale it."""
     normal = normal - np.einsum("ij,ij->i", normal, tangent)[:, None] * tangent
-    return normal / np.linalg.norm(normal, axis=1)[:, None]
+    return normal / _norm(normal)[:, None]

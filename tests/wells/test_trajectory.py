@@ -46,7 +46,7 @@ def test_stations_agree_with_wellpathpy_and_welleng():
 
 
 def test_classical_component_formulas():
-    # DRILLING.md section 8: cos beta and the ratio factor, station by station.
+    # The classical component form: cos beta and the ratio factor, station by station.
     tr = Trajectory.from_survey(MD, INC, AZI)
     i, a = np.radians(INC), np.radians(AZI)
     cb = np.cos(i[1:] - i[:-1]) - np.sin(i[:-1]) * np.sin(i[1:]) * (1 - np.cos(a[1:] - a[:-1]))

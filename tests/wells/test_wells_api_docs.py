@@ -16,18 +16,14 @@ MODULES = ["bondgraph_components.wells.trajectory", "bondgraph_components.wells.
            "bondgraph_components.wells.plots"]
 
 
-def _existing(modules):
-    return [m for m in modules if importlib.util.find_spec(m) is not None]
-
-
 def test_wells_functions_document_their_parameters():
-    missing = docs._undocumented_parameters(_existing(MODULES))
+    missing = docs._undocumented_parameters(MODULES)
     assert missing == [], "\n".join(missing)
 
 
 def test_wells_functions_carry_type_hints():
     unhinted = []
-    for qualname, obj in docs._public_callables(_existing(MODULES)):
+    for qualname, obj in docs._public_callables(MODULES):
         if inspect.isclass(obj):
             continue
         sig = inspect.signature(obj)
@@ -41,4 +37,4 @@ def test_wells_functions_carry_type_hints():
 
 def test_wells_modules_are_in_the_reference():
     documented = docs.documented_modules()
-    assert set(_existing(MODULES)) | {"bondgraph_components.wells"} <= documented
+    assert set(MODULES) | {"bondgraph_components.wells"} <= documented
