@@ -14,6 +14,17 @@ the ratio is welleng's time over ours.
 Run::
 
     PYTHONPATH=. python3 benchmarks/torque_drag.py [--repeat 7]
+
+Measured (issue 19; 2 shared cores at a load of about 3.4, medians of 11, ms)::
+
+    ours, 1 m elements     trip out 6.3   trip in 5.9   rotating 4.5   drilling 4.3
+                           all four 21.1  (30 m elements: 3.0)
+    welleng, 1 m stations  371 (all four in one call; 17.6 x ours)
+    welleng, 30 m stations 7.1
+    hook loads and torques: welleng as published +2.4 % pick-up, -5.0 % slack-off,
+    +1.9 % torque; corrected, 4e-5 (first order in its step)
+    minimum curvature, 5000 stations: ours 1.15, wellpathpy 1.72 (equal to 7e-15 m);
+    at() on 5001 depths 4.8
 """
 
 import argparse

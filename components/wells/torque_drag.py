@@ -35,7 +35,8 @@ side force at the element's middle, ``N = |T_mid beta b + w h (e_z - (e_z . t) t
 with ``beta`` the element's dogleg, ``b`` the unit vector of ``t_bot - t_top`` and ``t``
 the mid-arc tangent; ``T_mid = (T_top + T_bot) / 2``. That is the implicit midpoint
 rule: a straight hole and a frictionless string are exact, and the capstan's error is
-``mu^3 Delta alpha beta^2 / 12`` relative. The implicit equations are solved for the
+``mu^3 Delta_alpha beta_e^2 / 12`` relative (``Delta_alpha`` the arc's turn, ``beta_e``
+an element's). The implicit equations are solved for the
 whole string at once by a fixed-point (Picard) iteration, whose error after ``m``
 sweeps is at most ``(mu Sum beta)^m / m!`` times the first (a Volterra recurrence),
 with a per-element loop as the fallback.

@@ -62,6 +62,25 @@ def test_straight_inclined_hole(inc):
     assert math.isclose(ream.hook_load, w * L * math.cos(i) + ua * drag, rel_tol=1e-12,
                         abs_tol=1e-6)
     assert math.isclose(ream.surface_torque, ut * r * drag, rel_tol=1e-12, abs_tol=1e-9)
+    # Sliding on bottom: running in against the WOB, the motor's torque carried up.
+    slide = torque_and_drag(tr, s, hole, "slide", wob=40e3, bit_torque=3e3)
+    assert math.isclose(slide.hook_load, w * L * math.cos(i) - drag - 40e3, rel_tol=1e-12,
+                        abs_tol=1e-6)
+    assert np.all(slide.torque == 3e3)
+
+
+def test_the_per_element_fallback_gives_the_same_solution(monkeypatch):
+    import bondgraph_components.wells.torque_drag as td
+    tr = build_and_hold(3000.0, 500.0, 4.0, 70.0, 10.0)
+    s = layout(pipe(2800.0), pipe(200.0, od=6.5, idia=2.8125, name="collars"),
+               bha_mass=1500.0, bha_inertia=5.0)
+    hole = open_hole(3000.0, 0.35)
+    ref = {op: torque_and_drag(tr, s, hole, op) for op in ("trip_out", "trip_in")}
+    assert all(1 < r.sweeps < 30 for r in ref.values())
+    monkeypatch.setattr(td, "_MAX_SWEEPS", 1)
+    for op, r in ref.items():
+        loop = torque_and_drag(tr, s, hole, op)
+        assert np.abs(loop.axial_force - r.axial_force).max() < 1e-9 * r.hook_load
 
 
 # -- capstan --------------------------------------------------------------------------
