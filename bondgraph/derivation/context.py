@@ -12,6 +12,8 @@ from dataclasses import dataclass
 
 import sympy
 
+from .algebra import replace
+
 __all__ = ["Derivation", "PortVars"]
 
 
@@ -92,5 +94,5 @@ class Derivation:
         """``expr`` with its Delayed values replaced by their symbols."""
         table = self.delay_symbols
         expr = sympy.sympify(expr)
-        return expr.xreplace(table) if table else expr
+        return replace(expr, table) if table else expr
 

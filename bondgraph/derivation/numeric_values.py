@@ -13,7 +13,7 @@ import sympy
 from ..delay import Delayed
 from ..exceptions import UnresolvableError
 from ..symbols import Input
-from .algebra import sub
+from .algebra import replace, sub
 from .records import DelayedValue, SwitchingEffort
 
 __all__ = ["delays", "switching"]
@@ -58,7 +58,7 @@ def delays(d, rates):
                 f"Delayed({spec.expr}, {spec.lag}, along={spec.along}) uses "
                 f"{sorted(map(str, bad))}; a delayed value and its variable must be "
                 f"expressions of states, time and parameters")
-    return [(s, expr.xreplace(d.delay_symbols)) for s, expr in rates], tuple(specs)
+    return [(s, replace(expr, d.delay_symbols)) for s, expr in rates], tuple(specs)
 
 
 def switching(d, found, values, D_values, Ds_absorbed, rhs, mass, mom, res):
