@@ -20,7 +20,8 @@ if TYPE_CHECKING:
 
     from .graph import BondGraph
 
-__all__ = ["CaseModule", "GROUP", "OPTIONAL", "registered", "case_module", "feature"]
+__all__ = ["CaseModule", "GROUP", "OPTIONAL", "registered", "case_module", "feature",
+           "case_commands"]
 
 #: The entry-point group case studies are registered in.
 GROUP = "bondgraph.cases"
@@ -37,6 +38,12 @@ OPTIONAL = {
                "the built model (swept without a rebuild)",
     "load": "load(backend=..., **options) -> (case, equations, numeric): a cached build "
             "a parameter study uses as it is",
+    "RUN_ARGUMENTS": "dict flag -> argparse keywords: arguments `bondgraph run CASE` takes "
+                     "besides --out and --set (each passed to run() as the keyword of its "
+                     "dest, when given)",
+    "COMMANDS": "dict command -> add_parser(subparsers, parents): commands of the case's "
+                "own (`bondgraph COMMAND ...`); add_parser adds the sub-parser and sets "
+                "its func(args) -> exit status",
 }
 
 
@@ -160,3 +167,24 @@ def feature(module: ModuleType, name: str) -> Any:
     if name.isupper():
         return value if isinstance(value, dict) else None
     return value if callable(value) else None
+
+
+def case_commands() -> dict[str, tuple[str, Any]]:
+    """The commands the registered case modules add (their ``COMMANDS``):
+    command -> (case name, ``add_parser``). A case module that cannot be
+    imported adds none (``bondgraph run`` of it says why).
+
+    Returns
+    -------
+    dict
+    """
+    out = {}
+    for name in sorted(registered()):
+        try:
+            module = case_module(name)
+        except ModelFileError:
+            continue
+        for command, add in (feature(module, "COMMANDS") or {}).items():
+            if callable(add):
+                out.setdefault(command, (name, add))
+    return out

@@ -2,7 +2,7 @@
 
 ::
 
-    bondgraph run CASE [--out DIR] [--set name=value ...]
+    bondgraph run CASE [--out DIR] [--set name=value ...] [the case's own arguments]
     bondgraph check MODEL
     bondgraph equations MODEL [--format latex|python|c|json] [-o FILE]
     bondgraph draw MODEL -o FILE.svg|png|pdf [--expand]
@@ -13,6 +13,12 @@
 ``module:function`` factory or a model file; ``MODEL`` is a model file
 (``*.json``, see :mod:`bondgraph.modelfile`), a registered case (its
 ``build()``) or a ``module:function`` factory returning a BondGraph.
+
+A case module may add arguments to ``run`` (``RUN_ARGUMENTS``: the drilling
+case's ``--well FILE``) and commands of its own (``COMMANDS``: the drilling
+case's ``bondgraph torque-drag WELL``); the library finds them through the
+case registry (:mod:`bondgraph.cases`) and imports a case module only when
+the command line names it, or names a command the library does not have.
 
 Exit status: 0 on success; 2 for bad arguments (one line on standard error,
 with a "did you mean" for a misspelt command, option, choice or parameter
@@ -58,7 +64,8 @@ def main(argv: list[str] | None = None) -> int:
     previous = _interrupt.raising()
     prog = "bondgraph"
     try:
-        parser = _parser()
+        argv = sys.argv[1:] if argv is None else list(argv)
+        parser = _parser(argv)
         args = parser.parse_args(argv)
         debug = getattr(args, "debug", False)
         prog = f"bondgraph {args.command}"

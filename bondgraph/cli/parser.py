@@ -37,7 +37,13 @@ class _Parser(argparse.ArgumentParser):
         return ""
 
 
-def _parser():
+#: The commands of the library itself; a case module may add others (COMMANDS).
+BUILTIN = ("run", "check", "equations", "draw", "sweep", "fmu")
+
+
+def _parser(argv=None):
+    """The command line's parser; with ``argv``, also the arguments and
+    commands the registered case modules add for it (:func:`_extend`)."""
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
                         help="show the traceback of a library error")
@@ -66,7 +72,9 @@ def _parser():
                                                 "module:function or a model file")
     r.add_argument("--out", metavar="DIR", help="output directory (default out/<name>)")
     r.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
-    r.set_defaults(func=_cmd_run)
+    r.set_defaults(func=_cmd_run, case_arguments=())
+    r.epilog = ("A registered case may take arguments of its own (the drilling case: "
+                "--well FILE); 'bondgraph run CASE --help' lists them.")
 
     c = sub.add_parser("check", parents=[common], help="print the causality report",
                        description="Assign causality and print the report: states, storage "
@@ -121,6 +129,46 @@ def _parser():
                    help="FMI version (default 2.0)")
     f.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
     f.set_defaults(func=_cmd_fmu)
+    if argv is not None:
+        _extend(sub, common, r, list(argv))
     return p
+
+
+def _extend(sub, common, run_parser, argv):
+    """Add what the registered case modules offer for ``argv``: the run
+    arguments of the case ``bondgraph run`` names (its ``RUN_ARGUMENTS``),
+    or, when the command is none of the library's, the commands of every
+    case module (their ``COMMANDS``; only then are the case modules imported)."""
+    from ..cases import case_commands, case_module, feature, registered
+    from ..exceptions import ModelFileError
+    command = next((a for a in argv if not a.startswith("-")), None)
+    if command == "run":
+        case = _run_case(argv[argv.index("run") + 1:])
+        if case is None or case not in registered():
+            return
+        try:
+            module = case_module(case)
+        except ModelFileError:
+            return                     # `run` reports it
+        dests = []
+        for flag, spec in (feature(module, "RUN_ARGUMENTS") or {}).items():
+            dests.append(run_parser.add_argument(flag, **spec).dest)
+        run_parser.set_defaults(case_arguments=tuple(dests))
+    elif command not in BUILTIN and "--version" not in argv:
+        for name, (_, add) in case_commands().items():
+            if name not in BUILTIN:
+                add(sub, [common])
+
+
+def _run_case(args):
+    """The CASE of ``bondgraph run``'s arguments ``args`` (the first that is
+    neither an option nor the value of --out or --set)."""
+    it = iter(args)
+    for a in it:
+        if a in ("--out", "--set"):
+            next(it, None)
+        elif not a.startswith("-"):
+            return a
+    return None
 
 

@@ -19,6 +19,13 @@ def _cmd_run(args):
     out = args.out or os.path.join("out", spec)
     t_end = settings.pop("t_end", None)
     kwargs = dict(settings)
+    for dest in getattr(args, "case_arguments", ()):
+        # The case's own arguments (RUN_ARGUMENTS), when given.
+        if getattr(args, dest, None) is not None:
+            if dest in kwargs:
+                raise UsageError(f"--{dest.replace('_', '-')} and --set {dest}= both given; "
+                                 f"expected one")
+            kwargs[dest] = getattr(args, dest)
     if t_end is not None:
         kwargs["t_end"] = _t_end(t_end)
     known = known_options(module.run) | known_options(module.build) | {"t_end"}

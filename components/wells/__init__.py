@@ -1,5 +1,7 @@
 """Real wells: the trajectory from a survey (minimum curvature), synthetic profiles,
-hole sections, soft-string torque and drag, and buckling in the inclined hole.
+hole sections, soft-string torque and drag, and buckling in the inclined hole; and
+the well file (:mod:`.wellfile`, YAML in field units: :mod:`.units`) that describes
+a well, its string, mud, bit and operating point in one place.
 
 Everything here is NumPy only (no SymPy, no SciPy); the names are imported on first
 use.
@@ -11,7 +13,7 @@ __all__ = ["Trajectory", "TrajectoryPoint", "SurveyError", "read_survey_csv",
            "vertical", "build_and_hold", "s_shape", "horizontal",
            "HoleSection", "HoleSections", "friction_at",
            "torque_and_drag", "TorqueDragResult", "drag_chart", "DragChart",
-           "buckling_check", "BucklingReport"]
+           "buckling_check", "BucklingReport", "Well", "WellFileError", "read_well"]
 
 #: Public name -> the submodule that defines it.
 _LAZY = {"Trajectory": "trajectory", "TrajectoryPoint": "trajectory",
@@ -21,6 +23,7 @@ _LAZY = {"Trajectory": "trajectory", "TrajectoryPoint": "trajectory",
          "friction_at": "hole", "torque_and_drag": "torque_drag",
          "TorqueDragResult": "torque_drag", "drag_chart": "torque_drag",
          "DragChart": "torque_drag", "buckling_check": "buckling",
-         "BucklingReport": "buckling"}
+         "BucklingReport": "buckling", "Well": "wellfile", "WellFileError": "wellfile",
+         "read_well": "wellfile"}
 
 __getattr__, __dir__ = lazy_exports(globals(), _LAZY)

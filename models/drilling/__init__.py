@@ -20,7 +20,8 @@ Options (:data:`DEFAULTS`; ``bondgraph run drilling --set NAME=VALUE``):
 ``bit`` (``"velocity_weakening"`` or ``"rgd"``), ``hole_diameter`` and
 ``bit_diameter`` [m] (the bit's radius in both bit laws; default the hole's
 diameter), ``sections`` (a preset name
-or a list of sections), ``mud_density`` [kg/m^3], ``contact_friction`` (-),
+or a list of sections: ``(name, length, OD, ID)`` in steel, or dicts with the
+keys ``name, length, OD, ID`` and optionally ``rho, E, G``), ``mud_density`` [kg/m^3], ``contact_friction`` (-),
 ``lateral_supports`` (``"stabilisers"``: the bit and the stabilisers hold the
 string laterally, the default; ``"bit"``; ``"none"``: a laterally free bit, whose
 critical load is far lower), ``shapes`` (``"layout"``: the string's own modes,
@@ -29,6 +30,13 @@ note D3 of docs/physics.md; ``"clamped-free"`` with ``lateral_supports="none"``)
 and the rest of :data:`DEFAULTS`. The set-point, weight on bit and the bit
 and wall friction coefficients are parameters of the built model
 (:data:`TUNABLE`): a parameter study changes them without a rebuild.
+
+A well file (docs/wells.md; ``examples/wells/``) gives all of these at once:
+``bondgraph run drilling --well well.yaml [--set NAME=VALUE ...]``, or
+``run(out_dir, well="well.yaml", **overrides)`` from Python
+(:func:`well_options` returns the options it gives);
+``bondgraph torque-drag well.yaml`` computes the well's soft-string torque and
+drag.
 
 ``run`` writes ``summary.json`` (static equilibrium, natural frequencies by
 direction, bit-speed statistics with the stick-slip severity, the whirl
@@ -46,8 +54,25 @@ from .case import DrillingCase, initial_state, load, loads_at, parameters
 from .options import DEFAULTS, IN, PRESET_SOURCES, SECTIONS, TUNABLE, layout_for
 from .run import format_summary, main, run, simulate_drilling, static_summary
 from .statistics import bit_speed_statistics, stick_slip_severity, whirl
+from .well import well_options
+
+#: ``bondgraph run drilling`` takes a well file (bondgraph.cases: RUN_ARGUMENTS).
+RUN_ARGUMENTS = {"--well": dict(metavar="FILE", default=None,
+                                help="a well file (YAML, docs/wells.md): its trajectory, hole, "
+                                     "string, mud, bit law and operating point as the "
+                                     "options; --set wins over the file")}
+
+
+def _add_torque_drag(subparsers, parents):
+    from .torque_drag import add_parser
+    return add_parser(subparsers, parents)
+
+
+#: Commands of the drilling case (bondgraph.cases: COMMANDS).
+COMMANDS = {"torque-drag": _add_torque_drag}
 
 __all__ = ["build", "load", "run", "main", "DEFAULTS", "SECTIONS", "TUNABLE",
            "initial_state", "loads_at", "stick_slip_severity", "bit_speed_statistics",
            "layout_for", "parameters", "simulate_drilling", "static_summary", "whirl",
-           "format_summary", "DrillingCase", "PRESET_SOURCES", "IN"]
+           "format_summary", "DrillingCase", "PRESET_SOURCES", "IN", "well_options",
+           "RUN_ARGUMENTS", "COMMANDS"]

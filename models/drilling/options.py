@@ -276,7 +276,10 @@ def _damping_ratios(value):
 
 def _sections_spec(spec):
     """A preset name, or a tuple of sections (tuples or dicts, as given): one
-    flat ``name, length, OD, ID`` list is one section."""
+    flat ``name, length, OD, ID`` list is one section. A dict gives ``name``,
+    ``length``, ``OD``, ``ID`` and optionally the steel's ``rho``, ``E`` and
+    ``G`` (a well file's sections: ``rho`` the effective density that gives a
+    section its weight per length with the tool joints)."""
     if isinstance(spec, str):
         return spec
     if isinstance(spec, dict) or not hasattr(spec, "__iter__"):
@@ -300,6 +303,9 @@ def _section(entry, i):
         except TypeError as exc:
             raise ParameterError(f"drilling: sections[{i}] = {entry!r}: {exc}; expected the "
                                  f"keys name, length, OD, ID and optionally rho, E, G") from None
+        except ParameterError as exc:
+            # PipeSection names the field; which section it is, it cannot know.
+            raise ParameterError(f"drilling: section {i} ('{name}'): {exc}") from None
     try:
         name, length, od, idd = entry
     except (TypeError, ValueError):

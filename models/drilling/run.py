@@ -20,9 +20,22 @@ from .options import DEFAULTS, axial_bit_stiffness, check_run
 from .statistics import bit_speed_statistics, whirl
 
 def simulate_drilling(t_end=None, rtol=1e-6, atol=1e-8, backend="auto", points_per_s=50,
-                      max_step=None, **options):
-    """Load (cached) or build, find the equilibrium, simulate; ``(result, info)``."""
+                      max_step=None, well=None, **options):
+    """Load (cached) or build, find the equilibrium, simulate; ``(result, info)``.
+
+    ``well`` (a well file or a :class:`~bondgraph_components.wells.wellfile.Well`)
+    gives the options, ``options`` win over its (:func:`.well.well_options`);
+    ``info["well"]`` is then the well."""
     from bondgraph.simulate import simulate
+    if well is not None:
+        from .well import well_errors, well_options
+        overrides = dict(options)
+        well, options = well_options(well, **overrides)
+        with well_errors(well, overrides):
+            result, info = simulate_drilling(t_end, rtol, atol, backend, points_per_s,
+                                             max_step, **options)
+        info["well"] = well
+        return result, info
     check_run(options.get("t_end", DEFAULTS["t_end"]) if t_end is None else t_end,
               points_per_s, rtol, atol)            # before the build, not after it
     t0 = time.perf_counter()
@@ -228,9 +241,15 @@ def _write_timeseries(path, cols):
             fh.write(",".join(f"{v:.10g}" for v in row) + "\n")
 
 
-def run(out_dir="out/drilling", t_end=None, backend="auto", **options):
+def run(out_dir="out/drilling", t_end=None, backend="auto", well=None, **options):
     """Simulate the drilling model; write ``summary.json``, ``timeseries.csv``
     and figures to ``out_dir``; return the summary.
+
+    ``well`` is a well file (docs/wells.md) or a read
+    :class:`~bondgraph_components.wells.wellfile.Well`: its options, with
+    ``options`` over them (``run(well="examples/wells/vertical.yaml",
+    rpm=120)``); the summary then describes the well under ``"well"``. A
+    malformed file is refused before anything is written.
 
     ``timeseries.csv`` holds :data:`TIMESERIES` (a names row, then a units
     row); the summary carries the units of its numbers (``"units"``, by dotted
@@ -246,7 +265,7 @@ def run(out_dir="out/drilling", t_end=None, backend="auto", **options):
     from bondgraph.results import atomic_write
     from ..report import save_figure
 
-    result, info = simulate_drilling(t_end=t_end, backend=backend, **options)
+    result, info = simulate_drilling(t_end=t_end, backend=backend, well=well, **options)
     case, num = info["case"], info["numeric"]
     o = dict(case.options, t_end=info["t_end"])
     eq, freqs = static_summary(case, num, info["x0"], info["params"])
@@ -288,6 +307,8 @@ def run(out_dir="out/drilling", t_end=None, backend="auto", **options):
         out_dir=out_dir,
         units=dict(UNITS),
     )
+    if "well" in info:
+        summary["well"] = info["well"].describe()
     os.makedirs(out_dir, exist_ok=True)
     _write_timeseries(os.path.join(out_dir, "timeseries.csv"), cols)
     with atomic_write(os.path.join(out_dir, "summary.json")) as fh:
@@ -368,9 +389,14 @@ def _json_default(obj):
 def format_summary(s):
     from bondgraph_components.drillstring.equilibrium import describe_supports
     eq, bs, f = s["equilibrium"], s["bit_speed"], s["frequencies"]
+    sections = s["options"]["sections"]
+    if not isinstance(sections, str):
+        sections = ", ".join(f"{d['name']} {d['length']:.0f} m" for d in s["layout"])
     lines = [
         f"Drilling ({s['options']['bit']} bit, {s['options']['rpm']:g} rpm, "
-        f"WOB {eq['wob'] / 1e3:.1f} kN, sections {s['options']['sections']}):",
+        f"WOB {eq['wob'] / 1e3:.1f} kN, sections {sections})"
+        + (f", well '{s['well']['name']}' ({s['well']['file']})" if s.get("well") else "")
+        + ":",
         f"  hook load {eq['hook_load'] / 1e3:.1f} kN of {eq['buoyed_weight'] / 1e3:.1f} kN "
         f"buoyed weight; neutral point at z = {eq['neutral_point']:.1f} m "
         f"({eq['neutral_section']})",
@@ -412,12 +438,18 @@ def main(argv=None):
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", default="out/drilling", help="output folder")
     parser.add_argument("--t-end", type=float, default=None, help="simulated time [s]")
-    parser.add_argument("--rpm", type=float, default=DEFAULTS["rpm"],
-                        help="top-drive set-point [rev/min]")
-    parser.add_argument("--bit", default=DEFAULTS["bit"], choices=list(BIT_LAWS),
-                        help="bit-rock law")
+    parser.add_argument("--rpm", type=float, default=None,
+                        help=f"top-drive set-point [rev/min] (default {DEFAULTS['rpm']:g})")
+    parser.add_argument("--bit", default=None, choices=list(BIT_LAWS),
+                        help=f"bit-rock law (default {DEFAULTS['bit']})")
+    parser.add_argument("--well", metavar="FILE", default=None,
+                        help="a well file (docs/wells.md); --rpm and --bit win over it "
+                             "when given")
     args = parser.parse_args(argv)
-    s = run(args.out, t_end=args.t_end, rpm=args.rpm, bit=args.bit)
+    given = {k: v for k, v in (("rpm", args.rpm), ("bit", args.bit)) if v is not None}
+    if args.well is None:
+        given = {"rpm": DEFAULTS["rpm"], "bit": DEFAULTS["bit"], **given}
+    s = run(args.out, t_end=args.t_end, well=args.well, **given)
     sys.stdout.write(format_summary(s) + "\n")
     return 0
 

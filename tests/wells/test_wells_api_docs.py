@@ -13,7 +13,8 @@ _SPEC.loader.exec_module(docs)
 MODULES = ["bondgraph_components.wells.trajectory", "bondgraph_components.wells.survey",
            "bondgraph_components.wells.profiles", "bondgraph_components.wells.hole",
            "bondgraph_components.wells.torque_drag", "bondgraph_components.wells.buckling",
-           "bondgraph_components.wells.plots"]
+           "bondgraph_components.wells.plots", "bondgraph_components.wells.wellfile",
+           "bondgraph_components.wells.units", "bondgraph_models.drilling.well"]
 
 
 def _existing(modules):
