@@ -62,7 +62,7 @@ STEEL = dict(density=7850.0, E=200e9, G=79.3e9)
 WEIGHT_RATIO = (0.9, 2.5)
 
 _TOP = ("name", "description", "trajectory", "hole", "bit", "string", "mud", "bit_law",
-        "operating", "schedule", "steel", "drilling")
+        "operating", "schedule", "steel", "drilling", "torque_drag")
 _ITEM = ("type", "name", "od", "id", "length", "joints", "joint_length", "weight",
          "density", "E", "G", "gauge")
 _BIT_LAW = {"law": None, "mu_static": "dimensionless", "mu_coulomb": "dimensionless",
@@ -156,6 +156,9 @@ class Well:
         ``hook_load`` [N], ``rop`` [m/s], one value per time.
     drilling : dict
         Other drilling options, as given under ``drilling:``.
+    torque_drag : dict
+        Settings of the torque-and-drag command: ``bit_torque`` [N m],
+        ``friction_factors``, ``element_length`` [m], those given.
     origin : dict
         Drilling option -> ``(field, line)`` of the file that set it.
     """
@@ -175,6 +178,7 @@ class Well:
     operating: dict
     schedule: dict | None
     drilling: dict
+    torque_drag: dict = field(default_factory=dict)
     origin: dict = field(repr=False, compare=False, default_factory=dict)
 
     @classmethod
@@ -241,7 +245,8 @@ class Well:
                        it["bottom"] + it["length"] / 2 for it in stab),
                    stabiliser_gauge=stab[0]["gauge"] if stab else None, mud=mud,
                    bit_law=law, operating=operating, schedule=schedule,
-                   drilling=dict(drilling), origin=origin)
+                   drilling=dict(drilling), torque_drag=_torque_drag(
+                       data.get("torque_drag", {}), r), origin=origin)
 
     # -- what the library takes -----------------------------------------------------
     def options(self) -> dict:
@@ -574,6 +579,23 @@ def _operating(data, r):
             out[option] = r.quantity(data, p, key, kind,
                                      sign=">0" if key in ("t_end", "top_drive_inertia",
                                                           "K_factor") else ">=0")
+    return out
+
+
+def _torque_drag(data, r):
+    """The ``torque_drag:`` section: settings of the torque-and-drag command."""
+    p = ("torque_drag",)
+    r.mapping(data, p, ("bit_torque", "friction_factors", "element_length"))
+    out = {}
+    if "bit_torque" in data:
+        out["bit_torque"] = r.quantity(data, p, "bit_torque", "torque", sign=">=0")
+    if "element_length" in data:
+        out["element_length"] = r.quantity(data, p, "element_length", "length", sign=">0")
+    if "friction_factors" in data:
+        q = p + ("friction_factors",)
+        mus = r.sequence(data["friction_factors"], q, "a list of friction factors")
+        out["friction_factors"] = tuple(r.number(mus, q, j, sign=">=0")
+                                        for j in range(len(mus)))
     return out
 
 

@@ -76,3 +76,7 @@ operating:
   rpm: 120 rpm
   wob: 15 klbf
   controller: pi
+
+torque_drag:                     # bondgraph torque-drag
+  bit_torque: 3500 ft*lbf        # on bottom: about mu WOB d / 3 with mu = 1 (a PDC)
+  friction_factors: [0.1, 0.2, 0.3, 0.4]

@@ -383,3 +383,85 @@ def test_the_drilling_case_runs_on_the_vertical_file(tmp_path, capsys):
     assert eq["neutral_section"] == "drill collars"
     assert doc["run"]["t_end"] == 0.4
     assert {"summary.json", "timeseries.csv", "bit.png"} <= set(os.listdir(tmp_path))
+
+
+def test_the_case_commands_and_run_arguments_come_through_the_registry():
+    """The library's parser knows no well: --well and torque-drag are the
+    drilling case's (RUN_ARGUMENTS, COMMANDS), added when the command line
+    names them, each with its help."""
+    import argparse
+
+    from bondgraph.cases import case_commands
+    from bondgraph.cli.parser import _parser
+    assert case_commands()["torque-drag"][0] == "drilling"
+
+    def subparsers(p):
+        return [a for a in p._actions if isinstance(a, argparse._SubParsersAction)][0].choices
+    assert "torque-drag" not in subparsers(_parser(["run", "drilling"]))
+    td = subparsers(_parser(["torque-drag", VERTICAL]))["torque-drag"]
+    assert all(a.help for a in td._actions)
+    assert "torque-drag" in _parser(["--help"]).format_help()
+    run = subparsers(_parser(["run", "--out", "x", "drilling", "--well", VERTICAL]))["run"]
+    assert "--well" in run._option_string_actions
+    assert "--well" not in subparsers(_parser(["run", "case1"]))["run"]._option_string_actions
+
+
+def _td():
+    return pytest.importorskip("bondgraph_components.wells.torque_drag")
+
+
+def test_torque_drag_of_the_vertical_well_is_its_buoyed_weight(tmp_path, capsys):
+    """In a vertical hole there is no side force: every off-bottom hook load is
+    the buoyed weight and rotating costs no torque; on bottom the hook carries
+    the weight less the WOB and the surface torque is the bit's."""
+    _td()
+    from bondgraph.cli import main
+    status = main(["torque-drag", VERTICAL, "--out", str(tmp_path), "--bit-torque",
+                   "5 kN*m"])
+    out = capsys.readouterr()
+    assert status == 0, out.err
+    doc = json.loads((tmp_path / "summary.json").read_text())
+    W = read_well(VERTICAL).layout().buoyed_weight
+    ops = doc["operations"]
+    for op in ("trip_in", "trip_out", "rotate_off_bottom"):
+        assert ops[op]["hook_load"] == pytest.approx(W, rel=1e-9), op
+    assert ops["rotate_off_bottom"]["surface_torque"] == pytest.approx(0.0, abs=1e-6)
+    assert ops["rotate_on_bottom"]["hook_load"] == pytest.approx(W - 97347.0, rel=1e-9)
+    assert ops["rotate_on_bottom"]["surface_torque"] == pytest.approx(5e3, rel=1e-9)
+    assert {"summary.json", "profiles.csv", "drag_chart.csv", "profiles.png",
+            "drag_chart.png"} <= set(os.listdir(tmp_path))
+    assert "hook load" in out.out
+
+
+def test_torque_drag_of_the_deviated_well_is_the_library_s(tmp_path):
+    """The command's numbers are those of torque_and_drag on the well's own
+    trajectory, layout and hole sections (and the drag chart's)."""
+    td = _td()
+    from bondgraph_models.drilling.torque_drag import torque_drag
+    w = read_well(DEVIATED)
+    s = torque_drag(w, str(tmp_path))
+    traj, lay, hole = w.trajectory(), w.layout(), w.hole_sections()
+    out = td.torque_and_drag(traj, lay, hole, "trip_out")
+    assert s["operations"]["trip_out"]["hook_load"] == pytest.approx(out.hook_load, rel=1e-12)
+    on = td.torque_and_drag(traj, lay, hole, "rotate_on_bottom", wob=15e3 * LBF,
+                            bit_torque=3500 * FT * LBF)
+    assert s["operations"]["rotate_on_bottom"]["surface_torque"] == pytest.approx(
+        on.surface_torque, rel=1e-12)
+    ops = s["operations"]
+    # Friction adds pulling out and takes away running in.
+    assert ops["trip_out"]["hook_load"] > ops["rotate_off_bottom"]["hook_load"] \
+        > ops["trip_in"]["hook_load"]
+    assert s["drag_chart"]["friction_factors"] == [0.1, 0.2, 0.3, 0.4]
+
+
+def test_a_malformed_well_for_torque_drag_writes_nothing(tmp_path, capsys):
+    from bondgraph.cli import main
+    path, text = _edited(tmp_path, "length: 2300 m", "length: 2310 m")
+    out = tmp_path / "out"
+    assert main(["torque-drag", str(path), "--out", str(out)]) == 1
+    assert "expected the bit on bottom" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as info:        # argparse's: a bad argument
+        main(["torque-drag", VERTICAL, "--out", str(out), "--wob", "3 m"])
+    assert info.value.code == 2
+    assert "is a length; expected a force" in capsys.readouterr().err
+    assert not out.exists()

@@ -1,0 +1,300 @@
+"""``bondgraph torque-drag WELL``: the soft-string torque and drag of a well
+file (:mod:`bondgraph_components.wells.torque_drag`), written as a summary,
+tables and figures.
+
+For each operation (tripping in and out, rotating off and on bottom, sliding)
+the hook load, surface torque, largest side force and its depth and the
+neutral point; the axial force, torque and side force along the string; the
+drag ("broomstick") chart of hook load against bit depth for several friction
+factors. Everything is computed before anything is written: a well or a
+setting that is refused leaves the output folder as it was.
+
+The well file's optional ``torque_drag:`` section gives ``bit_torque`` (on
+bottom, default 0), ``friction_factors`` (the chart's lines, default 0.1 to
+0.4) and ``element_length`` (default 1 m); the command line's options win.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+
+import numpy as np
+
+__all__ = ["torque_drag", "add_parser", "format_summary", "FRICTION_FACTORS", "UNITS"]
+
+#: The drag chart's friction factors unless the well or the caller says otherwise.
+FRICTION_FACTORS = (0.1, 0.2, 0.3, 0.4)
+
+#: Units of the summary's numbers, by key.
+UNITS = {"hook_load": "N", "surface_torque": "N m", "max_side_force": "N/m",
+         "max_side_force_md": "m (MD)", "neutral_point": "m (MD)", "bit_depth": "m (MD)",
+         "wob": "N", "bit_torque": "N m", "drag_chart.depths": "m (MD)",
+         "drag_chart.hook_load": "N", "drag_chart.surface_torque": "N m",
+         "drag_chart.free_weight": "N"}
+
+
+def _settings(well, bit_torque, friction_factors, element_length, wob):
+    td = dict(getattr(well, "torque_drag", {}) or {})
+    out = dict(bit_torque=td.get("bit_torque", 0.0),
+               friction_factors=tuple(td.get("friction_factors", FRICTION_FACTORS)),
+               element_length=td.get("element_length", 1.0),
+               wob=well.operating.get("wob", 0.0))
+    for name, value in (("bit_torque", bit_torque), ("element_length", element_length),
+                        ("wob", wob)):
+        if value is not None:
+            out[name] = value
+    if friction_factors is not None:
+        out["friction_factors"] = tuple(friction_factors)
+    return out
+
+
+def torque_drag(well, out_dir: str = "out/torque-drag", *, bit_torque: float | None = None,
+                friction_factors=None, element_length: float | None = None,
+                wob: float | None = None) -> dict:
+    """Torque and drag of ``well``; write ``summary.json``, ``profiles.csv``,
+    ``drag_chart.csv``, ``profiles.png`` and ``drag_chart.png`` to ``out_dir``.
+
+    Parameters
+    ----------
+    well : str, os.PathLike or Well
+        A well file or a read well.
+    out_dir : str
+        Output folder (made when missing).
+    bit_torque : float, optional
+        Torque at the bit on bottom [N m] (default: the well's, else 0).
+    friction_factors : sequence of float, optional
+        The drag chart's friction factors (default: the well's, else 0.1 to 0.4).
+    element_length : float, optional
+        Element length [m] (default: the well's, else 1 m).
+    wob : float, optional
+        Weight on bit on bottom [N] (default: the well's operating WOB).
+
+    Returns
+    -------
+    dict
+        The summary (as written to ``summary.json``).
+    """
+    from .well import _well
+    w = _well(well)                  # a malformed file is refused first
+    s = _settings(w, bit_torque, friction_factors, element_length, wob)
+    try:
+        from bondgraph_components.wells.torque_drag import (OPERATIONS, drag_chart,
+                                                            torque_and_drag)
+    except ImportError as exc:
+        from bondgraph.exceptions import MissingDependencyError
+        raise MissingDependencyError(f"torque-drag: the soft-string model "
+                                     f"(bondgraph_components.wells.torque_drag) is not in "
+                                     f"this installation ({exc})") from None
+    traj, layout, hole = w.trajectory(), w.layout(), w.hole_sections()
+    results = {}
+    for op in OPERATIONS:
+        on_bottom = op in ("rotate_on_bottom", "slide")
+        results[op] = torque_and_drag(traj, layout, hole, op,
+                                      wob=s["wob"] if on_bottom else 0.0,
+                                      bit_torque=s["bit_torque"] if on_bottom else 0.0,
+                                      element_length=s["element_length"])
+    chart = drag_chart(traj, layout, hole, s["friction_factors"],
+                       element_length=s["element_length"])
+    summary = dict(
+        case="torque-drag", well=w.describe(), settings=dict(s),
+        operations={op: _plain(r.summary()) for op, r in results.items()},
+        drag_chart=dict(friction_factors=list(map(float, chart.friction_factors)),
+                        depths=chart.depths.tolist(), free_weight=chart.free_weight.tolist(),
+                        hook_load={op: v.tolist() for op, v in chart.hook_load.items()},
+                        surface_torque={op: v.tolist()
+                                        for op, v in chart.surface_torque.items()}),
+        buckling=_buckling(traj, layout, hole, results),
+        figures={"drag_chart.png": "hook load against bit depth for each friction factor",
+                 "profiles.png": "axial force, torque and side force along the string"},
+        tables={"profiles.csv": "axial force [kN] and torque [kN m] at the nodes",
+                "drag_chart.csv": "hook load [kN] by bit depth and friction factor"},
+        out_dir=out_dir, units=dict(UNITS))
+    figures = _figures(w, results, chart)          # drawn before anything is written
+    _write(out_dir, summary, results, chart, figures)
+    return summary
+
+
+def _buckling(traj, layout, hole, results):
+    """The buckling check of the wells package along the rotating-on-bottom
+    string, when the package has one (otherwise said so)."""
+    try:
+        from bondgraph_components.wells.buckling import buckling_check
+    except ImportError:
+        return dict(note="not computed: bondgraph_components.wells.buckling is not installed")
+    report = buckling_check(results["rotate_on_bottom"])
+    return _plain(report.summary() if hasattr(report, "summary") else report)
+
+
+def _plain(v):
+    if isinstance(v, dict):
+        return {k: _plain(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_plain(x) for x in v]
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    if isinstance(v, (np.floating, np.integer)):
+        return v.item()
+    return v
+
+
+def _figures(w, results, chart):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    styles = {"trip_in": "--", "trip_out": "-", "rotate_off_bottom": ":"}
+    fig1, ax = plt.subplots(figsize=(7, 6), layout="constrained")
+    colours = plt.cm.viridis(np.linspace(0.0, 0.85, len(chart.friction_factors)))
+    for i, (mu, c) in enumerate(zip(chart.friction_factors, colours)):
+        for op in chart.operations:
+            ax.plot(chart.hook_load[op][i] / 1e3, chart.depths, styles.get(op, "-"), color=c,
+                    label=f"{op.replace('_', ' ')}, mu {mu:g}")
+    ax.plot(chart.free_weight / 1e3, chart.depths, "k-", lw=1.5, label="buoyed weight")
+    ax.invert_yaxis()
+    ax.set_xlabel("hook load [kN]")
+    ax.set_ylabel("bit depth [m MD]")
+    ax.set_title(f"{w.name}: drag chart")
+    ax.legend(fontsize=7, ncol=2)
+    fig2, axes = plt.subplots(1, 3, figsize=(12, 6), sharey=True, layout="constrained")
+    for op, r in results.items():
+        axes[0].plot(r.axial_force / 1e3, r.md, label=op.replace("_", " "))
+        axes[1].plot(r.torque / 1e3, r.md, label=op.replace("_", " "))
+        axes[2].plot(r.side_force, r.md_mid, label=op.replace("_", " "))
+    for a, label in zip(axes, ("axial force [kN] (tension +)", "torque [kN m]",
+                               "side force [N/m]")):
+        a.set_xlabel(label)
+        a.grid(alpha=0.3)
+    axes[0].axvline(0.0, color="k", lw=0.8)
+    axes[0].invert_yaxis()
+    axes[0].set_ylabel("MD [m]")
+    axes[0].legend(fontsize=8)
+    fig2.suptitle(f"{w.name}: soft-string torque and drag")
+    return {"drag_chart.png": fig1, "profiles.png": fig2}
+
+
+def _write(out_dir, summary, results, chart, figures):
+    from bondgraph.results import atomic_write
+
+    from ..report import save_figure
+    os.makedirs(out_dir, exist_ok=True)
+    with atomic_write(os.path.join(out_dir, "summary.json")) as fh:
+        json.dump(summary, fh, indent=2, allow_nan=False)
+        fh.write("\n")
+    ops = list(results)
+    first = results[ops[0]]
+    with atomic_write(os.path.join(out_dir, "profiles.csv")) as fh:
+        fh.write(",".join(["md"] + [f"axial_force_{op}" for op in ops]
+                          + [f"torque_{op}" for op in ops]) + "\n")
+        fh.write(",".join(["m"] + ["kN"] * len(ops) + ["kN m"] * len(ops)) + "\n")
+        for j, md in enumerate(first.md):
+            fh.write(",".join(f"{v:.8g}" for v in [md]
+                              + [results[op].axial_force[j] / 1e3 for op in ops]
+                              + [results[op].torque[j] / 1e3 for op in ops]) + "\n")
+    with atomic_write(os.path.join(out_dir, "drag_chart.csv")) as fh:
+        cols = [(op, i) for op in chart.operations for i in range(len(chart.friction_factors))]
+        fh.write(",".join(["depth", "free_weight"] + [
+            f"{op}_mu{chart.friction_factors[i]:g}" for op, i in cols]) + "\n")
+        fh.write(",".join(["m", "kN"] + ["kN"] * len(cols)) + "\n")
+        for j, d in enumerate(chart.depths):
+            fh.write(",".join(f"{v:.8g}" for v in [d, chart.free_weight[j] / 1e3] + [
+                chart.hook_load[op][i, j] / 1e3 for op, i in cols]) + "\n")
+    for name, fig in figures.items():
+        save_figure(fig, os.path.join(out_dir, name))
+
+
+def format_summary(s: dict) -> str:
+    """The lines ``bondgraph torque-drag`` prints.
+
+    Parameters
+    ----------
+    s : dict
+        A summary of :func:`torque_drag`.
+
+    Returns
+    -------
+    str
+    """
+    w = s["well"]
+    lines = [f"Torque and drag of '{w['name']}' ({w['md']:.0f} m MD, string "
+             f"{w['string_length']:.1f} m; WOB {s['settings']['wob'] / 1e3:.1f} kN, bit torque "
+             f"{s['settings']['bit_torque'] / 1e3:.2f} kN m on bottom):"]
+    for op, r in s["operations"].items():
+        neutral = r.get("neutral_point")
+        lines.append(f"  {op:<18} hook load {r['hook_load'] / 1e3:8.1f} kN, surface torque "
+                     f"{r['surface_torque'] / 1e3:6.2f} kN m, max side force "
+                     f"{r['max_side_force']:7.0f} N/m at {r['max_side_force_md']:.0f} m"
+                     + (f", neutral point {neutral:.0f} m" if neutral is not None else ""))
+    lines.append(f"  summary.json, profiles.csv, drag_chart.csv and figures in {s['out_dir']}/")
+    return "\n".join(lines)
+
+
+def _quantity(kind):
+    def parse(text):
+        import argparse
+
+        from bondgraph_components.wells.units import UnitProblem, to_internal
+        try:
+            return to_internal(text, kind)
+        except UnitProblem as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+    parse.__name__ = kind
+    return parse
+
+
+def _numbers(text):
+    import argparse
+    try:
+        values = tuple(float(v) for v in text.split(",") if v.strip())
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}; expected friction factors such as "
+                                         f"0.1,0.2,0.3") from None
+    if not values:
+        raise argparse.ArgumentTypeError(f"{text!r}; expected at least one friction factor")
+    return values
+
+
+def add_parser(subparsers, parents):
+    """Add ``bondgraph torque-drag`` to the command line (the drilling case's
+    ``COMMANDS``).
+
+    Parameters
+    ----------
+    subparsers : argparse sub-parsers action
+        The command line's.
+    parents : list of argparse.ArgumentParser
+        The common options.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+    """
+    p = subparsers.add_parser(
+        "torque-drag", parents=parents, help="soft-string torque and drag of a well file",
+        description="Soft-string torque and drag of a well file (docs/wells.md): hook load, "
+                    "surface torque and side forces for tripping in and out, rotating off "
+                    "and on bottom and sliding, and the drag chart; writes summary.json, "
+                    "profiles.csv, drag_chart.csv and figures.")
+    p.add_argument("well", metavar="WELL", help="a well file (YAML)")
+    p.add_argument("--out", metavar="DIR", help="output directory (default "
+                                                "out/torque-drag/<the well file's name>)")
+    p.add_argument("--bit-torque", type=_quantity("torque"), metavar="TORQUE",
+                   help="torque at the bit on bottom, e.g. '10 kN*m' (plain: N m)")
+    p.add_argument("--wob", type=_quantity("force"), metavar="FORCE",
+                   help="weight on bit on bottom, e.g. '15 klbf' (default the well's)")
+    p.add_argument("--friction-factors", type=_numbers, metavar="MU,...",
+                   help="the drag chart's friction factors (default 0.1,0.2,0.3,0.4)")
+    p.add_argument("--element-length", type=_quantity("length"), metavar="LENGTH",
+                   help="element length, e.g. '1 m' (default 1 m)")
+    p.set_defaults(func=_command)
+    return p
+
+
+def _command(args):
+    out = args.out or os.path.join("out", "torque-drag",
+                                   os.path.splitext(os.path.basename(args.well))[0])
+    s = torque_drag(args.well, out, bit_torque=args.bit_torque,
+                    friction_factors=args.friction_factors,
+                    element_length=args.element_length, wob=args.wob)
+    sys.stdout.write(format_summary(s) + "\n")
+    return 0
