@@ -73,7 +73,8 @@ _VW_ONLY = ("mu_static", "mu_coulomb", "gamma")
 _OPERATING = {"rpm": ("rpm", "rotary_speed"), "wob": ("wob", "force"),
               "controller": ("controller", None),
               "top_drive_inertia": ("I_td", "inertia"),
-              "K_factor": ("K_factor", "dimensionless"), "t_end": ("t_end", "time")}
+              "K_factor": ("K_factor", "dimensionless"), "t_end": ("t_end", "time"),
+              "off_bottom": ("off_bottom", "length")}
 #: Schedule column -> kind (SI inside; rpm as rpm).
 SCHEDULE = {"t": "time", "rpm": "rotary_speed", "wob": "force", "hook_load": "force",
             "rop": "speed"}
@@ -153,7 +154,8 @@ class Well:
         The operating point as drilling options (``rpm``, ``wob``, ...).
     schedule : dict or None
         The operating sequence: ``t`` [s] and any of ``rpm``, ``wob`` [N],
-        ``hook_load`` [N], ``rop`` [m/s], one value per time.
+        ``hook_load`` [N], ``rop`` [m/s], one value per time; ``off_bottom``
+        [m] when ``operating.off_bottom`` gives it.
     drilling : dict
         Other drilling options, as given under ``drilling:``.
     torque_drag : dict
@@ -231,8 +233,14 @@ class Well:
         mud = _mud(data["mud"], r)
         law = _bit_law(data.get("bit_law", {}), r)
         operating = _operating(data.get("operating", {}), r)
-        schedule = _schedule(data["schedule"], r) if data.get("schedule") is not None \
-            else None
+        schedule, cells = _schedule(data["schedule"], r) \
+            if data.get("schedule") is not None else (None, {})
+        if "off_bottom" in operating:
+            if schedule is None:
+                raise r.error(("operating", "off_bottom"), "an off-bottom start without a "
+                                                          "schedule; expected a schedule: "
+                                                          "section with it")
+            schedule["off_bottom"] = operating.pop("off_bottom")
         drilling = r.mapping(data.get("drilling", {}), ("drilling",),
                              tuple(data.get("drilling", {}) or ()))
         for key in drilling:
@@ -240,6 +248,7 @@ class Well:
                 raise r.error(("drilling", key), f"{key!r} is set by the well's "
                                                  f"{_SET_BY_WELL[key]}; expected it there")
         _origins(origin, r, len(hole), drilling)
+        origin.update({cell: (dotted(path), r.line(path)) for cell, path in cells.items()})
         return cls(name=name, source=r.source, trajectory_spec=spec, md=md, hole=hole,
                    bit=bit, items=tuple(items), sections=_merge(items), stabilisers=tuple(
                        it["bottom"] + it["length"] / 2 for it in stab),
@@ -277,7 +286,8 @@ class Well:
         o.update(law)
         o.update(self.operating)
         if self.schedule is not None:
-            o["schedule"] = {k: list(v) for k, v in self.schedule.items()}
+            o["schedule"] = {k: list(v) if isinstance(v, list) else v
+                             for k, v in self.schedule.items()}
         o.update(self.drilling)
         return o
 
@@ -643,12 +653,18 @@ def _schedule(data, r):
             raise r.error(where[k][j], f"t = {t[j]:g} s after t = {t[j - 1]:g} s; expected "
                                        f"non-decreasing times (a step: two rows at one time)")
     for k, col in out.items():
-        if k in ("t", "rpm", "wob", "hook_load"):
-            for j, v in enumerate(col):
-                if v < 0:
-                    raise r.error(where[list(out).index(k)][j],
-                                  f"{v:g} is negative; expected {k} >= 0")
-    return out
+        for j, v in enumerate(col):
+            if v < 0:
+                raise r.error(where[list(out).index(k)][j],
+                              f"{v:g} is negative; expected {k} >= 0")
+    feeds = [k for k in ("wob", "hook_load", "rop") if k in out]
+    if len(feeds) > 1:
+        raise r.error(p, f"both {feeds[0]} and {feeds[1]}; expected one of wob, hook_load, "
+                         f"rop (each sets the block: its force or its motion)")
+    # Where each cell is, for the drilling case's refusals (schedule['t'][3]).
+    cells = {f"schedule[{k!r}][{j}]": w for k, col in zip(out, where)
+             for j, w in enumerate(col)}
+    return out, cells
 
 
 def _origins(origin, r, n_hole, drilling):

@@ -80,6 +80,13 @@ def well_errors(well: Well, overrides: Collection[str] = ()) -> Iterator[None]:
         raise
     except ParameterError as exc:
         text = str(exc)
+        # A schedule's cell (schedule['t'][3]) is a row of the file's schedule.
+        for cell in re.findall(r"schedule\['\w+'\]\[\d+\]", text):
+            where = well.where(cell)
+            if where is not None and "schedule" not in overrides:
+                raise WellFileError(f"the drilling case refuses it: {text}",
+                                    source=well.source, field=where[0],
+                                    line=where[1]) from exc
         named = re.findall(r"\b([A-Za-z_]\w*)=", text) + re.findall(r"'([A-Za-z_]\w*)'", text)
         for name in named:
             where = well.where(name)

@@ -297,15 +297,17 @@ def test_a_survey_file_that_is_refused_names_the_well_field_and_the_survey_line(
 def test_the_schedule_is_the_operating_sequence_option(tmp_path):
     """Rows or columns, in field units: SI inside, rpm as rpm, a step as two
     rows at one time."""
-    rows = ("schedule:\n  - {t: 0 s, rpm: 0 rpm, wob: 0 kN, rop: 0 m/h}\n"
-            "  - {t: 10 s, rpm: 60 rpm, wob: 0 kN, rop: 0 m/h}\n"
-            "  - {t: 10 s, rpm: 60 rpm, wob: 20 klbf, rop: 18 m/h}\n"
-            "  - {t: 1 min, rpm: 60 rpm, wob: 20 klbf, rop: 18 m/h}\noperating:")
+    rows = ("schedule:\n  - {t: 0 s, rpm: 0 rpm, wob: 0 kN}\n"
+            "  - {t: 10 s, rpm: 60 rpm, wob: 0 kN}\n"
+            "  - {t: 10 s, rpm: 60 rpm, wob: 20 klbf}\n"
+            "  - {t: 1 min, rpm: 60 rpm, wob: 20 klbf}\noperating:")
     columns = ("schedule:\n  t: [0 s, 10 s, 10 s, 1 min]\n  rpm: [0, 60, 60, 60]\n"
-               "  wob: [0, 0, 20 klbf, 20 klbf]\n  rop: [0, 0, 0.005, 0.005]\noperating:")
-    expected = dict(t=[0.0, 10.0, 10.0, 60.0], rpm=[0.0, 60.0, 60.0, 60.0],
-                    wob=[0.0, 0.0, 20e3 * LBF, 20e3 * LBF], rop=[0.0, 0.0, 0.005, 0.005])
-    for text in (rows, columns):
+               "  rop: [0, 0, 18 m/h, 60 ft/h]\noperating:")
+    by_rows = dict(t=[0.0, 10.0, 10.0, 60.0], rpm=[0.0, 60.0, 60.0, 60.0],
+                   wob=[0.0, 0.0, 20e3 * LBF, 20e3 * LBF])
+    by_columns = dict(t=[0.0, 10.0, 10.0, 60.0], rpm=[0.0, 60.0, 60.0, 60.0],
+                      rop=[0.0, 0.0, 0.005, 60 * FT / 3600])
+    for text, expected in ((rows, by_rows), (columns, by_columns)):
         path, _ = _edited(tmp_path, "operating:", text)
         got = read_well(path).options()["schedule"]
         assert list(got) == list(expected)
@@ -465,3 +467,33 @@ def test_a_malformed_well_for_torque_drag_writes_nothing(tmp_path, capsys):
     assert info.value.code == 2
     assert "is a length; expected a force" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_the_drilling_case_s_refusal_of_a_schedule_cell_points_at_its_row(tmp_path):
+    """The case checks the schedule it is given (branch opseq: at most two rows
+    at one time, ...) and names the cell as schedule['t'][3]: that is the
+    file's schedule[3].t, at its line."""
+    from bondgraph_models.drilling.well import well_errors
+    path, text = _edited(tmp_path, "operating:", "schedule:\n  - {t: 0 s, rpm: 0}\n"
+                         "  - {t: 5 s, rpm: 60}\n  - {t: 5 s, rpm: 60}\n  - {t: 5 s, rpm: 70}\n"
+                         "operating:\n  off_bottom: 0.5 m")
+    w = read_well(path)
+    assert w.options()["schedule"] == dict(t=[0.0, 5.0, 5.0, 5.0], rpm=[0.0, 60.0, 60.0, 70.0],
+                                           off_bottom=0.5)
+    with pytest.raises(WellFileError, match=r"three rows") as info:
+        with well_errors(w):
+            raise ParameterError("drilling: schedule['t'][3] = 5.0; expected at most two "
+                                 "rows at one time (three rows at 5.0 s)")
+    assert (info.value.field, info.value.line) == ("schedule[3].t", _line_of(text, "rpm: 70"))
+    with pytest.raises(ParameterError, match=r"schedule\['t'\]") as info:
+        with well_errors(w, {"schedule": {}}):          # an override's own refusal
+            raise ParameterError("drilling: schedule['t'][3] = 5.0; expected ...")
+    assert not isinstance(info.value, WellFileError)
+    path, _ = _edited(tmp_path, "operating:", "schedule:\n  - {t: 0 s, wob: 0, rop: 0}\n"
+                      "operating:")
+    with pytest.raises(WellFileError, match=r"both wob and rop; expected one of"):
+        read_well(path)
+    path, _ = _edited(tmp_path, "operating:", "operating:\n  off_bottom: 0.5 m")
+    with pytest.raises(WellFileError, match=r"operating.off_bottom: an off-bottom start "
+                                            r"without a schedule"):
+        read_well(path)
