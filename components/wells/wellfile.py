@@ -1,7 +1,7 @@
 """A well described in one YAML file: trajectory, hole sections, the string
 from the bit up, mud, bit law, operating point and an optional schedule.
 
-The format is documented in ``docs/wells.md`` (an annotated example there,
+The format is documented in ``docs/wellfile.md`` (an annotated example there,
 and ``examples/wells/``). In short::
 
     name: ...
@@ -132,7 +132,7 @@ class Well:
         Measured depth of the hole [m] (the trajectory's last).
     hole : tuple of dict
         Hole sections top to bottom: name, bottom [m MD], diameter [m],
-        friction, cased.
+        friction, cased; the last one's bottom is :attr:`md`.
     bit : dict
         diameter [m], mass [kg], inertia [kg m^2], imbalance [m].
     items : tuple of dict
@@ -141,7 +141,12 @@ class Well:
         its height above the bit [m].
     sections : tuple of dict
         The layout's sections, top to bottom (adjacent equal components
-        merged): name, length, OD, ID, rho, E, G.
+        merged): name, length, OD, ID, rho, E, G. The top one takes up the
+        difference between the tally and the MD, so their lengths add up to
+        :attr:`md`: the bit is on bottom.
+    tally : float
+        The string's length as the file gives it [m] (within
+        :data:`MD_TOLERANCE` of :attr:`md`).
     stabilisers : tuple of float
         Heights of the stabilisers' centres above the bit [m].
     stabiliser_gauge : float or None
@@ -173,6 +178,7 @@ class Well:
     bit: dict
     items: tuple
     sections: tuple
+    tally: float
     stabilisers: tuple
     stabiliser_gauge: float | None
     mud: dict
@@ -250,7 +256,8 @@ class Well:
         _origins(origin, r, len(hole), drilling)
         origin.update({cell: (dotted(path), r.line(path)) for cell, path in cells.items()})
         return cls(name=name, source=r.source, trajectory_spec=spec, md=md, hole=hole,
-                   bit=bit, items=tuple(items), sections=_merge(items), stabilisers=tuple(
+                   bit=bit, items=tuple(items), sections=_merge(items, md - length),
+                   tally=length, stabilisers=tuple(
                        it["bottom"] + it["length"] / 2 for it in stab),
                    stabiliser_gauge=stab[0]["gauge"] if stab else None, mud=mud,
                    bit_law=law, operating=operating, schedule=schedule,
@@ -353,6 +360,7 @@ class Well:
                     string=[{k: v for k, v in it.items() if k != "index"}
                             for it in self.items],
                     stabilisers=list(self.stabilisers), string_length=self.string_length,
+                    tally=self.tally,
                     schedule=self.schedule)
 
     def where(self, option: str) -> tuple | None:
@@ -411,6 +419,8 @@ def _hole(data, r, md):
                       f"the last hole section ends at {last:.2f} m and the trajectory's MD "
                       f"is {md:.2f} m; expected the hole sections to end at the trajectory's "
                       f"MD (within {MD_TOLERANCE} m)")
+    # The hole's bottom is the trajectory's: what the tolerance allowed is rounding.
+    out[-1]["bottom"] = md
     return tuple(out)
 
 
@@ -531,8 +541,10 @@ def _fits(item, q, r, hole, bit):
                                    f"wider than the component above it")
 
 
-def _merge(items):
-    """Adjacent components of one name and body as one section, top to bottom."""
+def _merge(items, stick_up):
+    """Adjacent components of one name and body as one section, top to bottom;
+    the top section takes up ``stick_up`` (the tally's difference from the MD,
+    within :data:`MD_TOLERANCE`), so that the bit is exactly on bottom."""
     out = []
     keys = ("name", "OD", "ID", "rho", "E", "G")
     for it in items:
@@ -544,6 +556,7 @@ def _merge(items):
             out[-1]["length"] += s["length"]
         else:
             out.append(s)
+    out[-1]["length"] += stick_up
     return tuple(reversed(out))
 
 

@@ -31,7 +31,7 @@ and the rest of :data:`DEFAULTS`. The set-point, weight on bit and the bit
 and wall friction coefficients are parameters of the built model
 (:data:`TUNABLE`): a parameter study changes them without a rebuild.
 
-A well file (docs/wells.md; ``examples/wells/``) gives all of these at once:
+A well file (docs/wellfile.md; ``examples/wells/``) gives all of these at once:
 ``bondgraph run drilling --well well.yaml [--set NAME=VALUE ...]``, or
 ``run(out_dir, well="well.yaml", **overrides)`` from Python
 (:func:`well_options` returns the options it gives);
@@ -58,7 +58,7 @@ from .well import well_options
 
 #: ``bondgraph run drilling`` takes a well file (bondgraph.cases: RUN_ARGUMENTS).
 RUN_ARGUMENTS = {"--well": dict(metavar="FILE", default=None,
-                                help="a well file (YAML, docs/wells.md): its trajectory, hole, "
+                                help="a well file (YAML, docs/wellfile.md): its trajectory, hole, "
                                      "string, mud, bit law and operating point as the "
                                      "options; --set wins over the file")}
 

@@ -245,7 +245,7 @@ def run(out_dir="out/drilling", t_end=None, backend="auto", well=None, **options
     """Simulate the drilling model; write ``summary.json``, ``timeseries.csv``
     and figures to ``out_dir``; return the summary.
 
-    ``well`` is a well file (docs/wells.md) or a read
+    ``well`` is a well file (docs/wellfile.md) or a read
     :class:`~bondgraph_components.wells.wellfile.Well`: its options, with
     ``options`` over them (``run(well="examples/wells/vertical.yaml",
     rpm=120)``); the summary then describes the well under ``"well"``. A
@@ -443,7 +443,7 @@ def main(argv=None):
     parser.add_argument("--bit", default=None, choices=list(BIT_LAWS),
                         help=f"bit-rock law (default {DEFAULTS['bit']})")
     parser.add_argument("--well", metavar="FILE", default=None,
-                        help="a well file (docs/wells.md); --rpm and --bit win over it "
+                        help="a well file (docs/wellfile.md); --rpm and --bit win over it "
                              "when given")
     args = parser.parse_args(argv)
     given = {k: v for k, v in (("rpm", args.rpm), ("bit", args.bit)) if v is not None}

@@ -3,8 +3,9 @@ file (:mod:`bondgraph_components.wells.torque_drag`), written as a summary,
 tables and figures.
 
 For each operation (tripping in and out, rotating off and on bottom, sliding)
-the hook load, surface torque, largest side force and its depth and the
-neutral point; the axial force, torque and side force along the string; the
+the hook load, surface torque, largest side force and its depth, the
+neutral point and the buckling flags (sinusoidal, helical: by depth and
+section); the axial force, torque and side force along the string; the
 drag ("broomstick") chart of hook load against bit depth for several friction
 factors. Everything is computed before anything is written: a well or a
 setting that is refused leaves the output folder as it was.
@@ -97,6 +98,7 @@ def torque_drag(well, out_dir: str = "out/torque-drag", *, bit_torque: float | N
                                       element_length=s["element_length"])
     chart = drag_chart(traj, layout, hole, s["friction_factors"],
                        element_length=s["element_length"])
+    reports, flags = _buckling(results)
     summary = dict(
         case="torque-drag", well=w.describe(), settings=dict(s),
         operations={op: _plain(r.summary()) for op, r in results.items()},
@@ -105,26 +107,25 @@ def torque_drag(well, out_dir: str = "out/torque-drag", *, bit_torque: float | N
                         hook_load={op: v.tolist() for op, v in chart.hook_load.items()},
                         surface_torque={op: v.tolist()
                                         for op, v in chart.surface_torque.items()}),
-        buckling=_buckling(traj, layout, hole, results),
+        buckling=flags,
         figures={"drag_chart.png": "hook load against bit depth for each friction factor",
-                 "profiles.png": "axial force, torque and side force along the string"},
+                 "profiles.png": "axial force, torque and side force along the string, "
+                                 "with the buckling limits of drilling on bottom"},
         tables={"profiles.csv": "axial force [kN] and torque [kN m] at the nodes",
                 "drag_chart.csv": "hook load [kN] by bit depth and friction factor"},
         out_dir=out_dir, units=dict(UNITS))
-    figures = _figures(w, results, chart)          # drawn before anything is written
+    figures = _figures(w, results, chart, reports["rotate_on_bottom"])  # before writing
     _write(out_dir, summary, results, chart, figures)
     return summary
 
 
-def _buckling(traj, layout, hole, results):
-    """The buckling check of the wells package along the rotating-on-bottom
-    string, when the package has one (otherwise said so)."""
-    try:
-        from bondgraph_components.wells.buckling import buckling_check
-    except ImportError:
-        return dict(note="not computed: bondgraph_components.wells.buckling is not installed")
-    report = buckling_check(results["rotate_on_bottom"])
-    return _plain(report.summary() if hasattr(report, "summary") else report)
+def _buckling(results):
+    """Buckling flags (sinusoidal, helical) by section and depth, per operation
+    (:func:`bondgraph_components.wells.buckling.buckling_check`), and the reports."""
+    from bondgraph_components.wells.buckling import buckling_check
+    reports = {op: buckling_check(r) for op, r in results.items()}
+    return reports, {op: dict(buckled=rep.buckled, intervals=_plain(rep.summary()))
+                     for op, rep in reports.items()}
 
 
 def _plain(v):
@@ -139,44 +140,17 @@ def _plain(v):
     return v
 
 
-def _figures(w, results, chart):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    styles = {"trip_in": "--", "trip_out": "-", "rotate_off_bottom": ":"}
-    fig1, ax = plt.subplots(figsize=(7, 6), layout="constrained")
-    colours = plt.cm.viridis(np.linspace(0.0, 0.85, len(chart.friction_factors)))
-    for i, (mu, c) in enumerate(zip(chart.friction_factors, colours)):
-        for op in chart.operations:
-            ax.plot(chart.hook_load[op][i] / 1e3, chart.depths, styles.get(op, "-"), color=c,
-                    label=f"{op.replace('_', ' ')}, mu {mu:g}")
-    ax.plot(chart.free_weight / 1e3, chart.depths, "k-", lw=1.5, label="buoyed weight")
-    ax.invert_yaxis()
-    ax.set_xlabel("hook load [kN]")
-    ax.set_ylabel("bit depth [m MD]")
-    ax.set_title(f"{w.name}: drag chart")
-    ax.legend(fontsize=7, ncol=2)
-    fig2, axes = plt.subplots(1, 3, figsize=(12, 6), sharey=True, layout="constrained")
-    for op, r in results.items():
-        axes[0].plot(r.axial_force / 1e3, r.md, label=op.replace("_", " "))
-        axes[1].plot(r.torque / 1e3, r.md, label=op.replace("_", " "))
-        axes[2].plot(r.side_force, r.md_mid, label=op.replace("_", " "))
-    for a, label in zip(axes, ("axial force [kN] (tension +)", "torque [kN m]",
-                               "side force [N/m]")):
-        a.set_xlabel(label)
-        a.grid(alpha=0.3)
-    axes[0].axvline(0.0, color="k", lw=0.8)
-    axes[0].invert_yaxis()
-    axes[0].set_ylabel("MD [m]")
-    axes[0].legend(fontsize=8)
-    fig2.suptitle(f"{w.name}: soft-string torque and drag")
-    return {"drag_chart.png": fig1, "profiles.png": fig2}
+def _figures(w, results, chart, buckling):
+    from bondgraph_components.wells.plots import plot_drag_chart, plot_profiles
+    return {"drag_chart.png": plot_drag_chart(chart, None, title=f"{w.name}: drag chart"),
+            "profiles.png": plot_profiles(list(results.values()), None, buckling=buckling,
+                                          title=f"{w.name}: soft-string torque and drag "
+                                                f"(buckling limits: drilling)")}
 
 
 def _write(out_dir, summary, results, chart, figures):
+    from bondgraph.plotting import save_figure
     from bondgraph.results import atomic_write
-
-    from ..report import save_figure
     os.makedirs(out_dir, exist_ok=True)
     with atomic_write(os.path.join(out_dir, "summary.json")) as fh:
         json.dump(summary, fh, indent=2, allow_nan=False)
@@ -200,7 +174,7 @@ def _write(out_dir, summary, results, chart, figures):
             fh.write(",".join(f"{v:.8g}" for v in [d, chart.free_weight[j] / 1e3] + [
                 chart.hook_load[op][i, j] / 1e3 for op, i in cols]) + "\n")
     for name, fig in figures.items():
-        save_figure(fig, os.path.join(out_dir, name))
+        save_figure(fig, os.path.join(out_dir, name), dpi=110)
 
 
 def format_summary(s: dict) -> str:
@@ -225,6 +199,10 @@ def format_summary(s: dict) -> str:
                      f"{r['surface_torque'] / 1e3:6.2f} kN m, max side force "
                      f"{r['max_side_force']:7.0f} N/m at {r['max_side_force_md']:.0f} m"
                      + (f", neutral point {neutral:.0f} m" if neutral is not None else ""))
+    flagged = [f"{op}: {iv['state']} {iv['top_md']:.0f}-{iv['bottom_md']:.0f} m "
+               f"({iv['string_section']})" for op, b in s["buckling"].items()
+               for iv in b["intervals"]]
+    lines.append("  buckling: " + ("; ".join(flagged) if flagged else "none flagged"))
     lines.append(f"  summary.json, profiles.csv, drag_chart.csv and figures in {s['out_dir']}/")
     return "\n".join(lines)
 
@@ -271,7 +249,7 @@ def add_parser(subparsers, parents):
     """
     p = subparsers.add_parser(
         "torque-drag", parents=parents, help="soft-string torque and drag of a well file",
-        description="Soft-string torque and drag of a well file (docs/wells.md): hook load, "
+        description="Soft-string torque and drag of a well file (docs/wellfile.md): hook load, "
                     "surface torque and side forces for tripping in and out, rotating off "
                     "and on bottom and sliding, and the drag chart; writes summary.json, "
                     "profiles.csv, drag_chart.csv and figures.")

@@ -241,7 +241,12 @@ def test_the_deviated_file_converts_its_field_units():
     lay = w.layout()
     by_name = {s.name: s for s in lay.sections}
     dp, hw = by_name["drill pipe"], by_name["heavy-weight pipe"]
-    assert dp.L == pytest.approx(12369 * FT, rel=1e-12)
+    # The tally is 4000 m within the 0.5 m tolerance; the drill pipe at the top
+    # takes up the rest, so that the bit is on bottom.
+    tally = (30 + 5 + 31 + 5 + 6 * 31 + 32 + 15 * 31 + 12369) * FT
+    assert w.tally == pytest.approx(tally, rel=1e-12) and abs(tally - 4000) < 0.5
+    assert dp.L == pytest.approx(12369 * FT + 4000 - tally, rel=1e-12)
+    assert lay.L == pytest.approx(4000.0, rel=1e-14)
     assert hw.L == pytest.approx(15 * 31 * FT, rel=1e-12)
     # The weight per foot with the tool joints is the section's mass per length.
     assert dp.mu == pytest.approx(22.6 * LB / FT, rel=1e-12)
@@ -253,7 +258,7 @@ def test_the_deviated_file_converts_its_field_units():
     hand = sum(9.81 * s.L * (s.mu - rho_m * math.pi / 4 * (s.OD**2 - s.ID**2))
                for s in lay.sections) + 55 * 9.81 * (1 - rho_m / 7850)
     assert lay.buoyed_weight == pytest.approx(hand, rel=1e-12)
-    assert abs(w.string_length - 4000.0) <= 0.5 and w.md == 4000.0
+    assert w.string_length == pytest.approx(4000.0, rel=1e-14) and w.md == 4000.0
     # Adjacent equal collars are one section; a stabiliser with a body is its own.
     assert [s.name for s in lay.sections][-5:] == [
         "6 3/4 in drill collars", "stabiliser", "6 3/4 in drill collars", "stabiliser", "MWD"]
@@ -276,7 +281,14 @@ def test_the_deviated_trajectory_and_its_survey_variant():
     assert [(h.bottom_md, h.cased, h.friction) for h in holes] == [(2800.0, True, 0.2),
                                                                   (4000.0, False, 0.3)]
     assert holes[0].diameter == pytest.approx(8.681 * IN)
-    assert s.options() == w.options()
+    # The same options but the top section, which ends the string at the survey's MD.
+    a, b = s.options(), w.options()
+    sec_a, sec_b = a.pop("sections"), b.pop("sections")
+    assert a == b and sec_a[1:] == sec_b[1:]
+    top_a, top_b = dict(sec_a[0]), dict(sec_b[0])
+    assert top_a.pop("length") - top_b.pop("length") == pytest.approx(ts.md_total - 4000.0)
+    assert top_a == top_b
+    assert s.layout().L == pytest.approx(ts.md_total, rel=1e-14)
 
 
 def test_a_survey_file_that_is_refused_names_the_well_field_and_the_survey_line(tmp_path):
@@ -321,8 +333,8 @@ def test_the_schedule_is_the_operating_sequence_option(tmp_path):
 
 
 def test_the_docs_example_is_a_valid_well(tmp_path):
-    """The annotated example of docs/wells.md reads (its survey-free form)."""
-    doc = open(os.path.join(ROOT, "docs", "wells.md")).read()
+    """The annotated example of docs/wellfile.md reads (its survey-free form)."""
+    doc = open(os.path.join(ROOT, "docs", "wellfile.md")).read()
     block = re.search(r"```yaml\n(# example: .*?)```", doc, re.S).group(1)
     (tmp_path / "well.yaml").write_text(block)
     w = read_well(tmp_path / "well.yaml")
