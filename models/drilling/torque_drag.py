@@ -20,8 +20,15 @@ from __future__ import annotations
 import json
 import os
 import sys
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    import argparse
+    from collections.abc import Sequence
+
+    from bondgraph_components.wells.wellfile import Well
 
 __all__ = ["torque_drag", "add_parser", "format_summary", "FRICTION_FACTORS", "UNITS"]
 
@@ -51,9 +58,10 @@ def _settings(well, bit_torque, friction_factors, element_length, wob):
     return out
 
 
-def torque_drag(well, out_dir: str = "out/torque-drag", *, bit_torque: float | None = None,
-                friction_factors=None, element_length: float | None = None,
-                wob: float | None = None) -> dict:
+def torque_drag(well: str | os.PathLike | Well, out_dir: str = "out/torque-drag", *,
+                bit_torque: float | None = None,
+                friction_factors: Sequence[float] | None = None,
+                element_length: float | None = None, wob: float | None = None) -> dict:
     """Torque and drag of ``well``; write ``summary.json``, ``profiles.csv``,
     ``drag_chart.csv``, ``profiles.png`` and ``drag_chart.png`` to ``out_dir``.
 
@@ -232,7 +240,8 @@ def _numbers(text):
     return values
 
 
-def add_parser(subparsers, parents):
+def add_parser(subparsers: argparse._SubParsersAction,
+               parents: list[argparse.ArgumentParser]) -> argparse.ArgumentParser:
     """Add ``bondgraph torque-drag`` to the command line (the drilling case's
     ``COMMANDS``).
 

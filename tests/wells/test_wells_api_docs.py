@@ -14,7 +14,8 @@ MODULES = ["bondgraph_components.wells.trajectory", "bondgraph_components.wells.
            "bondgraph_components.wells.profiles", "bondgraph_components.wells.hole",
            "bondgraph_components.wells.torque_drag", "bondgraph_components.wells.buckling",
            "bondgraph_components.wells.plots", "bondgraph_components.wells.wellfile",
-           "bondgraph_components.wells.units", "bondgraph_models.drilling.well"]
+           "bondgraph_components.wells.units", "bondgraph_models.drilling.well",
+           "bondgraph_models.drilling.torque_drag"]
 
 
 def test_wells_functions_document_their_parameters():
