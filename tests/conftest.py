@@ -1,8 +1,8 @@
 """Suite-wide fixtures and hooks.
 
-Every test builds into one private model cache (shared by the session, so a
-model compiled by one test is reused by the next), never the user's, signed
-with a key of the session's. Session scope: module-scoped fixtures that build
+Every test builds into one private model cache (shared by the session and
+its pytest-xdist workers, so a model compiled by one test is reused by the
+next), never the user's, signed with a key of the session's. Session scope: module-scoped fixtures that build
 models run after it.
 
 The background jobs of ``tests/background.py`` (docs build, notebooks,
@@ -20,12 +20,22 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import background  # noqa: E402
 
 
+def _worker():
+    """The pytest-xdist worker's name (``gw0``...), None when run in one process."""
+    return os.environ.get("PYTEST_XDIST_WORKER")
+
+
 @pytest.fixture(scope="session", autouse=True)
 def _private_cache(tmp_path_factory):
-    root = tmp_path_factory.getbasetemp() / "bondgraph-cache"
+    # One cache for the whole run: with pytest-xdist, the workers' base
+    # folders share a parent, and a model one worker built the other loads.
+    base = tmp_path_factory.getbasetemp()
+    if _worker() is not None:
+        base = base.parent
+    root = base / "bondgraph-cache"
     # The key that signs cache entries: private to the session too.
     settings = {"BONDGRAPH_CACHE_DIR": str(root),
-                "BONDGRAPH_CACHE_KEY": str(tmp_path_factory.getbasetemp() / "cache.key")}
+                "BONDGRAPH_CACHE_KEY": str(base / "cache.key")}
     old = {k: os.environ.get(k) for k in settings}
     os.environ.update(settings)
     yield root
@@ -47,8 +57,12 @@ def pytest_collection_modifyitems(session, config, items):
 
 def pytest_collection_finish(session):
     """Queue the background jobs of the collected test modules; importing
-    those modules registered them."""
-    background.start_for([_module(item) for item in session.items])
+    those modules registered them. A pytest-xdist worker collects every
+    module but runs only some: there each job runs when its result is first
+    asked for, in the worker that runs its module (the other core is busy
+    with the other worker)."""
+    if _worker() is None:
+        background.start_for([_module(item) for item in session.items])
 
 
 def pytest_sessionfinish(session):
