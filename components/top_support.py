@@ -74,7 +74,8 @@ def add_top_support(string: DrillString, stiffness: float = DEFAULT_STIFFNESS,
             string.add(R(f"support_c{axis}", damping))
             string.connect(f"j_{axis}", f"support_c{axis}")
     if hook_load:
-        # Off bottom the hook carries the whole string (in the fluid, if any).
-        string.add(Se("hook", -string.layout.buoyed_weight))
+        # Off bottom the hook carries the whole string (in the fluid, if any;
+        # along a deviated hole its weight's component along the path).
+        string.add(Se("hook", -string.axial_buoyed_weight))
         string.connect("hook", "j_z")
     return string

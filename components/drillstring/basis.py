@@ -76,14 +76,18 @@ class ModalBasis:
     bit_stiffness : float
         Layout shapes: an axial spring [N/m] at the bit (the rock) in the
         axial family's eigenproblem.
+    along_hole : AlongHole, optional
+        Layout shapes: the lateral family's tension is the axial component of
+        the weight below (:mod:`.along_hole`) instead of the vertical weight.
     """
 
     def __init__(self, layout: StringLayout, n_lat: int, n_z: int, n_r: int,
                  index: str = "corrected", shapes: str = "clamped-free",
                  bit_load: float = 0.0, tension: bool = False, supports=(),
                  elements: int = 1200, axial_top: str = "clamped",
-                 bit_stiffness: float = 0.0):
+                 bit_stiffness: float = 0.0, along_hole=None):
         self.layout = layout
+        self.along_hole = along_hole
         self.n_lat, self.n_z, self.n_r, self.index = n_lat, n_z, n_r, index
         self.shapes = resolve_shapes(shapes, layout, supports, tension)
         self.supports = tuple(sorted(float(z) for z in supports))
@@ -112,7 +116,8 @@ class ModalBasis:
                      "Y": RodModes(lay.depths, lay.GI_p, lay.polar, lay.bha_inertia,
                                    self.n_r)}
         self.beam = BeamModes(lay, self.n_lat, bit_load=bit_load, tension=tension,
-                              supports=self.supports, elements=elements) \
+                              supports=self.supports, elements=elements,
+                              along_hole=self.along_hole) \
             if self.n_lat else None
         if self.beam is not None:
             # Element-aligned: exact for the piecewise-cubic lateral shapes, and
@@ -218,6 +223,10 @@ class ModalBasis:
     def mean(self, per_section, f) -> np.ndarray:
         """``int_0^1 p f_i ds``."""
         return f @ (self._prop(per_section) * self.w)
+
+    def node_mean(self, values, f) -> np.ndarray:
+        """``int_0^1 h f_i ds`` for a function ``h`` given by its node values."""
+        return f @ (np.asarray(values, dtype=float) * self.w)
 
     def total(self, per_section) -> float:
         """``int_0^1 p ds`` (exact: a sum over the sections)."""

@@ -116,12 +116,15 @@ class DrillString(BondGraph):
         The top's condition of the layout's axial shapes.
     bit_stiffness : float
         The rock's axial stiffness [N/m] at the bit in the axial shapes.
+    along_hole : AlongHole or dict, optional
+        The deviated hole the string follows (note D8): ``z`` is the measured
+        depth, gravity acts along the path; None (default): vertical.
     """
 
     def __init__(self, name="string", section=None, n_x=4, n_y=4, n_z=4, n_r=2,
                  rotation="exact", quad_nodes=None, gravity=True, mode_index="corrected",
                  foreshortening=False, shapes="auto", lateral_supports=(), bit_load=0.0,
-                 axial_top="clamped", bit_stiffness=0.0):
+                 axial_top="clamped", bit_stiffness=0.0, along_hole=None):
         super().__init__(name)
         section = PipeSection() if section is None else section
         self.section = section
@@ -130,7 +133,7 @@ class DrillString(BondGraph):
                                     mode_index=mode_index, foreshortening=foreshortening,
                                     shapes=shapes, lateral_supports=lateral_supports,
                                     bit_load=bit_load, axial_top=axial_top,
-                                    bit_stiffness=bit_stiffness)
+                                    bit_stiffness=bit_stiffness, along_hole=along_hole)
         self.layout = self.energy.layout
         self.field = DrillStringField("ds", self.energy, gravity=gravity)
         self.add(self.field)
@@ -141,6 +144,17 @@ class DrillString(BondGraph):
             self.connect(f"j_{c}", f"ds.{c}")
         for c in ("x", "y", "z", "theta"):
             self.expose(c, f"j_{c}")
+
+    @property
+    def along_hole(self):
+        """The deviated hole the string follows (note D8), or None."""
+        return self.energy.along_hole
+
+    @property
+    def axial_buoyed_weight(self) -> float:
+        """What the hook carries off bottom [N]: the buoyed weight's component
+        along the path (the layout's buoyed weight in a vertical hole)."""
+        return self.energy.axial_buoyed_weight
 
     # -- symbols --------------------------------------------------------------------
     def state(self, coord):

@@ -218,11 +218,17 @@ class BeamModes:
         Depths [m] where the string is held laterally (pinned).
     elements : int
         About this many elements over the string, before the grading.
+    along_hole : AlongHole, optional
+        A deviated hole: ``W_below`` is the axial component of the weight below
+        (:meth:`~bondgraph_components.drillstring.along_hole.AlongHole.axial_weight_below`),
+        and with a hole diameter the wall's support ``N / r_c`` per length is
+        an elastic foundation under the string.
     """
 
     def __init__(self, layout, n: int, bit_load: float = 0.0, tension: bool = True,
-                 supports=(), elements: int = 1200):
+                 supports=(), elements: int = 1200, along_hole=None):
         self.layout, self.n = layout, int(n)
+        self.along_hole = along_hole
         self.bit_load, self.tension = float(bit_load), bool(tension)
         self.supports = tuple(sorted(float(z) for z in supports))
         L = layout.L
@@ -240,6 +246,8 @@ class BeamModes:
     def _tension(self, z):
         if not self.tension:
             return np.zeros_like(np.asarray(z, dtype=float))
+        if self.along_hole is not None:
+            return self.along_hole.axial_weight_below(self.layout, z) - self.bit_load
         return self.layout.weight_below(z) - self.bit_load
 
     def _mesh(self, elements):
@@ -271,6 +279,11 @@ class BeamModes:
         kb = np.einsum("ieg,jeg,eg->eij", H[1], H[1], wl)
         ke = (np.einsum("ieg,jeg,eg->eij", H[2], H[2], wl * EI[:, None])
               + np.einsum("ieg,jeg,eg->eij", H[1], H[1], wl * T))
+        if self.along_hole is not None and self.along_hole.supports:
+            # The wall's support of a string pressed on it, N / r_c per length
+            # (an elastic foundation; note D8).
+            kf = self.along_hole.support_per_length(lay, a[:, None] + x[None, :] * le[:, None])
+            ke = ke + np.einsum("ieg,jeg,eg->eij", H[0], H[0], wl * kf)
         ndof = 2 * len(z)
         rows = (2 * np.arange(len(le))[:, None] + np.arange(4)[None, :])
         I = np.repeat(rows, 4, axis=1).ravel()
@@ -371,7 +384,7 @@ def _shift_below(K, M):
                          "string's lateral eigenproblem is unbounded below")
 
 
-def critical_load(layout, supports=(), elements: int = 1200) -> float:
+def critical_load(layout, supports=(), elements: int = 1200, along_hole=None) -> float:
     """The compressive bit force [N] at which the string hanging under its own
     buoyed weight buckles laterally, held at ``supports`` [m] (pinned) and
     clamped at the top: the smallest ``P`` with ``K(W_below - P)`` singular.
@@ -383,10 +396,15 @@ def critical_load(layout, supports=(), elements: int = 1200) -> float:
         Depths [m] held laterally (the bit ``L``, stabilisers); none: a free bit.
     elements : int
         About this many elements before the grading.
+    along_hole : AlongHole, optional
+        A deviated hole: the tension of the axial component of the weight,
+        and with a hole diameter the wall's support ``N / r_c`` (note D8): a
+        long string in a straight inclined hole then buckles at Dawson and
+        Paslay's ``2 sqrt(EI w sin i / r_c)``.
     """
     from scipy.sparse.linalg import eigsh
     beam = BeamModes(layout, 0, bit_load=0.0, tension=True, supports=supports,
-                     elements=elements)
+                     elements=elements, along_hole=along_hole)
     K, Kb = beam._sub(beam.K), beam._sub(beam.Kb)
     # K (hanging, in tension) and Kb = int w'^2 are positive definite: 0 lies
     # below the pencil's spectrum, and the nearest eigenvalue is the lowest.

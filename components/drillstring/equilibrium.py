@@ -22,6 +22,12 @@ from above with the mode count, so a string the modal model would hold
 straight may in truth have buckled: a weight on bit above the continuous
 critical load is refused by name (:class:`BucklingError`), as is a model
 whose own lateral stiffness is not positive at the equilibrium.
+
+Along a deviated hole (note D8) ``W_below`` is the component of the weight
+along the path, ``int_z^L w cos i + W_bha cos i(L)``, and the hook carries
+``W_a - WOB`` with ``W_a`` that component of the whole string's weight: the
+friction-free static state, which a rotating string approaches (its wall
+friction turns with the sliding direction, almost all into torque).
 """
 
 from __future__ import annotations
@@ -64,6 +70,9 @@ class AxialLoads:
         ``wob = 0``).
     neutral_section : str
         The section holding the neutral point.
+    along_hole : AlongHole or None
+        The deviated hole (note D8): ``buoyed_weight`` is then the component
+        along the path.
     """
     wob: float
     buoyed_weight: float
@@ -71,20 +80,36 @@ class AxialLoads:
     neutral_point: float
     neutral_section: str
     layout: StringLayout
+    along_hole: object = None
+
+    def weight_below(self, z):
+        """The (axial) buoyed weight below depth ``z`` [N]."""
+        if self.along_hole is None:
+            return self.layout.weight_below(z)
+        return self.along_hole.axial_weight_below(self.layout, z)
 
     def tension(self, z):
         """Effective tension ``T(z)`` [N] (positive in tension)."""
-        return self.layout.weight_below(z) - self.wob
+        return self.weight_below(z) - self.wob
 
     def as_dict(self) -> dict:
-        return dict(wob=self.wob, buoyed_weight=self.buoyed_weight,
-                    hook_load=self.hook_load, neutral_point=self.neutral_point,
-                    neutral_section=self.neutral_section,
-                    compressed_length=self.layout.L - self.neutral_point)
+        out = dict(wob=self.wob, buoyed_weight=self.buoyed_weight,
+                   hook_load=self.hook_load, neutral_point=self.neutral_point,
+                   neutral_section=self.neutral_section,
+                   compressed_length=self.layout.L - self.neutral_point)
+        if self.along_hole is not None:
+            ah, L = self.along_hole, self.layout.L
+            out.update(vertical_buoyed_weight=self.layout.buoyed_weight,
+                       side_force_total=ah.integral(0.0, L, "side_force"),
+                       friction_capacity=ah.integral(0.0, L, "friction", "side_force"),
+                       bit_inclination=float(ah.value("inclination", L)))
+        return out
 
 
-def axial_loads(layout: StringLayout, wob: float) -> AxialLoads:
-    """Hook load and neutral point of ``layout`` with ``wob`` [N] on the bit.
+def axial_loads(layout: StringLayout, wob: float, along_hole=None) -> AxialLoads:
+    """Hook load and neutral point of ``layout`` with ``wob`` [N] on the bit,
+    in a vertical hole or along ``along_hole`` (note D8: the neutral point is
+    then the shallowest depth where the axial tension vanishes).
 
     Raises
     ------
@@ -92,10 +117,12 @@ def axial_loads(layout: StringLayout, wob: float) -> AxialLoads:
         ``wob`` negative, or above the string's buoyed weight (the hook would
         have to push).
     """
-    W = layout.buoyed_weight
+    W = layout.buoyed_weight if along_hole is None else along_hole.axial_buoyed_weight(layout)
     if not is_finite_number(wob) \
             or wob < 0:
         raise ParameterError(f"wob={wob!r}; expected a weight on bit >= 0 in N")
+    if along_hole is not None:
+        return _axial_loads_along(layout, float(wob), W, along_hole)
     if wob > W:
         raise ParameterError(
             f"wob={wob:.6g} N is above the string's buoyed weight {W:.6g} N; expected "
@@ -113,6 +140,33 @@ def axial_loads(layout: StringLayout, wob: float) -> AxialLoads:
                       neutral_point=float(z_n),
                       neutral_section=layout.section_at(min(z_n, layout.L)).name,
                       layout=layout)
+
+
+def _axial_loads_along(layout, wob, W, along_hole):
+    if wob > W:
+        raise ParameterError(
+            f"wob={wob:.6g} N is above the axial component {W:.6g} N of the string's buoyed "
+            f"weight along the hole; expected 0 <= wob <= {W:.6g} N (the hook cannot push "
+            f"the string down)")
+    # The axial weight below need not fall monotonically (a hole beyond 90 deg
+    # climbs): the first zero of the tension from the top, refined by bisection.
+    z = np.unique(np.concatenate([np.linspace(0.0, layout.L, 4001), layout.depths]))
+    T = along_hole.axial_weight_below(layout, z) - wob
+    below = np.flatnonzero(T <= 0)
+    if not below.size:
+        z_n = layout.L
+    elif below[0] == 0:
+        z_n = 0.0
+    else:
+        a, b = z[below[0] - 1], z[below[0]]
+        for _ in range(60):
+            m = 0.5 * (a + b)
+            a, b = (m, b) if along_hole.axial_weight_below(layout, m)[0] > wob else (a, m)
+        z_n = float(0.5 * (a + b))
+    return AxialLoads(wob=wob, buoyed_weight=float(W), hook_load=float(W - wob),
+                      neutral_point=z_n,
+                      neutral_section=layout.section_at(min(z_n, layout.L)).name,
+                      layout=layout, along_hole=along_hole)
 
 
 def check_buckling(energy, loads: AxialLoads, supports=None, elements: int = 1200):
@@ -151,7 +205,8 @@ def check_buckling(energy, loads: AxialLoads, supports=None, elements: int = 120
             f"check_buckling: supports={list(supports)!r} m, but the model holds the string "
             f"laterally at {own!r} m; expected the model's own boundary conditions (give "
             f"the string lateral_supports instead)")
-    critical = critical_load(layout, supports=own, elements=elements)
+    critical = critical_load(layout, supports=own, elements=elements,
+                             along_hole=getattr(energy, "along_hole", None))
     n = energy.n_x
     model_critical = np.inf
     if n:

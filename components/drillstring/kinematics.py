@@ -68,6 +68,16 @@ coordinates as well: a compressive bit force softens the lateral modes. The
 model stays Hamiltonian: the foreshortening is part of the potential and of
 the point maps, not of the kinetic energy (its axial velocity is second order
 in the deflection).
+
+Along a deviated hole (``along_hole``, note D8): ``z`` is the measured depth
+along the path and gravity acts on the axial motion with its component along
+the path, ``w(s) cos i(s)`` (and ``W_b cos i(1)`` at the bit), in ``V_g`` and
+so in ``W_below`` of ``K_g``::
+
+    V_g = -L int_0^1 w(s) cos i(s) a_z(s) ds - W_b cos i(1) a_z(1).
+
+Its transverse part is balanced by the wall at the reference and is not in
+``V_g``.
 """
 
 from __future__ import annotations
@@ -78,6 +88,7 @@ from functools import cached_property
 import numpy as np
 import sympy as sp
 
+from .along_hole import as_along_hole
 from .axisymmetric import AxisymmetricMass, _quad as _quad_form
 from .basis import ModalBasis, resolve_shapes
 from .layout import StringLayout, as_layout
@@ -135,7 +146,8 @@ class StringEnergy:
     geometric_stiffness : numpy.ndarray (n_q, n_q)
         The Hessian of the gravity potential's foreshortening part: the
         lateral stiffness from the weight below each point [N/m]; zero without
-        foreshortening.
+        foreshortening. Along a hole with a diameter it includes the wall's
+        support ``K_w = L int (N / r_c) N N^T ds`` (note D8).
     strain_energy : sympy.Expr
         ``V_strain = 1/2 q^T K q`` [J].
     shapes : {"clamped-free", "layout"}
@@ -148,6 +160,8 @@ class StringEnergy:
         The ends of the layout's axial eigenproblem (:func:`string_energy`).
     gravity_potential : sympy.Expr
         ``V_g(q)`` [J], zero at ``z = q_z = 0`` (with the foreshortening term).
+    along_hole : AlongHole or None
+        The deviated hole the string follows (note D8); None: vertical.
     """
 
     section: object
@@ -175,6 +189,7 @@ class StringEnergy:
     bit_load: float = 0.0
     axial_top: str = "clamped"
     bit_stiffness: float = 0.0
+    along_hole: object = None
 
     # -- bookkeeping -------------------------------------------------------
     @property
@@ -204,6 +219,14 @@ class StringEnergy:
     @property
     def L(self) -> float:
         return self.layout.L
+
+    @property
+    def axial_buoyed_weight(self) -> float:
+        """The buoyed weight's component along the path [N]: what the hook
+        carries off bottom (the layout's buoyed weight in a vertical hole)."""
+        if self.along_hole is None:
+            return self.layout.buoyed_weight
+        return self.along_hole.axial_buoyed_weight(self.layout)
 
     @cached_property
     def kinetic_energy(self) -> sp.Expr:
@@ -392,7 +415,8 @@ def _check_count(name: str, value) -> int:
     return int(value)
 
 
-def _stiffness(basis: ModalBasis, counts, layout: StringLayout, foreshortening: bool):
+def _stiffness(basis: ModalBasis, counts, layout: StringLayout, foreshortening: bool,
+               along_hole=None):
     n_x, n_y, n_z, n_r = counts
     n_q = 4 + n_x + n_y + n_z + n_r
     L = layout.L
@@ -409,10 +433,19 @@ def _stiffness(basis: ModalBasis, counts, layout: StringLayout, foreshortening: 
     Kg = np.zeros((n_q, n_q))
     if foreshortening and max(n_x, n_y):
         # K_g = 1/L int W_below(s) N' N'^T ds (note D4).
-        below = layout.weight_below(basis.s * L)
+        below = layout.weight_below(basis.s * L) if along_hole is None else \
+            along_hole.axial_weight_below(layout, basis.s * L)
         kg = basis.weighted(below, basis.N[1], basis.N[1]) / L
         Kg[np.ix_(ix, ix)] = kg[:n_x, :n_x]
         Kg[np.ix_(iy, iy)] = kg[:n_y, :n_y]
+    if along_hole is not None and along_hole.supports and max(n_x, n_y):
+        # The wall's support of the string pressed on it, K_w = L int k_w N N^T
+        # with k_w = N / r_c (note D8): the second-order part of the side
+        # force about the contact line, as K_g is of the weight.
+        kw = L * basis.weighted(along_hole.support_per_length(layout, basis.s * L),
+                                basis.N[0], basis.N[0])
+        Kg[np.ix_(ix, ix)] += kw[:n_x, :n_x]
+        Kg[np.ix_(iy, iy)] += kw[:n_y, :n_y]
     for A in (K, Kg):
         A.setflags(write=False)
     return K, Kg
@@ -424,7 +457,7 @@ def string_energy(section: PipeSection | StringLayout | None = None, n_x: int = 
                   mode_index: str = "corrected", foreshortening: bool = False,
                   shapes: str = "auto", lateral_supports=(), bit_load: float = 0.0,
                   elements: int = 1200, axial_top: str = "clamped",
-                  bit_stiffness: float = 0.0) -> StringEnergy:
+                  bit_stiffness: float = 0.0, along_hole=None) -> StringEnergy:
     """Derive the mass matrix and potential energies of a drill string.
 
     Parameters
@@ -480,6 +513,11 @@ def string_energy(section: PipeSection | StringLayout | None = None, n_x: int = 
     bit_stiffness : float, optional
         An axial spring [N/m] at the bit in that eigenproblem (the rock under
         the bit); default 0.
+    along_hole : AlongHole or dict, optional
+        The deviated hole the string follows (note D8,
+        :mod:`~bondgraph_components.drillstring.along_hole`): gravity along
+        the path on the axial motion and in the tension. None (default): a
+        vertical hole.
 
     Returns
     -------
@@ -552,10 +590,13 @@ def string_energy(section: PipeSection | StringLayout | None = None, n_x: int = 
                 f"sections, rotation='exact'); cross_section="
                 f"{layout.sections[0].cross_section!r} with rotation={rotation!r} uses "
                 f"the uniform string's shapes: expected shapes='clamped-free'")
+    along_hole = as_along_hole(along_hole)
+    if along_hole is not None:
+        along_hole.check_covers(layout.L)
     basis = ModalBasis(layout, n_lat, n_z, n_r, index=mode_index, shapes=shapes,
                        bit_load=float(bit_load), tension=bool(foreshortening),
                        supports=supports, elements=int(elements), axial_top=axial_top,
-                       bit_stiffness=float(bit_stiffness))
+                       bit_stiffness=float(bit_stiffness), along_hole=along_hole)
 
     if closed:
         mass = AxisymmetricMass(basis, counts, q)
@@ -564,7 +605,7 @@ def string_energy(section: PipeSection | StringLayout | None = None, n_x: int = 
         M, gradient = quadrature_mass(layout.sections[0], counts, rotation, quad_nodes, q,
                                       index=mode_index)
 
-    K, Kg = _stiffness(basis, counts, layout, foreshortening)
+    K, Kg = _stiffness(basis, counts, layout, foreshortening, along_hole)
     nz = np.nonzero(K)
     v_strain = sp.Rational(1, 2) * sp.Add(*[sp.Float(K[a, b]) * q[a] * q[b]
                                             for a, b in zip(*nz)])
@@ -574,10 +615,18 @@ def string_energy(section: PipeSection | StringLayout | None = None, n_x: int = 
     L = layout.L
     iz = slice(4 + n_x + n_y, 4 + n_x + n_y + n_z)
     w = layout.buoyed_weight_per_length
-    total = L * basis.total(w) + layout.bha_buoyed_weight
-    f_z = L * basis.sine_mean(w, n_z) + layout.bha_buoyed_weight * basis.Z_tip
+    if along_hole is None:
+        total = L * basis.total(w) + layout.bha_buoyed_weight
+        f_z = L * basis.sine_mean(w, n_z) + layout.bha_buoyed_weight * basis.Z_tip
+    else:
+        # The component along the path (note D8); the rigid z's share exact on
+        # the path's pieces, so that the hook's value balances it to rounding.
+        total = along_hole.axial_buoyed_weight(layout)
+        w_a = along_hole.axial_weight_per_length(layout, basis.s * L)
+        f_z = L * basis.node_mean(w_a, basis.Z[0][:n_z]) + layout.bha_buoyed_weight \
+            * float(along_hole.cos_inclination(L)) * basis.Z_tip
     v_grav = -sp.Float(total) * q[2] - _comb(f_z, q[iz])
-    if foreshortening:
+    if foreshortening or (along_hole is not None and along_hole.supports):
         v_grav = v_grav + sp.Rational(1, 2) * _quad_form(Kg, q)
 
     return StringEnergy(
@@ -588,5 +637,5 @@ def string_energy(section: PipeSection | StringLayout | None = None, n_x: int = 
         stiffness=K, geometric_stiffness=Kg, strain_energy=v_strain,
         gravity_potential=v_grav, _basis=basis, _gradient=gradient,
         shapes=shapes, lateral_supports=supports, bit_load=float(bit_load),
-        axial_top=axial_top, bit_stiffness=float(bit_stiffness),
+        axial_top=axial_top, bit_stiffness=float(bit_stiffness), along_hole=along_hole,
     )

@@ -19,7 +19,9 @@ def build(**options):
     from bondgraph_components.controllers import CONTROLLERS, tune
     from bondgraph_components.damping import add_fluid_damping, add_modal_damping
     from bondgraph_components.drillstring import DrillString
+    from bondgraph_components.drillstring.along_hole import as_along_hole
     from bondgraph_components.drillstring.equilibrium import axial_loads, check_buckling
+    from bondgraph_components.hole_friction import add_hole_friction
     from bondgraph_components.top_drive import ControlledTopDrive
     from bondgraph_components.top_support import add_top_support
     from bondgraph_components.wall_contact import add_wall_contact
@@ -28,7 +30,12 @@ def build(**options):
         raise ParameterError(f"drilling: controller={o['controller']!r}; expected one of "
                              f"{list(CONTROLLERS)} or a controller object")
     layout = layout_for(o)
-    loads = axial_loads(layout, float(o["wob"]))
+    # Along a deviated hole (note D8) z is the measured depth and the hook
+    # carries the weight's component along the path less the weight on bit.
+    along = as_along_hole(o["along_hole"])
+    if along is not None:
+        along.check_covers(layout.L)
+    loads = axial_loads(layout, float(o["wob"]), along_hole=along)
     model = BondGraph("drilling")
     # The shapes are the layout's own modes at the static tension of basis_wob,
     # held laterally where the check holds it, axially with the hook's free top
@@ -38,12 +45,14 @@ def build(**options):
         if o["shapes"] == "layout" else {}
     string = DrillString("string", layout, n_x=o["n_x"], n_y=o["n_y"], n_z=o["n_z"],
                          n_r=o["n_r"], foreshortening=True, shapes=o["shapes"],
-                         lateral_supports=supports, bit_load=o["basis_wob"], **axial)
-    # The top is held laterally; the hook carries the buoyed weight less the
-    # weight on bit (a perfect auto-driller holding the hook load).
+                         lateral_supports=supports, bit_load=o["basis_wob"],
+                         along_hole=along, **axial)
+    # The top is held laterally; the hook carries the buoyed weight (along
+    # the path) less the weight on bit (a perfect auto-driller holding the
+    # hook load).
     add_top_support(string, hook_load=False, axes=("x", "y"))
     W_ob = sympy.Symbol("W_ob")
-    hook = Se("hook", -(sympy.Float(layout.buoyed_weight) - W_ob))
+    hook = Se("hook", -(sympy.Float(string.axial_buoyed_weight) - W_ob))
     hook.defaults[W_ob] = float(o["wob"])
     string.add(hook)
     string.connect("hook", "j_z")
@@ -58,6 +67,9 @@ def build(**options):
                      stiffness=float(o["contact_stiffness"]),
                      friction=float(o["contact_friction"]),
                      regularisation=float(o["contact_regularisation"]))
+    if along is not None:
+        add_hole_friction(string, cells=o["along_hole_cells"],
+                          regularisation=float(o["contact_regularisation"]))
     extra = {k: o[k] for k in ("mu_static", "mu_coulomb", "gamma") if k in o}
     if o["bit"] == "velocity_weakening":
         add_velocity_weakening_bit(string, wob=float(o["wob"]), radius=bit_radius(o),

@@ -109,7 +109,8 @@ def loads_at(case, wob):
     (:class:`~bondgraph_components.drillstring.equilibrium.BucklingError`, checked against
     the critical loads the build found: no eigenproblem)."""
     from bondgraph_components.drillstring.equilibrium import axial_loads, refuse_buckled
-    loads = axial_loads(case.layout, float(wob))
+    loads = axial_loads(case.layout, float(wob),
+                        along_hole=getattr(case.loads, "along_hole", None))
     refuse_buckled(loads, case.buckling, n_x=case.options["n_x"])
     return loads
 

@@ -57,6 +57,7 @@ DEFAULTS = dict(
     n_x=4, n_y=4, n_z=4, n_r=2, shapes="layout", lateral_supports="stabilisers",
     basis_wob=None, I_td=90.0, K_factor=1.0, controller="pi",
     rock_stiffness=1e8, rock_damping=1e6, band=1e-3, t_end=60.0,
+    along_hole=None, along_hole_cells=40,
 )
 
 #: Where the string is held laterally (note D2): the bit and the stabilisers,
@@ -105,6 +106,15 @@ def _options(options):
         raise ParameterError(f"drilling: bit_diameter={o['bit_diameter']!r} m is larger than "
                              f"hole_diameter={o['hole_diameter']!r} m; expected a bit no "
                              f"larger than the hole it drills")
+    if o["along_hole"] is not None:
+        # One plain form (tuples of floats), checked once: the cache key of a
+        # hole does not depend on how its arrays were given. The wall holds
+        # the string in the hole drilled, unless the path gives its own.
+        from bondgraph_components.drillstring.along_hole import as_along_hole
+        hole = as_along_hole(o["along_hole"])
+        if hole.hole_diameter is None:
+            hole = as_along_hole({**hole.as_option(), "hole_diameter": o["hole_diameter"]})
+        o["along_hole"] = hole.as_option()
     if o["lateral_supports"] not in LATERAL_SUPPORTS:
         raise ParameterError(f"drilling: lateral_supports={o['lateral_supports']!r}; expected "
                              f"one of {LATERAL_SUPPORTS}")
@@ -184,7 +194,7 @@ _POSITIVE = ("contact_regularisation", "contact_stiffness", "I_td", "K_factor",
              "rock_stiffness", "band", "t_end")
 _NON_NEGATIVE = ("stabiliser_clearance", "rock_damping", "mu_static", "mu_coulomb", "gamma")
 #: Mode counts (whole numbers >= 0).
-_COUNTS = ("n_x", "n_y", "n_z", "n_r")
+_COUNTS = ("n_x", "n_y", "n_z", "n_r", "along_hole_cells")
 _RATIO_GROUPS = ("x", "y", "z", "psi")
 
 
@@ -220,6 +230,9 @@ def _convert(o):
         raise ParameterError(f"drilling: controller={c!r}; expected a controller's name "
                              f"('pi', 'softtorque', 'impedance') or a controller object")
     o["sections"] = _sections_spec(o["sections"])
+    if o["along_hole_cells"] < 1:
+        raise ParameterError(f"drilling: along_hole_cells={o['along_hole_cells']!r}; expected "
+                             f"a whole number >= 1 of friction cells")
 
 
 def _lengths(name, value, what):

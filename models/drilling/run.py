@@ -99,6 +99,9 @@ UNITS = {
     "options.I_td": "kg m^2", "options.K_factor": "-", "options.rock_stiffness": "N/m",
     "options.rock_damping": "N s/m", "options.band": "rad/s", "options.t_end": "s",
     "options.mu_static": "-", "options.mu_coulomb": "-", "options.gamma": "-",
+    "options.along_hole": "md [m], inclination [rad], side_force [N/m], friction [-], "
+                          "hole_diameter [m]",
+    "options.along_hole_cells": "-",
     "controller.gains.K": "N m s/rad", "controller.gains.K_i": "N m/rad",
     "controller.gains.K_d": "N m s^2/rad", "controller.gains.t_d": "s",
     "controller.gains.I_td": "kg m^2", "controller.gains.k_g": "-",
@@ -110,6 +113,9 @@ UNITS = {
     "equilibrium.neutral_point": "m (depth z)", "equilibrium.compressed_length": "m",
     "equilibrium.critical_bit_load": "N", "equilibrium.critical_bit_load_model": "N",
     "equilibrium.supports": "m (depth z)",
+    "equilibrium.vertical_buoyed_weight": "N", "equilibrium.side_force_total": "N",
+    "equilibrium.friction_capacity": "N", "equilibrium.bit_inclination": "rad",
+    "along_hole.friction_torque": "N m", "along_hole.axial_drag": "N",
     "frequencies.axial": "rad/s", "frequencies.lateral": "rad/s",
     "frequencies.torsional": "rad/s",
     "bit_speed.mean": "rad/s", "bit_speed.min": "rad/s", "bit_speed.max": "rad/s",
@@ -288,6 +294,16 @@ def run(out_dir="out/drilling", t_end=None, backend="auto", **options):
         out_dir=out_dir,
         units=dict(UNITS),
     )
+    if o.get("along_hole") is not None:
+        # The wall's friction along the string, over the run's second half
+        # (note D8): its torque on the rotation, its force on the axial motion.
+        # A hole without friction has no such field: nothing to report but 0.
+        names = ["e_string.hole_friction.theta", "e_string.hole_friction.z"]
+        fr = result.evaluate(names) if eq["friction_capacity"] > 0 else \
+            dict.fromkeys(names, np.zeros_like(t))
+        tail = t >= t[-1] / 2
+        summary["along_hole"] = dict(friction_torque=float(np.mean(fr[names[0]][tail])),
+                                     axial_drag=float(np.mean(fr[names[1]][tail])))
     os.makedirs(out_dir, exist_ok=True)
     _write_timeseries(os.path.join(out_dir, "timeseries.csv"), cols)
     with atomic_write(os.path.join(out_dir, "summary.json")) as fh:
@@ -389,6 +405,11 @@ def format_summary(s):
         + ("none (no lateral motion)" if s["whirl_rate"] is None
            else f"{s['whirl_rate']:.3f} rad/s (orbit radius {s['whirl']['orbit_radius']:.2e} m)"),
         _format_drilling(s["drilling"]),
+        *([f"  along the hole: wall friction torque {s['along_hole']['friction_torque'] / 1e3:.2f} "
+           f"kN m, axial drag {s['along_hole']['axial_drag'] / 1e3:.2f} kN; side force "
+           f"{eq['side_force_total'] / 1e3:.0f} kN, hook load {eq['hook_load'] / 1e3:.1f} kN of "
+           f"{eq['vertical_buoyed_weight'] / 1e3:.1f} kN vertical buoyed weight"]
+          if "along_hole" in s else []),
         f"  {s['run']['states']} states, t_rt = {s['run']['t_rt']:.3g} "
         f"({s['run']['backend']}), build {s['run']['build_time']:.2f} s",
         f"  summary.json, timeseries.csv and figures in {s['out_dir']}/"

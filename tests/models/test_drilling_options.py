@@ -53,6 +53,13 @@ FROM_CLI = {
     "rock_damping": (["rock_damping=2e6"], 2e6),
     "band": (["band=0.002"], 0.002),
     "t_end": (["t_end=0.5"], 0.5),
+    "along_hole": (['along_hole={"md": [0, 3000], "inclination": [0.5, 0.5], '
+                    '"side_force": [100, 100], "friction": 0.2}'],
+                   {"md": (0.0, 3000.0), "inclination": (0.5, 0.5),
+                    "side_force": (100.0, 100.0), "friction": (0.2, 0.2),
+                    # The hole drilled, unless the path gives its own.
+                    "hole_diameter": (drilling.DEFAULTS["hole_diameter"],) * 2}),
+    "along_hole_cells": (["along_hole_cells=20"], 20),
 }
 
 
@@ -151,6 +158,10 @@ def test_a_conversion_is_idempotent_and_the_defaults_are_their_own_form():
     ("controller=3", r"controller=3; expected a controller's name"),
     ("sections=7", r"sections=7; expected a preset name"),
     ("sections=[1, 2", r"--set sections=\[1, 2: not a JSON value"),
+    ('along_hole={"md": [0, 1], "inclination": [0, 4], "side_force": 0, "friction": 0}',
+     r"along_hole: inclination 4.0 rad at md 1.0 m; expected 0 <= inclination <= pi"),
+    ('along_hole={"md": [0, 1]}', r"along_hole: keys \['md'\]; expected \['md', "),
+    ("along_hole_cells=0", r"along_hole_cells=0; expected a whole number >= 1"),
 ])
 def test_bad_values_are_refused_naming_the_option(item, match, captured, tmp_path, capsys):
     status = main(["run", "drilling", "--out", str(tmp_path), "--set", item])
