@@ -2,11 +2,11 @@
 docs/physics.md) against the default vertical well, on the C loop.
 
 The deviated example is the default string (2620 m: drill pipe, heavy-weight
-pipe, collars) in a build-and-hold hole: vertical to a kick-off at 500 m,
-building at 3 deg/30 m to 60 deg (at 1100 m MD) and holding 60 deg to the bit.
-Its static side force is the planar soft-string one for rotating on bottom
-(written here by hand: the string's tension is friction-free, ``T(z) = W_a,below(z)
-- WOB``, and ``N = |T di/dz - w sin i|`` per length), with a friction factor 0.25.
+pipe, collars) in a build-and-hold hole (``bondgraph_components.wells``):
+vertical to a kick-off at 500 m, building at 3 deg/30 m to 60 deg (at 1100 m
+MD) and holding 60 deg to the bit, one open 12 1/4 in hole with a friction
+factor 0.25. Its static side force is the soft-string one for rotating on bottom
+at the default weight on bit (``torque_and_drag``, 10 m elements).
 
 Printed:
 
@@ -33,7 +33,9 @@ import time
 import numpy as np
 
 from bondgraph.simulate import simulate  # noqa: E402
-from bondgraph_components.drillstring.along_hole import AlongHole  # noqa: E402
+from bondgraph_components.drillstring.along_hole import from_torque_drag  # noqa: E402
+from bondgraph_components.wells import HoleSection, build_and_hold  # noqa: E402
+from bondgraph_components.wells.torque_drag import torque_and_drag  # noqa: E402
 from bondgraph_models import drilling  # noqa: E402
 from bondgraph_models.drilling.options import _options, layout_for  # noqa: E402
 
@@ -46,24 +48,16 @@ print(json.dumps(dict(total=time.perf_counter() - t0, **drilling.load.last["seco
 """
 
 
-def build_and_hold(kop=500.0, rate=math.radians(3.0) / 30.0, hold=math.radians(60.0),
-                   friction=0.25, samples=263):
-    """The deviated example's ``along_hole`` option (module docstring)."""
+def deviated(friction=0.25, element_length=10.0):
+    """The deviated example's ``along_hole`` option and its torque and drag
+    (module docstring)."""
     o = _options({})
     layout = layout_for(o)
-    L = layout.L
-    md = np.unique(np.concatenate([np.linspace(0.0, L, samples), layout.depths,
-                                   [kop, kop + hold / rate]]))
-    inc = np.clip((md - kop) * rate, 0.0, hold)
-    didz = np.where((md > kop) & (md < kop + hold / rate), rate, 0.0)
-    shape = AlongHole(md=md, inclination=inc, side_force=0.0, friction=0.0)
-    k = np.clip(np.searchsorted(layout.depths[1:-1], md, side="left"), 0,
-                len(layout.sections) - 1)
-    w = layout.buoyed_weight_per_length[k]
-    T = shape.axial_weight_below(layout, md) - o["wob"]
-    side = np.abs(T * didz - w * np.sin(inc))
-    return dict(md=tuple(md), inclination=tuple(inc), side_force=tuple(side),
-                friction=(friction,) * md.size)
+    path = build_and_hold(layout.L, kick_off=500.0, build_rate=3.0, inclination=60.0)
+    hole = [HoleSection("12 1/4 in open hole", layout.L, o["hole_diameter"], friction)]
+    td = torque_and_drag(path, layout, hole, "rotate_on_bottom", wob=o["wob"],
+                         element_length=element_length)
+    return from_torque_drag(td, path).as_option(), td
 
 
 def build_times(options, cache):
@@ -98,8 +92,11 @@ def main(argv=None):
     ap.add_argument("--t-end", type=float, default=60.0)
     args = ap.parse_args(argv)
     T = args.t_end
-    cases = (("vertical (default)", {}), ("build-and-hold to 60 deg", dict(
-        along_hole=build_and_hold())))
+    along, td = deviated()
+    cases = (("vertical (default)", {}), ("build-and-hold to 60 deg", dict(along_hole=along)))
+    print(f"soft-string, rotating on bottom: hook load {td.hook_load / 1e3:.1f} kN, wall "
+          f"friction torque {(td.surface_torque - td.bit_torque) / 1e3:.2f} kN m, largest "
+          f"side force {td.max_side_force:.0f} N/m at {td.max_side_force_md:.0f} m MD")
     print(f"drilling model at 60 rpm, {T:g} s simulated, t_rt = wall / simulated (min, median "
           f"of {args.repeat}), C loop")
     with tempfile.TemporaryDirectory(prefix="bondgraph-bench-") as cache:
@@ -113,9 +110,12 @@ def main(argv=None):
         case, c_min, c_med, res = run(options, T, args.repeat)
         tail = res.t >= T / 2
         torque = float(np.mean(res["e_drive.motor"][tail]))
+        wall = float(np.mean(res["e_string.hole_friction.theta"][tail])) \
+            if "along_hole" in options else 0.0
         sev = drilling.bit_speed_statistics(res.t, res["f_string.bit_friction"])
         eq = case.loads.as_dict()
-        extra = (f"; side force {eq['side_force_total'] / 1e3:.0f} kN, hook "
+        extra = (f"; wall friction torque {wall / 1e3:.2f} kN m; side force "
+                 f"{eq['side_force_total'] / 1e3:.0f} kN, hook "
                  f"{eq['hook_load'] / 1e3:.0f} kN of {eq['vertical_buoyed_weight'] / 1e3:.0f} kN "
                  f"vertical") if "side_force_total" in eq else \
             f"; hook {eq['hook_load'] / 1e3:.0f} kN"

@@ -33,13 +33,19 @@ force is the dynamic one beyond the static ``N`` (no load is counted twice).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 import sympy
 
 from bondgraph import RField
 from bondgraph.checks import is_finite_number
 from bondgraph.exceptions import ParameterError
-from bondgraph_components.drillstring.along_hole import as_along_hole
+from bondgraph_components.drillstring.along_hole import FrictionCells, as_along_hole
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+    from bondgraph_components.drillstring import DrillString
 
 __all__ = ["add_hole_friction", "hole_friction_field", "REGULARISATION_SYMBOL"]
 
@@ -47,7 +53,8 @@ __all__ = ["add_hole_friction", "hole_friction_field", "REGULARISATION_SYMBOL"]
 REGULARISATION_SYMBOL = "veps_hole"
 
 
-def hole_friction_field(name: str, axial_rows, spin_rows, loads, radii,
+def hole_friction_field(name: str, axial_rows: ArrayLike, spin_rows: ArrayLike,
+                        loads: ArrayLike, radii: ArrayLike,
                         regularisation: float = 0.01) -> RField:
     """The R-field of the distributed wall friction on the ports ``z``,
     ``theta``, ``qz1 ...`` and ``qpsi1 ...`` (the coordinates' rates).
@@ -117,8 +124,9 @@ def hole_friction_field(name: str, axial_rows, spin_rows, loads, radii,
     return field
 
 
-def add_hole_friction(string, cells: int = 40, regularisation: float = 0.01,
-                      along_hole=None, name: str = "hole_friction"):
+def add_hole_friction(string: DrillString, cells: int = 40, regularisation: float = 0.01,
+                      along_hole: object = None,
+                      name: str = "hole_friction") -> FrictionCells | None:
     """Add the distributed wall friction to a DrillString that follows a hole.
 
     Parameters

@@ -42,8 +42,8 @@ import numpy as np
 from .section import ParameterError
 from bondgraph.checks import is_finite_number, is_integer
 
-__all__ = ["AlongHole", "FrictionCells", "as_along_hole", "straight_hole", "FIELDS",
-           "OPTIONAL_FIELDS"]
+__all__ = ["AlongHole", "FrictionCells", "as_along_hole", "straight_hole", "from_torque_drag",
+           "FIELDS", "OPTIONAL_FIELDS"]
 
 #: The fields of :class:`AlongHole`, as an option's dict gives them.
 FIELDS = ("md", "inclination", "side_force", "friction")
@@ -60,7 +60,8 @@ class FrictionCells(NamedTuple):
         Cell midpoints [m MD], where the cell's velocity is sampled.
     length : ndarray
         Cell lengths [m]; they tile ``[0, L]`` and no cell crosses a section
-        boundary.
+        boundary. A last cell of length 0 at the bit carries the lumped BHA
+        body's point load, when it has one.
     side : ndarray
         ``int N dz`` over each cell [N].
     load : ndarray
@@ -294,7 +295,13 @@ class AlongHole:
 
     def friction_cells(self, layout, cells: int = 40) -> FrictionCells:
         """Cut ``[0, L]`` into about ``cells`` cells, each within one section
-        (at least one per section, the rest in proportion to the lengths)."""
+        (at least one per section, the rest in proportion to the lengths).
+
+        The lumped BHA body at the bit is a point: its buoyed weight across the
+        path, ``W_bha sin i(L)``, presses it on the wall with the friction
+        factor there (as soft-string torque and drag takes it), a cell of
+        length 0 with the bottom section's radius.
+        """
         if not is_integer(cells) or cells < 1:
             raise ParameterError(f"along_hole: cells={cells!r}; expected a whole number "
                                  f">= 1 of friction cells")
@@ -309,6 +316,13 @@ class AlongHole:
                 side.append(self.integral(x0, x1, "side_force"))
                 load.append(self.integral(x0, x1, "friction", "side_force"))
                 radius.append(sec.OD / 2)
+        point = layout.bha_buoyed_weight * math.sin(float(self.value("inclination", layout.L)))
+        if point > 0:
+            z.append(layout.L)
+            length.append(0.0)
+            side.append(point)
+            load.append(float(self.value("friction", layout.L)) * point)
+            radius.append(layout.sections[-1].OD / 2)
         return FrictionCells(*(np.array(v) for v in (z, length, side, load, radius)))
 
 
@@ -369,3 +383,37 @@ def straight_hole(layout, inclination: float, friction: float = 0.3,
     n = len(md)
     return AlongHole(md=md, inclination=[float(inclination)] * n, side_force=side,
                      friction=friction, hole_diameter=hole_diameter)
+
+
+def from_torque_drag(result, trajectory=None) -> AlongHole:
+    """The path of a soft-string solution
+    (:func:`bondgraph_components.wells.torque_and_drag`; its MD from the
+    string's top) for the operation it solved: the side force, friction
+    factor and hole diameter of each element as steps at its nodes, and the
+    inclination at the nodes from ``trajectory`` (or, without it, each
+    element's mean as steps).
+
+    Parameters
+    ----------
+    result : TorqueDragResult
+        Any object with ``md`` (the ``n + 1`` nodes) and, per element,
+        ``side_force``, ``friction``, ``hole_diameter`` and ``inclination``.
+    trajectory : Trajectory, optional
+        The well path (``at(md).inclination``).
+    """
+    md = np.asarray(result.md, dtype=float)
+    n = md.size - 1
+    per = {k: np.asarray(getattr(result, k), dtype=float) for k in
+           ("side_force", "friction", "hole_diameter", "inclination")}
+    bad = [k for k, v in per.items() if v.shape != (n,)]
+    if bad:
+        raise ParameterError(f"from_torque_drag: {bad} do not hold one value per element "
+                             f"({n} elements between {n + 1} nodes); expected a torque and "
+                             f"drag result")
+    nodes = np.repeat(md, 2)[1:-1]              # each element's two ends
+    steps = {k: np.repeat(v, 2) for k, v in per.items()}
+    if trajectory is not None:
+        steps["inclination"] = np.asarray(trajectory.at(nodes).inclination, dtype=float)
+    return AlongHole(md=nodes, inclination=np.clip(steps["inclination"], 0.0, math.pi),
+                     side_force=steps["side_force"], friction=steps["friction"],
+                     hole_diameter=steps["hole_diameter"])

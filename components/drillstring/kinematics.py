@@ -76,8 +76,11 @@ so in ``W_below`` of ``K_g``::
 
     V_g = -L int_0^1 w(s) cos i(s) a_z(s) ds - W_b cos i(1) a_z(1).
 
-Its transverse part is balanced by the wall at the reference and is not in
-``V_g``.
+Its transverse part (and the tension in the bends) is balanced by the wall at
+the reference and is not a force in ``V_g``; to second order that side force
+``N`` holds the string on the wall of radial clearance ``r_c``: with a hole
+diameter, ``V_g`` has the support ``1/2 L int (N / r_c) |u_xy|^2 ds`` of the
+lateral deflection, added to ``K_g``.
 """
 
 from __future__ import annotations
@@ -516,8 +519,8 @@ def string_energy(section: PipeSection | StringLayout | None = None, n_x: int = 
     along_hole : AlongHole or dict, optional
         The deviated hole the string follows (note D8,
         :mod:`~bondgraph_components.drillstring.along_hole`): gravity along
-        the path on the axial motion and in the tension. None (default): a
-        vertical hole.
+        the path on the axial motion and in the tension, and with its hole
+        diameter the wall's lateral support. None (default): a vertical hole.
 
     Returns
     -------

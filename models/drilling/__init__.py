@@ -1,5 +1,6 @@
-"""Drilling: a vertical string on bottom with bit–rock interaction, several
-sections, tension stiffening, drilling fluid and wall friction.
+"""Drilling: a string on bottom (vertical, or along a deviated hole) with
+bit–rock interaction, several sections, tension stiffening, drilling fluid and
+wall friction.
 
 Assembled the way the paper assembles Case 1::
 
@@ -26,7 +27,11 @@ string laterally, the default; ``"bit"``; ``"none"``: a laterally free bit, whos
 critical load is far lower), ``shapes`` (``"layout"``: the string's own modes,
 note D3 of docs/physics.md; ``"clamped-free"`` with ``lateral_supports="none"``),
 ``basis_wob`` (the WOB [N] of the lateral shapes; default ``wob``),
-and the rest of :data:`DEFAULTS`. The set-point, weight on bit and the bit
+``along_hole`` (None: a vertical well; or the path over measured depth, a dict
+of arrays ``md``, ``inclination``, ``side_force``, ``friction`` and optionally
+``hole_diameter``, e.g. ``from_torque_drag(...).as_option()``: gravity along the
+path, the wall's support and its friction along the string, note D8),
+``along_hole_cells`` (the friction cells, 40), and the rest of :data:`DEFAULTS`. The set-point, weight on bit and the bit
 and wall friction coefficients are parameters of the built model
 (:data:`TUNABLE`): a parameter study changes them without a rebuild.
 

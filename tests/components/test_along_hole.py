@@ -346,3 +346,139 @@ def test_the_wall_friction_dissipates_what_the_energy_loses():
     lost = np.concatenate([[0.0], np.cumsum(np.diff(res.t) * (P[1:] + P[:-1]) / 2)])
     assert E[0] - E[-1] > 1e3
     assert E[0] - E == pytest.approx(lost, rel=1e-3, abs=1e-6 * (E[0] - E[-1]))
+
+
+# -- the drilling model along the hole ---------------------------------------------------
+
+SMALL = dict(n_x=1, n_y=1, n_z=2, n_r=1)
+#: For the axial statics: no lateral modes (the cheapest build).
+AXIAL = dict(n_x=0, n_y=0, n_z=2, n_r=1)
+
+
+def test_without_a_hole_the_drilling_model_is_the_vertical_one():
+    from bondgraph_models import drilling
+    assert drilling.DEFAULTS["along_hole"] is None
+    g = drilling.build(**SMALL)
+    lay = g.layout
+    assert "hole_friction" not in g.string.elements and g.string.along_hole is None
+    hook = g.string.elements["hook"]
+    # The hook's law as it was: the vertical buoyed weight less the weight on bit.
+    assert sympy.srepr(hook.value) == sympy.srepr(
+        -(sympy.Float(lay.buoyed_weight) - sympy.Symbol("W_ob")))
+    assert set(g.loads.as_dict()) == {"wob", "buoyed_weight", "hook_load", "neutral_point",
+                                      "neutral_section", "compressed_length"}
+
+
+@pytest.fixture(scope="module")
+def inclined():
+    """The default well's string in a straight hole at 30 deg, friction 0.25."""
+    from bondgraph_models import drilling
+    from bondgraph_models.drilling.options import _options, layout_for
+    lay = layout_for(_options({}))
+    path = straight_hole(lay, math.radians(30.0), friction=0.25).as_option()
+    case, eqs, num = drilling.load(backend="numpy", along_hole=path, **AXIAL)
+    return case, eqs, num
+
+
+def test_static_axial_force_at_the_top_of_a_straight_inclined_hole(inclined):
+    from bondgraph_models import drilling
+    case, eqs, num = inclined
+    lay, i, wob = case.layout, math.radians(30.0), case.options["wob"]
+    hand = (sum(w * sec.L for w, sec in zip(lay.buoyed_weight_per_length, lay.sections))
+            + lay.bha_buoyed_weight) * math.cos(i) - wob
+    assert case.loads.hook_load == pytest.approx(hand, rel=1e-13)
+    params = drilling.parameters(case)
+    x0 = drilling.initial_state(case, eqs, num, params)
+    # At the equilibrium Newton finds, the hook's force is the axial force at
+    # the top, the rock carries the weight on bit and nothing moves: gravity's
+    # axial component on every coordinate balances hook, rock and strain.
+    names = eqs.state_names
+    rates = num.rhs(0.0, x0, np.zeros(len(eqs.input_names)), num.parameter_vector(params))
+    # (The drive starts the rotation: theta and the twist are not at rest.)
+    momenta = [k for k, n in enumerate(names) if n.startswith("p_string.ds.")
+               and not n.endswith(".theta") and ".qpsi" not in n]
+    assert len(momenta) == 3 + AXIAL["n_z"]
+    assert np.max(np.abs(rates[momenta])) < 1e-6 * wob
+    assert x0[names.index("q_string.rock")] * case.options["rock_stiffness"] == \
+        pytest.approx(wob, rel=1e-12)
+    res = simulate(num, (0.0, 1e-3), x0=x0, params=params, t_eval=[0.0])
+    out = res.evaluate(["e_string.hook", "e_string.hole_friction.z",
+                        "e_string.hole_friction.theta"])
+    assert -out["e_string.hook"][0] == pytest.approx(hand, rel=1e-13)
+    # At rest the wall's friction carries nothing: the static state is the
+    # friction-free one.
+    assert out["e_string.hole_friction.z"][0] == 0.0
+    assert out["e_string.hole_friction.theta"][0] == 0.0
+    assert case.loads.as_dict()["side_force_total"] == pytest.approx(
+        sum(w * sec.L for w, sec in zip(lay.buoyed_weight_per_length, lay.sections))
+        * math.sin(i), rel=1e-13)
+
+
+@pytest.mark.slow
+def test_a_vertical_frictionless_hole_runs_as_the_vertical_well():
+    from bondgraph_models import drilling
+    from bondgraph_models.drilling.options import _options, layout_for
+    path = straight_hole(layout_for(_options({})), 0.0, friction=0.0).as_option()
+    runs = [drilling.simulate_drilling(t_end=8.0, **SMALL, **extra)[0]
+            for extra in ({}, dict(along_hole=path))]
+    a, b = (r["f_string.bit_friction"] for r in runs)
+    assert np.ptp(a) > 1.0                       # the bit starts and sticks-slips
+    assert np.max(np.abs(a - b)) < 1e-4 * np.max(np.abs(a))
+
+
+@pytest.mark.slow
+def test_steady_rotation_the_drive_supplies_bit_and_wall_torque():
+    # At 200 rpm the bit turns steadily; the motor's torque is the bit's plus
+    # the wall's friction along the string (the drive has no damping, R_d = 0,
+    # and the twist is steady): soft-string "rotating on bottom". On the C
+    # loop (solve_ivp's default steps leave a torsional ripple of 2e-5).
+    from bondgraph_models import drilling
+    from bondgraph_models.drilling.options import _options, layout_for
+    path = straight_hole(layout_for(_options({})), math.radians(30.0), friction=0.25)
+    case, eqs, num = drilling.load(along_hole=path.as_option(), **SMALL)
+    params = drilling.parameters(case, rpm=200.0)
+    x0 = drilling.initial_state(case, eqs, num, params)
+    # The start's torsional ringing has decayed below 1e-6 of the speed by 80 s.
+    res = simulate(num, (0.0, 100.0), x0=x0, params=params, t_eval=np.linspace(80, 100, 201))
+    out = res.evaluate(["e_drive.motor", "e_string.bit_friction",
+                        "e_string.hole_friction.theta", "f_string.bit_friction"])
+    assert np.ptp(out["f_string.bit_friction"]) < 1e-5 * np.mean(out["f_string.bit_friction"])
+    lay, i = case.layout, math.radians(30.0)
+    omega = 200 * 2 * math.pi / 60
+    wall = sum(r * f for r, f in zip([sec.OD / 2 for sec in lay.sections],
+                                     _straight_friction(lay, i, 0.25, lambda r: r * omega)))
+    # The BHA body at the bit presses on the wall with its weight across the path.
+    r_b = lay.sections[-1].OD / 2
+    wall += 0.25 * lay.bha_buoyed_weight * math.sin(i) * r_b / math.hypot(1, V_EPS / (r_b * omega))
+    assert np.mean(out["e_string.hole_friction.theta"]) == pytest.approx(wall, rel=1e-8)
+    assert np.mean(out["e_drive.motor"]) == pytest.approx(
+        np.mean(out["e_string.bit_friction"]) + wall, rel=1e-6)
+
+
+def test_a_soft_string_solution_feeds_the_dynamics():
+    # The wells helpers' torque and drag for rotating on bottom, in a
+    # build-and-hold hole, read as the path: the hook load the dynamics hold
+    # is the soft-string one, and the wall's friction torque the cells carry
+    # when the whole string turns is its surface torque less the bit's.
+    from bondgraph_components.wells import HoleSection, build_and_hold as profile
+    from bondgraph_components.wells.torque_drag import torque_and_drag
+    from bondgraph_components.drillstring.along_hole import from_torque_drag
+    lay = layout(bha_mass=500.0)
+    path = profile(lay.L, kick_off=400.0, build_rate=3.0, inclination=50.0)
+    hole = [HoleSection("open hole", lay.L, HOLE, 0.25)]
+    td = torque_and_drag(path, lay, hole, "rotate_on_bottom", wob=60e3, bit_torque=5e3)
+    along = from_torque_drag(td, path)
+    loads = axial_loads(lay, 60e3, along_hole=along)
+    assert loads.hook_load == pytest.approx(td.hook_load, rel=1e-10)
+    cells = along.friction_cells(lay, 40)
+    assert np.sum(cells.load * cells.radius) == pytest.approx(td.surface_torque - 5e3,
+                                                              rel=1e-10)
+    # A straight hole's soft-string side force is the weight across the path.
+    td = torque_and_drag(profile(lay.L, kick_off=0.0, build_rate=30.0, inclination=30.0,
+                                 station_spacing=None), lay, hole, "rotate_on_bottom", wob=60e3)
+    straight = from_torque_drag(td)
+    mid = (td.md[1:] + td.md[:-1]) / 2
+    mid = mid[mid > 40.0]                           # below the 1 deg/m kick-off arc
+    k = np.clip(np.searchsorted(lay.depths[1:-1], mid), 0, 1)
+    w_sin = lay.buoyed_weight_per_length[k] * math.sin(math.radians(30.0))
+    assert np.allclose(straight.value("side_force", mid), w_sin, rtol=1e-9)
