@@ -388,7 +388,8 @@ def format_summary(s):
         f"Drilling ({s['options']['bit']} bit, {s['options']['rpm']:g} rpm, "
         f"WOB {eq['wob'] / 1e3:.1f} kN, sections {s['options']['sections']}):",
         f"  hook load {eq['hook_load'] / 1e3:.1f} kN of {eq['buoyed_weight'] / 1e3:.1f} kN "
-        f"buoyed weight; neutral point at z = {eq['neutral_point']:.1f} m "
+        f"buoyed weight{' along the path' if 'vertical_buoyed_weight' in eq else ''}; "
+        f"neutral point at z = {eq['neutral_point']:.1f} m "
         f"({eq['neutral_section']})",
         f"  critical bit load {eq['critical_bit_load'] / 1e3:.1f} kN (stepped string, "
         f"{describe_supports(eq['supports'], sum(d['length'] for d in s['layout']))})",
