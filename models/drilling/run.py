@@ -315,6 +315,13 @@ def run(out_dir="out/drilling", t_end=None, backend="auto", well=None, **options
     )
     if "well" in info:
         summary["well"] = info["well"].describe()
+        # What a drilling engineer asks of the well first, beside its dynamics:
+        # torque and drag of each operation (its own files in torque-drag/).
+        from .torque_drag import torque_drag
+        td = torque_drag(info["well"], os.path.join(out_dir, "torque-drag"),
+                         wob=float(o["wob"]))
+        summary["torque_drag"] = dict(operations=td["operations"], buckling=td["buckling"],
+                                      out_dir=td["out_dir"])
     if o.get("along_hole") is not None:
         # The wall's friction along the string, over the run's second half
         # (note D8): its torque on the rotation, its force on the axial motion.
@@ -402,6 +409,19 @@ def _json_default(obj):
     return str(obj)
 
 
+def _format_torque_drag(td):
+    ops = td["operations"]
+    side = max(ops.values(), key=lambda r: r["max_side_force"])
+    flagged = sum(len(b["intervals"]) for b in td["buckling"].values())
+    return ["  torque and drag: hook load " + ", ".join(
+                f"{op.replace('_', ' ')} {r['hook_load'] / 1e3:.0f} kN" for op, r in ops.items())
+            + f"; surface torque on bottom {ops['rotate_on_bottom']['surface_torque'] / 1e3:.2f} "
+            f"kN m; max side force {side['max_side_force']:.0f} N/m at "
+            f"{side['max_side_force_md']:.0f} m MD; buckling "
+            + (f"flagged in {flagged} interval(s)" if flagged else "none flagged")
+            + f" ({td['out_dir']}/)"]
+
+
 def format_summary(s):
     from bondgraph_components.drillstring.equilibrium import describe_supports
     eq, bs, f = s["equilibrium"], s["bit_speed"], s["frequencies"]
@@ -437,6 +457,7 @@ def format_summary(s):
            f"{eq['side_force_total'] / 1e3:.0f} kN, hook load {eq['hook_load'] / 1e3:.1f} kN of "
            f"{eq['vertical_buoyed_weight'] / 1e3:.1f} kN vertical buoyed weight"]
           if "along_hole" in s else []),
+        *(_format_torque_drag(s["torque_drag"]) if "torque_drag" in s else []),
         f"  {s['run']['states']} states, t_rt = {s['run']['t_rt']:.3g} "
         f"({s['run']['backend']}), build {s['run']['build_time']:.2f} s",
         f"  summary.json, timeseries.csv and figures in {s['out_dir']}/"

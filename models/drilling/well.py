@@ -18,7 +18,7 @@ if TYPE_CHECKING:
 
     from bondgraph_components.wells.wellfile import Well
 
-__all__ = ["well_options", "well_errors"]
+__all__ = ["along_hole_of", "well_options", "well_errors"]
 
 
 def _well(well):
@@ -55,9 +55,42 @@ def well_options(well: str | os.PathLike | Well, **overrides: object) -> tuple:
     o = {**w.options(), **overrides}
     if "rpm" in overrides and overrides.get("omega") is None:
         o.pop("omega", None)
+    if "along_hole" not in overrides and "along_hole" not in w.drilling:
+        o["along_hole"] = along_hole_of(w, o.get("wob"))
     with well_errors(w, overrides):
         _options(dict(o))
     return w, o
+
+
+#: Inclination [rad] below which a well is vertical for the dynamics (0.01°):
+#: its side forces are then zero to within the drilling model's tolerances.
+VERTICAL = 1.745e-4
+
+
+def along_hole_of(well: Well, wob: float | None = None) -> dict | None:
+    """The drilling case's ``along_hole`` option of ``well`` (note D8): the
+    soft-string state of drilling on bottom at ``wob`` (default the well's)
+    along its trajectory; None for a vertical well (the vertical model).
+
+    Parameters
+    ----------
+    well : Well
+    wob : float, optional
+        Weight on bit [N].
+
+    Returns
+    -------
+    dict or None
+    """
+    from bondgraph_components.drillstring.along_hole import from_torque_drag
+    from bondgraph_components.wells.torque_drag import torque_and_drag
+    traj = well.trajectory()
+    if float(traj.inclination.max()) < VERTICAL:
+        return None
+    wob = float(well.operating.get("wob", 0.0) if wob is None else wob)
+    result = torque_and_drag(traj, well.layout(), well.hole_sections(), "rotate_on_bottom",
+                             wob=wob)
+    return from_torque_drag(result, traj).as_option()
 
 
 @contextlib.contextmanager
