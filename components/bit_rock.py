@@ -87,7 +87,7 @@ def _parameters(element, values):
 
 def add_velocity_weakening_bit(string, wob=None, radius=None, mu_static=None,
                                mu_coulomb=None, gamma=None, v_f=None, band=None,
-                               stick="karnopp", wob_symbol="W_ob"):
+                               stick="karnopp", wob_symbol="W_ob", normal_force=None):
     """Velocity-weakening bit friction on the string's bit (module docstring).
 
     Parameters (defaults :data:`VELOCITY_WEAKENING`): ``wob`` [N], ``radius`` [m],
@@ -96,6 +96,12 @@ def add_velocity_weakening_bit(string, wob=None, radius=None, mu_static=None,
     (``tanh(omega/D_v)``). They become the named parameters ``W_ob``,
     ``r_bit``, ``mu_s_bit``, ``mu_c_bit``, ``gamma_bit``, ``vf_bit`` (and the
     band ``D_bit``), which a parameter study changes without a rebuild.
+
+    ``normal_force`` (a SymPy expression of the states, >= 0) replaces the
+    weight on bit ``W`` of the law: the rock's reaction of
+    :func:`add_rock_contact` (its ``"normal_force"``), so that the torque
+    follows the weight the bit carries and vanishes off bottom. There is no
+    parameter ``W_ob`` then (``wob`` is unused).
 
     Returns
     -------
@@ -120,6 +126,8 @@ def add_velocity_weakening_bit(string, wob=None, radius=None, mu_static=None,
     W, r, mus, muc, gam, vf = (sympy.Symbol(n) for n in
                                (wob_symbol, "r_bit", "mu_s_bit", "mu_c_bit", "gamma_bit",
                                 "vf_bit"))
+    if normal_force is not None:
+        W = sympy.sympify(normal_force)
 
     def mu(w):
         return muc + (mus - muc) * sympy.exp(-gam * sympy.Abs(w) / vf)
@@ -130,7 +138,8 @@ def add_velocity_weakening_bit(string, wob=None, radius=None, mu_static=None,
         Dv = sympy.Symbol("D_bit")
         el = R("bit_friction", law=lambda w: W * r * mu(w) * sympy.tanh(w / Dv))
         el.defaults[Dv] = d["band"]
-    params = _parameters(el, {wob_symbol: d["wob"], "r_bit": d["radius"],
+    values = {wob_symbol: d["wob"]} if normal_force is None else {}
+    params = _parameters(el, {**values, "r_bit": d["radius"],
                               "mu_s_bit": d["mu_static"], "mu_c_bit": d["mu_coulomb"],
                               "gamma_bit": d["gamma"], "vf_bit": d["v_f"]})
     string.add(el)
@@ -138,15 +147,30 @@ def add_velocity_weakening_bit(string, wob=None, radius=None, mu_static=None,
     return params
 
 
-def add_rock_contact(string, stiffness=1e8, damping=1e6, preload=0.0):
-    """The rock below the bit as a unilateral spring and damper on its axial
-    position (for bit laws without their own axial reaction).
+def add_rock_contact(string, stiffness=1e8, damping=1e6, preload=0.0, unilateral=False):
+    """The rock below the bit as a spring and damper on its axial position
+    that act only in contact (for bit laws without their own axial reaction).
 
     The spring's state is the penetration ``delta`` (its own state, integrating
-    the bit's axial velocity from ``preload`` [m]); the reaction
-    ``k max(delta, 0)`` and the damping ``c delta_dot`` (while in contact)
-    push the bit up. Named ``rock`` (stiffness parameter ``rock_k`` [N/m],
-    damping ``rock_c`` [N s/m]).
+    the bit's axial velocity from ``preload`` [m]; ``delta < 0`` is the bit's
+    height above the hole bottom); the reaction ``k max(delta, 0)`` and the
+    damping ``c delta_dot`` (while in contact) push the bit up. Named ``rock``
+    (stiffness parameter ``rock_k`` [N/m], damping ``rock_c`` [N s/m]).
+
+    With ``unilateral=True`` the contact never pulls: the damper's force is
+    held to ``c delta_dot >= -k delta`` (the total ``max(k delta + c
+    delta_dot, 0)`` while ``delta > 0``), so that a bit leaving the rock faster
+    than the spring relaxes separates instead of being held down by the
+    damper. The damper stays passive (its power ``e f >= 0`` on both sides of
+    the limit). Without it (the default, as before), the damper alone may
+    pull the bit down during such a lift-off.
+
+    Returns
+    -------
+    dict
+        The parameter symbols ``rock_k``, ``rock_c``; ``"delta"`` the
+        penetration's state symbol and ``"normal_force"`` the spring's force
+        ``k max(delta, 0)``.
     """
     k = _check("rock contact", "stiffness", stiffness)
     c = _check("rock contact", "damping", damping, positive=False)
@@ -155,18 +179,25 @@ def add_rock_contact(string, stiffness=1e8, damping=1e6, preload=0.0):
     spring = C("rock", energy=lambda q: ks * sympy.Max(q, 0) ** 2 / 2)
     spring.defaults[ks] = k
     delta = spring.state
-    damper = R("rock_damping", law=lambda f: cs * f * sympy.Heaviside(delta))
+    if unilateral:
+        def law(f):
+            return sympy.Max(cs * f, -ks * sympy.Max(delta, 0)) * sympy.Heaviside(delta)
+    else:
+        def law(f):
+            return cs * f * sympy.Heaviside(delta)
+    damper = R("rock_damping", law=law)
     damper.defaults[cs] = c
     string.add(spring, damper)
     string.connect(axial, "rock")
     string.connect(axial, "rock_damping")
     string.rock_preload = float(preload)
-    return {"rock_k": ks, "rock_c": cs}
+    return {"rock_k": ks, "rock_c": cs, "delta": delta,
+            "normal_force": ks * sympy.Max(delta, 0)}
 
 
 def add_rgd_bit(string, wob=97347.0, radius=None, blades=None, epsilon=None, zeta=None,
                 sigma=None, wear_flat=None, mu=None, gamma=None, contact_depth=None,
-                band=None):
+                band=None, surface=None):
     """The Richard-Germay-Detournay cutting and contact law on the string's bit
     (module docstring), with the depth of cut below the rock surface the
     earlier blade passes left.
@@ -180,6 +211,12 @@ def add_rgd_bit(string, wob=97347.0, radius=None, blades=None, epsilon=None, zet
     Parameters ``eps_bit``, ``zeta_bit``, ``sigma_bit``, ``l_bit``, ``mu_bit``,
     ``gamma_bit``, ``a_bit`` change without a rebuild; the blade count does
     not (it sets the delay).
+
+    ``surface`` (a parameter name) makes the rock surface before the start a
+    parameter of that name: the surface lies that far below the bit's axial
+    position at t = 0 [m] (default value ``-d0/n``, the bit on bottom at
+    ``wob``; a clearance ``c > 0`` starts the bit ``c`` above a flat bottom,
+    off bottom). Without it the surface is the number ``-d0/n``, as before.
     """
     d = dict(RGD)
     given = dict(radius=radius, blades=blades, epsilon=epsilon, zeta=zeta, sigma=sigma,
@@ -203,9 +240,10 @@ def add_rgd_bit(string, wob=97347.0, radius=None, blades=None, epsilon=None, zet
     d_eps = sympy.Float(d["contact_depth"]) if d["contact_depth"] else None
     # The rock surface: the deepest earlier pass at this angle, not the previous
     # blade's path, which a bounce lifted off the rock.
-    surface = Delayed(U, sympy.Float(2 * math.pi / n), along=Phi,
-                      initial=sympy.Float(-d0 / n), running_max=True)
-    depth = n * (U - surface)
+    initial = sympy.Float(-d0 / n) if surface is None else sympy.Symbol(surface)
+    rock = Delayed(U, sympy.Float(2 * math.pi / n), along=Phi, initial=initial,
+                   running_max=True)
+    depth = n * (U - rock)
     cut = sympy.Max(depth, 0)
     contact = sympy.Min(1, cut / d_eps) if d_eps is not None else sympy.Heaviside(depth)
     W_c, T_c = a * zeta * eps * cut, a**2 * eps * cut / 2
@@ -215,10 +253,11 @@ def add_rgd_bit(string, wob=97347.0, radius=None, blades=None, epsilon=None, zet
                        slip=lambda w: T_c * (1 + sympy.sign(w)) / 2 + T_f * sympy.sign(w),
                        static=T_c + T_f, band=d["band"])
     force = MSe("bit_force", -(W_c + W_f))
+    values = {} if surface is None else {surface: -d0 / n}
     params = _parameters(torque, {"a_bit": d["radius"], "eps_bit": d["epsilon"],
                                   "zeta_bit": d["zeta"], "sigma_bit": d["sigma"],
                                   "l_bit": d["wear_flat"], "mu_bit": d["mu"],
-                                  "gamma_bit": d["gamma"]})
+                                  "gamma_bit": d["gamma"], **values})
     string.add(torque, force)
     string.connect(spin, "bit_friction")
     string.connect("bit_force", axial)

@@ -169,9 +169,10 @@ class StiffPI(_Controller):
             (:class:`~bondgraph_components.top_drive.ControlledTopDrive`): it holds the
             tachometer ``tach`` (signal output ``tach.out``) and the motor
             ``motor`` (signal input ``motor.torque``).
-        setpoint : float
+        setpoint : float or SymPy expression
             The drive speed set-point [rad/s]: the block ``setpoint``, whose
-            parameter is ``c_setpoint``.
+            parameter is ``c_setpoint`` for a number (an expression of time
+            and inputs, an operating sequence, is taken as it is).
         """
         self._speed_error(drive, setpoint)
         drive.add(PID("pid", K_p=self.K, K_i=self.K_i))

@@ -197,8 +197,11 @@ class ControlledTopDrive(BondGraph):
     ----------
     name : str
     controller : StiffPI, SoftTorque or ImpedanceMatching
-    setpoint : number
-        Drive speed set-point [rad/s] (a parameter ``c_setpoint``).
+    setpoint : number or SymPy expression
+        Drive speed set-point [rad/s]: a number is the parameter
+        ``c_setpoint``; an expression of time and inputs (an
+        :class:`~bondgraph.symbols.Input` whose table is given at simulation
+        time: an operating sequence) is the set-point block's value as it is.
     I_td, k_g, R_d, coupling
         As for :class:`TopDrive`.
     """
@@ -207,8 +210,16 @@ class ControlledTopDrive(BondGraph):
                  R_d=0.0, coupling=None):
         super().__init__(name)
         from bondgraph import FlowSensor, MSe, Signal
+        scheduled = isinstance(setpoint, sympy.Basic) and not setpoint.is_number
+        if scheduled:
+            extra = {s for s in setpoint.free_symbols if not isinstance(s, Input)} - {t}
+            if extra:
+                raise ParameterError(
+                    f"top drive '{name}': the set-point expression has symbols "
+                    f"{sorted(map(str, extra))}; expected an expression of t and inputs")
         for pname, value, positive in (("I_td", I_td, True), ("k_g", k_g, True),
-                                       ("R_d", R_d, False), ("setpoint", setpoint, False)):
+                                       ("R_d", R_d, False)) + \
+                (() if scheduled else (("setpoint", setpoint, False),)):
             _check_number(name, pname, value, positive)
         if not hasattr(controller, "build"):
             raise ParameterError(f"top drive '{name}': controller={controller!r}; expected "
@@ -229,12 +240,13 @@ class ControlledTopDrive(BondGraph):
             self.add(I("derivative", K_d))
             self.connect("speed", "derivative")
         self.connect("speed", "gear.p1")
-        controller.build(self, float(setpoint))
+        controller.build(self, setpoint if scheduled else float(setpoint))
         _expose_shaft(self, name, coupling)
         self.setpoint_function = None
 
     def inputs(self) -> dict:
         """Input values for :func:`bondgraph.simulate` (the same call as
-        :meth:`TopDrive.inputs`): none, the set-point is the parameter
-        ``c_setpoint`` (``c_<instance>.setpoint`` in a parent graph)."""
+        :meth:`TopDrive.inputs`): none; the set-point is the parameter
+        ``c_setpoint`` (``c_<instance>.setpoint`` in a parent graph), or an
+        expression whose inputs the caller gives."""
         return {}

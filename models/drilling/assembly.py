@@ -9,12 +9,21 @@ from bondgraph.exceptions import ParameterError
 
 from .options import (_options, _stations, axial_bit_stiffness, bit_radius, lateral_supports,
                       layout_for, rpm_to_rad_s)
+from .schedule import LINE_DAMPING, LINE_STIFFNESS, structure
+
+#: The inputs of a scheduled model (note D8): the set-point [rad/s], the hook
+#: force [N] (up) and the block's speed [m/s] (down); and the parameter of the
+#: RGD law's rock surface before the start [m below the bit].
+SETPOINT_INPUT, HOOK_INPUT, FEED_INPUT = "omega_sp", "hook_load", "block_speed"
+RGD_SURFACE = "S0_bit"
+
 
 def build(**options):
     """Assemble the drilling model; see :data:`DEFAULTS` for the options."""
     import sympy
 
     from bondgraph import BondGraph, Se
+    from bondgraph.symbols import Input
     from bondgraph_components.bit_rock import add_rgd_bit, add_rock_contact, add_velocity_weakening_bit
     from bondgraph_components.controllers import CONTROLLERS, tune
     from bondgraph_components.damping import add_fluid_damping, add_modal_damping
@@ -42,11 +51,20 @@ def build(**options):
     # The top is held laterally; the hook carries the buoyed weight less the
     # weight on bit (a perfect auto-driller holding the hook load).
     add_top_support(string, hook_load=False, axes=("x", "y"))
-    W_ob = sympy.Symbol("W_ob")
-    hook = Se("hook", -(sympy.Float(layout.buoyed_weight) - W_ob))
-    hook.defaults[W_ob] = float(o["wob"])
-    string.add(hook)
-    string.connect("hook", "j_z")
+    plan = structure(o["schedule"])
+    feed = plan["feed"] if plan else None
+    if feed is None:
+        W_ob = sympy.Symbol("W_ob")
+        hook = Se("hook", -(sympy.Float(layout.buoyed_weight) - W_ob))
+        hook.defaults[W_ob] = float(o["wob"])
+        string.add(hook)
+        string.connect("hook", "j_z")
+    elif feed == "force":
+        # The scheduled hook load (or the buoyed weight less the scheduled WOB).
+        string.add(Se("hook", -Input(HOOK_INPUT)))
+        string.connect("hook", "j_z")
+    else:
+        _add_kinematic_feed(string)
     # The equilibrium check before anything is simulated (note D2), and before
     # the modal damping, whose ratios need a string that is stiff there.
     model.buckling = check_buckling(string.energy, loads)
@@ -59,16 +77,26 @@ def build(**options):
                      friction=float(o["contact_friction"]),
                      regularisation=float(o["contact_regularisation"]))
     extra = {k: o[k] for k in ("mu_static", "mu_coulomb", "gamma") if k in o}
-    if o["bit"] == "velocity_weakening":
+    if o["bit"] == "velocity_weakening" and plan is None:
         add_velocity_weakening_bit(string, wob=float(o["wob"]), radius=bit_radius(o),
                                    band=o["band"], **extra)
         add_rock_contact(string, stiffness=o["rock_stiffness"], damping=o["rock_damping"],
                          preload=float(o["wob"]) / o["rock_stiffness"])
+    elif o["bit"] == "velocity_weakening":
+        # A sequence lifts the bit off and puts it down: the rock never pulls,
+        # and the cutters' load is the rock's reaction, not a fixed WOB.
+        rock = add_rock_contact(string, stiffness=o["rock_stiffness"],
+                                damping=o["rock_damping"],
+                                preload=float(o["wob"]) / o["rock_stiffness"],
+                                unilateral=True)
+        add_velocity_weakening_bit(string, radius=bit_radius(o), band=o["band"],
+                                   normal_force=rock["normal_force"], **extra)
     else:
         if extra:
             raise ParameterError(f"drilling: {sorted(extra)} are velocity-weakening "
                                  f"coefficients; bit='rgd' takes the RGD parameters")
-        add_rgd_bit(string, wob=float(o["wob"]), radius=bit_radius(o), band=o["band"])
+        add_rgd_bit(string, wob=float(o["wob"]), radius=bit_radius(o), band=o["band"],
+                    surface=RGD_SURFACE if plan is not None else None)
     model.add(string, name="string")
     omega = o["omega"] if o["omega"] is not None else rpm_to_rad_s(o["rpm"])
     controller = o["controller"]
@@ -78,7 +106,8 @@ def build(**options):
             from bondgraph_components.controllers import characteristic_impedance
             overrides["K"] = 10.0 * characteristic_impedance(layout) * o["K_factor"]
         controller = tune(controller, layout, I_td=o["I_td"], **overrides)
-    drive = ControlledTopDrive("drive", controller, setpoint=float(omega), I_td=o["I_td"])
+    setpoint = Input(SETPOINT_INPUT) if plan and plan["rpm"] else float(omega)
+    drive = ControlledTopDrive("drive", controller, setpoint=setpoint, I_td=o["I_td"])
     model.add(drive, name="drive")
     model.connect("drive.shaft", "string.theta")
     # Outputs: the bit centre line's position and the bit's angle (theta + psi(L),
@@ -94,3 +123,24 @@ def build(**options):
     return model
 
 
+
+
+def _add_kinematic_feed(string):
+    """The block moving down at the scheduled speed, holding the string's top
+    through the drill line (a spring and a damper, :data:`LINE_STIFFNESS`)::
+
+        Sf: block speed ──⇀ 0_feed ──⇀ j_z (the top's axial velocity)
+                              └──⇀ 1_line {C: line_spring, R: line_damping}
+
+    The line's flow is the block's speed less the top's; its force, negative
+    (up), is the hook load. Its state is the line's stretch (negative: the
+    line stretched by the hook load)."""
+    from bondgraph import C, R, Sf, Zero, One
+    from bondgraph.symbols import Input
+    string.add(Sf("block", Input(FEED_INPUT)), Zero("feed"), One("line"),
+               C("line_spring", 1.0 / LINE_STIFFNESS), R("line_damping", LINE_DAMPING))
+    string.connect("block", "feed")
+    string.connect("feed", "line")
+    string.connect("feed", "j_z")
+    string.connect("line", "line_spring")
+    string.connect("line", "line_damping")

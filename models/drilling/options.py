@@ -56,7 +56,7 @@ DEFAULTS = dict(
     damping_ratios=(0.01, 0.01, 0.1, (0.1, 0.2)),
     n_x=4, n_y=4, n_z=4, n_r=2, shapes="layout", lateral_supports="stabilisers",
     basis_wob=None, I_td=90.0, K_factor=1.0, controller="pi",
-    rock_stiffness=1e8, rock_damping=1e6, band=1e-3, t_end=60.0,
+    rock_stiffness=1e8, rock_damping=1e6, band=1e-3, t_end=60.0, schedule=None,
 )
 
 #: Where the string is held laterally (note D2): the bit and the stabilisers,
@@ -220,6 +220,8 @@ def _convert(o):
         raise ParameterError(f"drilling: controller={c!r}; expected a controller's name "
                              f"('pi', 'softtorque', 'impedance') or a controller object")
     o["sections"] = _sections_spec(o["sections"])
+    from .schedule import check_schedule
+    o["schedule"] = check_schedule(o["schedule"])
 
 
 def _lengths(name, value, what):

@@ -17,6 +17,7 @@ from bondgraph_components.units import rad_s_to_rpm
 
 from .case import initial_state, load, parameters
 from .options import DEFAULTS, axial_bit_stiffness, check_run
+from .schedule import UNITS as SCHEDULE_UNITS, value_at
 from .statistics import bit_speed_statistics, whirl
 
 def simulate_drilling(t_end=None, rtol=1e-6, atol=1e-8, backend="auto", points_per_s=50,
@@ -34,12 +35,15 @@ def simulate_drilling(t_end=None, rtol=1e-6, atol=1e-8, backend="auto", points_p
     x0 = initial_state(case, eqs, num, params)
     t_eval = np.linspace(0.0, t_end, int(round(t_end * points_per_s)) + 1)
     kw = {} if max_step is None else {"max_step": max_step}
+    inputs = case.inputs()
+    if inputs:
+        kw["inputs"] = inputs
     t1 = time.perf_counter()
     result = simulate(num, (0.0, t_end), x0=x0, params=params, method="RK45", rtol=rtol,
                       atol=atol, t_eval=t_eval, **kw)
     t_run = time.perf_counter() - t1
     info = dict(case=case, equations=eqs, numeric=num, build_time=t_build, run_time=t_run,
-                t_rt=t_run / t_end, t_end=t_end, params=params, x0=x0,
+                t_rt=t_run / t_end, t_end=t_end, params=params, x0=x0, inputs=inputs,
                 backend=getattr(num, "backend", backend), load=dict(load.last))
     return result, info
 
@@ -123,6 +127,27 @@ UNITS = {
     "drilling.wob": "kN", "drilling.hook_load": "kN", "drilling.bit_area": "m^2",
     "drilling.rop": "m/h", "drilling.mse": "MPa",
     "run.t_end": "s", "run.t_rt": "-", "run.run_time": "s", "run.build_time": "s",
+    **{f"{where}.{k}": u for where in ("schedule", "options.schedule")
+       for k, u in SCHEDULE_UNITS.items()},
+    "sequence.events.tagged_at": "s", "sequence.events.tag_speed": "m/s",
+    "sequence.events.first_wob_at": "s", "sequence.events.peak_wob_after_tag": "kN",
+    "sequence.events.stalled_at": "s", "sequence.events.broke_free_at": "s",
+    "sequence.events.stuck_time": "s", "sequence.events.stuck_until_end": "s",
+    "sequence.events.break_free_fraction": "- (of the set-point)",
+    "sequence.off_bottom.window": "s", "sequence.off_bottom.surface_speed": "rpm",
+    "sequence.off_bottom.bit_speed": "rpm", "sequence.off_bottom.setpoint": "rpm",
+    "sequence.off_bottom.surface_torque": "kN m", "sequence.off_bottom.torque_on_bit": "kN m",
+    "sequence.phases[].start": "s", "sequence.phases[].end": "s",
+    "sequence.phases[].window": "s", "sequence.phases[].on_bottom": "- (share of the phase)",
+    **{f"sequence.phases[].scheduled.{k}": SCHEDULE_UNITS[k]
+       for k in ("rpm", "wob", "hook_load", "rop")},
+    **{f"sequence.phases[].response.{c}": u for c, u, _ in TIMESERIES if c not in
+       ("time", "bit_depth")},
+    "sequence.phases[].wob_deviation": "N",
+    **{f"sequence.phases[].statistics.{k}": u for k, u in (
+        ("mean", "rad/s"), ("min", "rad/s"), ("max", "rad/s"),
+        ("stick_slip_severity", "-"), ("stick_time_fraction", "-"),
+        ("dominant_period", "s"))},
 }
 
 
@@ -181,7 +206,48 @@ def _columns(result, case, vals):
         surface_speed=vals["f_string.ds.theta"] * _RPM,
         torque_on_bit=vals["e_string.bit_friction"] / 1e3,
         surface_torque=vals["e_drive.motor"] / 1e3, wob=wob / 1e3,
-        hook_load=-vals["e_string.hook"] / 1e3, bit_depth=case.layout.L + vals["bit_axial"])
+        hook_load=-sum(vals[k] for k in _hook_efforts(result)) / 1e3,
+        bit_depth=case.layout.L + vals["bit_axial"])
+
+
+def _hook_efforts(result):
+    """The efforts whose sum is the force of the hook on the string's top
+    (down positive): the hook's, or the drill line's under a kinematic feed."""
+    if "q_string.line_spring" in result.state_names:
+        return ("e_string.line_spring", "e_string.line_damping")
+    return ("e_string.hook",)
+
+
+def _setpoint(case, info, t):
+    """The top drive's set-point [rad/s] at times ``t``."""
+    s = case.options["schedule"]
+    if s is not None and "rpm" in s:
+        return value_at(s, "rpm", t) * (2 * math.pi / 60)
+    return np.full(np.shape(t), float(info["params"]["c_drive.setpoint"]))
+
+
+def _sequence(case, result, cols, setpoint):
+    """The ``"sequence"`` part of the summary and the axial channel to draw:
+    ``(summary, (label, values, scale))``."""
+    from .sequence import sequence_summary
+    o, s, t = case.options, case.options["schedule"], result.t
+    W = case.loads.buoyed_weight
+    if "wob" in s:
+        wob = value_at(s, "wob", t)
+    elif "hook_load" in s:
+        wob = W - value_at(s, "hook_load", t)
+    else:
+        wob = None
+    if "rop" in s:
+        drawn = ("block speed [m/h]", value_at(s, "rop", t), 3600.0)
+    elif "hook_load" in s:
+        drawn = ("hook load [kN]", value_at(s, "hook_load", t), 1e-3)
+    else:
+        drawn = ("WOB [kN]", wob if wob is not None else np.full(t.shape, float(o["wob"])),
+                 1e-3)
+    gap = result["q_string.rock"] if "q_string.rock" in result.state_names else None
+    out = sequence_summary(t, cols, s, setpoint, o["band"], gap=gap, scheduled_wob=wob)
+    return out, drawn
 
 
 def _drilling_summary(case, cols):
@@ -252,8 +318,8 @@ def run(out_dir="out/drilling", t_end=None, backend="auto", **options):
     eq, freqs = static_summary(case, num, info["x0"], info["params"])
     t = result.t
     vals = result.evaluate(["f_string.bit_friction", "e_string.bit_friction", "bit_x",
-                            "bit_y", "bit_axial", "f_string.ds.theta", "e_drive.motor",
-                            "e_string.hook"])
+                            "bit_y", "bit_axial", "f_string.ds.theta", "e_drive.motor"]
+                           + list(_hook_efforts(result)))
     omega_b, torque = vals["f_string.bit_friction"], vals["e_string.bit_friction"]
     cols = _columns(result, case, vals)
     wob_t = cols["wob"] * 1e3
@@ -265,6 +331,13 @@ def run(out_dir="out/drilling", t_end=None, backend="auto", **options):
     figures = {"bit.png": "bit and top-drive speed [rpm], torques [kN m], WOB [kN]",
                "orbit.png": "the bit's lateral orbit" if lateral else
                f"not written: no lateral motion (largest offset of the bit {offset:.1e} m)"}
+    setpoint = _setpoint(case, info, t)
+    sequence = None
+    if o["schedule"] is not None:
+        sequence, scheduled = _sequence(case, result, cols, setpoint)
+        figures["sequence.png"] = ("the schedule (set-point [rpm], scheduled WOB, hook load "
+                                   "or block speed) above the response: speeds [rpm], WOB "
+                                   "[kN], torques [kN m]")
     summary = dict(
         case="drilling",
         options={k: _plain(v) for k, v in o.items() if not callable(v)},
@@ -288,6 +361,9 @@ def run(out_dir="out/drilling", t_end=None, backend="auto", **options):
         out_dir=out_dir,
         units=dict(UNITS),
     )
+    if sequence is not None:
+        summary["schedule"] = _plain(o["schedule"])
+        summary["sequence"] = sequence
     os.makedirs(out_dir, exist_ok=True)
     _write_timeseries(os.path.join(out_dir, "timeseries.csv"), cols)
     with atomic_write(os.path.join(out_dir, "summary.json")) as fh:
@@ -301,8 +377,10 @@ def run(out_dir="out/drilling", t_end=None, backend="auto", **options):
     axes[0].set_ylabel("rotary speed [rpm]")
     axes[0].legend(loc="upper right", fontsize=8)
     axes[0].set_title(f"Drilling: {o['bit'].replace('_', '-')} bit, "
-                      f"{rad_s_to_rpm(info['params']['c_drive.setpoint']):.0f} rpm, "
-                      f"WOB {o['wob'] / 1e3:.0f} kN; severity {stats['stick_slip_severity']:.2f}")
+                      f"{rad_s_to_rpm(setpoint[-1]):.0f} rpm, "
+                      f"WOB {np.mean(wob_t[t >= t[-1] / 2]) / 1e3:.0f} kN"
+                      f"{' (scheduled)' if sequence else ''}; severity "
+                      f"{stats['stick_slip_severity']:.2f}")
     axes[1].plot(t, cols["surface_torque"], label="top drive (motor)")
     axes[1].plot(t, cols["torque_on_bit"], label="on bit")
     axes[1].set_ylabel("torque [kN m]")
@@ -317,6 +395,12 @@ def run(out_dir="out/drilling", t_end=None, backend="auto", **options):
         axes[2].set_ylim((o["wob"] * 0.9) / 1e3, (o["wob"] * 1.1) / 1e3)
     axes[2].set_xlabel("time t [s]")
     save_figure(fig, os.path.join(out_dir, "bit.png"))
+    if sequence is not None:
+        from .sequence import plot_sequence
+        plot_sequence(os.path.join(out_dir, "sequence.png"), t, cols, o["schedule"], setpoint,
+                      scheduled, tagged=sequence["events"]["tagged_at"],
+                      title=f"Operating sequence: {o['bit'].replace('_', '-')} bit, "
+                            f"{summary['controller']['name']} drive; {sequence['verdict']}")
     orbit = os.path.join(out_dir, "orbit.png")
     if not lateral:
         plt.close("all")
@@ -389,12 +473,34 @@ def format_summary(s):
         + ("none (no lateral motion)" if s["whirl_rate"] is None
            else f"{s['whirl_rate']:.3f} rad/s (orbit radius {s['whirl']['orbit_radius']:.2e} m)"),
         _format_drilling(s["drilling"]),
+        *(_format_sequence(s["sequence"]) if "sequence" in s else ()),
         f"  {s['run']['states']} states, t_rt = {s['run']['t_rt']:.3g} "
         f"({s['run']['backend']}), build {s['run']['build_time']:.2f} s",
         f"  summary.json, timeseries.csv and figures in {s['out_dir']}/"
         + ("" if s["figures"]["orbit.png"].startswith("the bit") else
            f" (orbit.png {s['figures']['orbit.png']})")]
     return "\n".join(lines)
+
+
+def _format_sequence(q):
+    e, off = q["events"], q["off_bottom"]
+    lines = []
+    if off is not None:
+        lines.append(f"  off bottom to t = {off['window'][1]:.2f} s: top drive "
+                     f"{off['surface_speed']:.1f} rpm, torque {off['surface_torque']:.3f} kN m"
+                     + (f"; tagged bottom at {e['tagged_at']:.2f} s" if e["tagged_at"]
+                        is not None else "; never tagged bottom")
+                     + (f" at {e['tag_speed']:.3f} m/s" if e["tag_speed"] is not None else ""))
+    if e["never_broke_free"]:
+        lines.append(f"  start-up: the bit stalled at {e['stalled_at']:.2f} s and never "
+                     f"broke free ({e['stuck_until_end']:.1f} s stuck to the end)")
+    elif e["stalled_at"] is not None:
+        lines.append(f"  start-up: the bit stalled at {e['stalled_at']:.2f} s, broke free "
+                     f"at {e['broke_free_at']:.2f} s (stuck {e['stuck_time']:.2f} s)")
+    elif e["first_wob_at"] is not None:
+        lines.append("  start-up: the bit kept turning under weight (no stall)")
+    lines.append(f"  sequence: {len(q['phases'])} phases; at the end: {q['verdict']}")
+    return lines
 
 
 def _format_drilling(d):
