@@ -191,7 +191,7 @@ def schedule_inputs(case, o=None):
             try:
                 loads_at(case, float(wob[k]))
             except ParameterError as exc:
-                raise type(exc)(f"drilling: schedule['wob'][{k}] = {wob[k]!r}: {exc}") \
+                raise type(exc)(f"drilling: schedule['wob'][{k}] = {float(wob[k])!r}: {exc}") \
                     from None
             out[HOOK_INPUT] = (t, W - wob)
         else:
@@ -199,7 +199,7 @@ def schedule_inputs(case, o=None):
             k = int(np.argmax(hook))
             if hook[k] > W:
                 raise ParameterError(
-                    f"drilling: schedule['hook_load'][{k}] = {hook[k]!r} N is above the "
+                    f"drilling: schedule['hook_load'][{k}] = {float(hook[k])!r} N is above the "
                     f"string's buoyed weight {W:.6g} N; expected 0 <= hook_load <= "
                     f"{W:.6g} N (the hook is a force: more would lift the string with "
                     f"nothing to stop it; pull out with 'rop')")
@@ -207,7 +207,7 @@ def schedule_inputs(case, o=None):
             try:
                 loads_at(case, float(W - hook[k]))
             except ParameterError as exc:
-                raise type(exc)(f"drilling: schedule['hook_load'][{k}] = {hook[k]!r} N "
+                raise type(exc)(f"drilling: schedule['hook_load'][{k}] = {float(hook[k])!r} N "
                                 f"(WOB {W - hook[k]:.6g} N): {exc}") from None
             out[HOOK_INPUT] = (t, hook)
     elif plan["feed"] == "rop":

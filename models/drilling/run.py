@@ -34,8 +34,12 @@ def simulate_drilling(t_end=None, rtol=1e-6, atol=1e-8, backend="auto", points_p
     params = parameters(case)
     x0 = initial_state(case, eqs, num, params)
     t_eval = np.linspace(0.0, t_end, int(round(t_end * points_per_s)) + 1)
-    kw = {} if max_step is None else {"max_step": max_step}
     inputs = case.inputs()
+    if max_step is None and inputs and o["bit"] == "rgd":
+        # Off bottom nothing else limits the step, which must stay below the
+        # blade passage (the delay of the cutting law) at the fastest turn.
+        max_step = rgd_max_step(case, params)
+    kw = {} if max_step is None else {"max_step": max_step}
     if inputs:
         kw["inputs"] = inputs
     t1 = time.perf_counter()
@@ -46,6 +50,28 @@ def simulate_drilling(t_end=None, rtol=1e-6, atol=1e-8, backend="auto", points_p
                 t_rt=t_run / t_end, t_end=t_end, params=params, x0=x0, inputs=inputs,
                 backend=getattr(num, "backend", backend), load=dict(load.last))
     return result, info
+
+
+def rgd_max_step(case, params):
+    """The largest step [s] of a scheduled run with the RGD bit: a quarter of
+    the law's delay (one blade passage) at twice the highest set-point (the
+    bit's speed overshoots the set-point up to about twice in stick-slip); off
+    bottom nothing else keeps the steps below the delay. None without a
+    set-point above 0.
+
+    Parameters
+    ----------
+    case : DrillingCase
+        Its options' schedule.
+    params : dict
+        The run's parameters (:func:`parameters`), for a set-point not scheduled.
+    """
+    from bondgraph_components.bit_laws import RGD
+    s = case.options["schedule"]
+    top = max(s["rpm"]) * (2 * math.pi / 60) if "rpm" in s else params["c_drive.setpoint"]
+    if top <= 0:
+        return None
+    return 0.25 * (2 * math.pi / RGD["blades"]) / (2 * top)
 
 
 def static_summary(case, num, x0, params):
@@ -127,6 +153,8 @@ UNITS = {
     "drilling.wob": "kN", "drilling.hook_load": "kN", "drilling.bit_area": "m^2",
     "drilling.rop": "m/h", "drilling.mse": "MPa",
     "run.t_end": "s", "run.t_rt": "-", "run.run_time": "s", "run.build_time": "s",
+    "options.schedule": "a dict of lists: t [s], rpm [rev/min], wob [N], hook_load [N], "
+                        "rop [m/s]; off_bottom [m] (null: no schedule)",
     **{f"{where}.{k}": u for where in ("schedule", "options.schedule")
        for k, u in SCHEDULE_UNITS.items()},
     "sequence.events.tagged_at": "s", "sequence.events.tag_speed": "m/s",
@@ -134,6 +162,7 @@ UNITS = {
     "sequence.events.stalled_at": "s", "sequence.events.broke_free_at": "s",
     "sequence.events.stuck_time": "s", "sequence.events.stuck_until_end": "s",
     "sequence.events.break_free_fraction": "- (of the set-point)",
+    "sequence.events.max_wob": "kN", "sequence.events.critical_bit_load": "kN",
     "sequence.off_bottom.window": "s", "sequence.off_bottom.surface_speed": "rpm",
     "sequence.off_bottom.bit_speed": "rpm", "sequence.off_bottom.setpoint": "rpm",
     "sequence.off_bottom.surface_torque": "kN m", "sequence.off_bottom.torque_on_bit": "kN m",
@@ -245,8 +274,17 @@ def _sequence(case, result, cols, setpoint):
     else:
         drawn = ("WOB [kN]", wob if wob is not None else np.full(t.shape, float(o["wob"])),
                  1e-3)
-    gap = result["q_string.rock"] if "q_string.rock" in result.state_names else None
-    out = sequence_summary(t, cols, s, setpoint, o["band"], gap=gap, scheduled_wob=wob)
+    if "q_string.rock" in result.state_names:
+        gap, velocity = result["q_string.rock"], result["f_string.rock"]
+    else:
+        gap, velocity = None, result["f_string.bit_force"]
+    out = sequence_summary(t, cols, s, setpoint, o["band"], gap=gap, scheduled_wob=wob,
+                           bit_velocity=velocity)
+    # The lateral model holds only below the critical bit load; a kinematic
+    # feed on a bit that does not cut (velocity weakening) loads it without end.
+    top, critical = float(np.max(cols["wob"])), case.buckling["critical_bit_load"] / 1e3
+    out["events"].update(max_wob=top, critical_bit_load=critical,
+                         above_critical=bool(top > critical))
     return out, drawn
 
 

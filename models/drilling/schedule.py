@@ -121,13 +121,14 @@ def check_schedule(value):
     t = _column(value, "t", None)
     if not t:
         _fail("t", None, list(value["t"]), "at least one time [s]")
+    given = list(value["t"])
     for i in range(1, len(t)):
         if t[i] < t[i - 1]:
-            _fail("t", i, t[i], f"a time >= {t[i - 1]!r} s (row {i - 1}): times do not "
-                                f"decrease")
+            _fail("t", i, given[i], f"a time >= {given[i - 1]!r} s (row {i - 1}): times do "
+                                    f"not decrease")
         if i >= 2 and t[i] == t[i - 2]:
-            _fail("t", i, t[i], f"at most two rows at one time (a step): rows {i - 2} to "
-                                f"{i} are all at {t[i]!r} s")
+            _fail("t", i, given[i], f"at most two rows at one time (a step): rows {i - 2} "
+                                    f"to {i} are all at {given[i]!r} s")
     channels = [k for k in CHANNELS if k in value]
     if not channels:
         raise ParameterError(f"drilling: schedule has only {sorted(value)}; expected at "

@@ -115,7 +115,8 @@ def _mean(x):
     return float(np.mean(x)) if np.size(x) else None
 
 
-def sequence_summary(t, cols, schedule, setpoint, band, gap=None, scheduled_wob=None):
+def sequence_summary(t, cols, schedule, setpoint, band, gap=None, scheduled_wob=None,
+                     bit_velocity=None):
     """What ``summary.json`` says of a scheduled run under ``"sequence"``.
 
     Parameters
@@ -140,6 +141,10 @@ def sequence_summary(t, cols, schedule, setpoint, band, gap=None, scheduled_wob=
         The weight on bit [N] the auto-driller holds at ``t`` (force control):
         each phase reports the largest deviation of the measured WOB from it
         over its settled window.
+    bit_velocity : array_like, optional
+        The bit's axial velocity [m/s] (down): the tagging speed is its
+        extrapolation to the tag from the two samples before it (off bottom);
+        without it, the bit depth's slope over the sample before the tag.
 
     Returns
     -------
@@ -170,10 +175,18 @@ def sequence_summary(t, cols, schedule, setpoint, band, gap=None, scheduled_wob=
             g = np.asarray(gap, dtype=float)
             i = int(np.argmax(g > 0))
             tagged = _crossing(t, g, i)
-            if i > 0:
-                tag_speed = float((g[i] - g[i - 1]) / (t[i] - t[i - 1]))
         else:
-            tagged = float(t[int(np.argmax(on))])
+            i = int(np.argmax(on))
+            tagged = float(t[i])
+        # From the samples before the tag: the contact brakes the bit within
+        # the sample interval that holds the tag.
+        if bit_velocity is not None and i >= 2:
+            v = np.asarray(bit_velocity, dtype=float)
+            tag_speed = float(v[i - 1] + (v[i - 1] - v[i - 2]) / (t[i - 1] - t[i - 2])
+                              * (tagged - t[i - 1]))
+        elif i >= 2 and "bit_depth" in cols:
+            d = np.asarray(cols["bit_depth"], dtype=float)
+            tag_speed = float((d[i - 1] - d[i - 2]) / (t[i - 1] - t[i - 2]))
     first_wob = 0.0 if schedule["off_bottom"] == 0 else tagged
     peak = None
     if tagged is not None:
@@ -255,7 +268,10 @@ def plot_sequence(path, t, cols, schedule, setpoint, scheduled, tagged=None, tit
     import matplotlib.pyplot as plt
 
     from ..report import save_figure
-    fig, axes = plt.subplots(4, 1, figsize=(8, 10), sharex=True, layout="constrained")
+    # Fixed margins: the constrained layout of four panels and a twin axis
+    # cost a second per figure.
+    fig, axes = plt.subplots(4, 1, figsize=(8, 10), sharex=True)
+    fig.subplots_adjust(left=0.1, right=0.9, top=0.96, bottom=0.06, hspace=0.12)
     ax = axes[0]
     ax.plot(t, np.asarray(setpoint) * _RPM, color="C0", label="set-point")
     ax.set_ylabel("set-point [rpm]", color="C0")

@@ -53,6 +53,10 @@ FROM_CLI = {
     "rock_damping": (["rock_damping=2e6"], 2e6),
     "band": (["band=0.002"], 0.002),
     "t_end": (["t_end=0.5"], 0.5),
+    "schedule": (['schedule={"t": [0, 10, 20], "rpm": [0, 60, 60], "wob": [0, 0, 5e4], '
+                  '"off_bottom": 0.5}'],
+                 {"t": (0.0, 10.0, 20.0), "rpm": (0.0, 60.0, 60.0), "wob": (0.0, 0.0, 5e4),
+                  "off_bottom": 0.5}),
 }
 
 
@@ -151,6 +155,10 @@ def test_a_conversion_is_idempotent_and_the_defaults_are_their_own_form():
     ("controller=3", r"controller=3; expected a controller's name"),
     ("sections=7", r"sections=7; expected a preset name"),
     ("sections=[1, 2", r"--set sections=\[1, 2: not a JSON value"),
+    ('schedule={"t": [0, 5, 3], "rpm": [0, 1, 2]}',
+     r"schedule\['t'\]\[2\] = 3; expected a time >= 5"),
+    ('schedule={"t": [0], "wob": [1], "hook_load": [2]}',
+     r"schedule has both 'wob' and 'hook_load'"),
 ])
 def test_bad_values_are_refused_naming_the_option(item, match, captured, tmp_path, capsys):
     status = main(["run", "drilling", "--out", str(tmp_path), "--set", item])
