@@ -26,6 +26,10 @@ string laterally, the default; ``"bit"``; ``"none"``: a laterally free bit, whos
 critical load is far lower), ``shapes`` (``"layout"``: the string's own modes,
 note D3 of docs/physics.md; ``"clamped-free"`` with ``lateral_supports="none"``),
 ``basis_wob`` (the WOB [N] of the lateral shapes; default ``wob``),
+``schedule`` (an operating sequence: the set-point, weight on bit, hook load
+or block speed against time and the bit's clearance off bottom at the start,
+a dict or a :class:`Schedule`; None: the set-point and WOB constant, the bit
+on bottom; :mod:`bondgraph_models.drilling.schedule`, note D8),
 and the rest of :data:`DEFAULTS`. The set-point, weight on bit and the bit
 and wall friction coefficients are parameters of the built model
 (:data:`TUNABLE`): a parameter study changes them without a rebuild.
@@ -36,7 +40,10 @@ rate of the bit: zero while the bit is held laterally; the rate of
 penetration and mechanical specific energy; the units of its numbers),
 ``timeseries.csv`` (bit and surface speed [rpm], torques [kN m], WOB and hook
 load [kN], bit depth [m]) and figures of the speeds, torques and weight on
-bit, and of the bit's lateral orbit when it moves laterally. On the command
+bit, and of the bit's lateral orbit when it moves laterally; with a schedule,
+also the schedule itself, the response by phase (the tag, the bit's stall
+and break-free, the off-bottom torque, the statistics over each phase's
+settled half) and ``sequence.png``, the schedule above the response. On the command
 line a list is ``a,b,c`` or a JSON value (``sections='[["pipe", 2400, 0.127,
 0.1086]]'``).
 """
@@ -45,9 +52,10 @@ from .assembly import build
 from .case import DrillingCase, initial_state, load, loads_at, parameters
 from .options import DEFAULTS, IN, PRESET_SOURCES, SECTIONS, TUNABLE, layout_for
 from .run import format_summary, main, run, simulate_drilling, static_summary
+from .schedule import Schedule
 from .statistics import bit_speed_statistics, stick_slip_severity, whirl
 
 __all__ = ["build", "load", "run", "main", "DEFAULTS", "SECTIONS", "TUNABLE",
            "initial_state", "loads_at", "stick_slip_severity", "bit_speed_statistics",
            "layout_for", "parameters", "simulate_drilling", "static_summary", "whirl",
-           "format_summary", "DrillingCase", "PRESET_SOURCES", "IN"]
+           "format_summary", "DrillingCase", "PRESET_SOURCES", "IN", "Schedule"]

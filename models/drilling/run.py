@@ -239,6 +239,9 @@ def _columns(result, case, vals):
         bit_depth=case.layout.L + vals["bit_axial"])
 
 
+_DRIVES = {"pi": "stiff PI", "softtorque": "SoftTorque", "impedance": "impedance-matching"}
+
+
 def _hook_efforts(result):
     """The efforts whose sum is the force of the hook on the string's top
     (down positive): the hook's, or the drill line's under a kinematic feed."""
@@ -438,7 +441,8 @@ def run(out_dir="out/drilling", t_end=None, backend="auto", **options):
         plot_sequence(os.path.join(out_dir, "sequence.png"), t, cols, o["schedule"], setpoint,
                       scheduled, tagged=sequence["events"]["tagged_at"],
                       title=f"Operating sequence: {o['bit'].replace('_', '-')} bit, "
-                            f"{summary['controller']['name']} drive; {sequence['verdict']}")
+                            f"{_DRIVES.get(summary['controller']['name'], 'controlled')} "
+                            f"drive; at the end: {sequence['verdict']}")
     orbit = os.path.join(out_dir, "orbit.png")
     if not lateral:
         plt.close("all")

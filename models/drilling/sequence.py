@@ -285,16 +285,16 @@ def plot_sequence(path, t, cols, schedule, setpoint, scheduled, tagged=None, tit
     axes[1].plot(t, cols["bit_speed"], label="bit")
     axes[1].plot(t, np.asarray(setpoint) * _RPM, "k--", lw=0.8, label="set-point")
     axes[1].set_ylabel("rotary speed [rpm]")
-    axes[1].legend(loc="upper right", fontsize=8)
+    axes[1].legend(loc="lower right", fontsize=8)
     axes[2].plot(t, cols["wob"], label="measured (rock)")
     if scheduled is not None and scheduled[0].startswith("WOB"):
         axes[2].plot(t, np.asarray(scheduled[1]) * 1e-3, "k--", lw=0.8, label="scheduled")
     axes[2].set_ylabel("weight on bit [kN]")
-    axes[2].legend(loc="upper right", fontsize=8)
+    axes[2].legend(loc="upper left", fontsize=8)
     axes[3].plot(t, cols["surface_torque"], label="top drive (motor)")
     axes[3].plot(t, cols["torque_on_bit"], label="on bit")
     axes[3].set_ylabel("torque [kN m]")
-    axes[3].legend(loc="upper right", fontsize=8)
+    axes[3].legend(loc="upper left", fontsize=8)
     axes[3].set_xlabel("time t [s]")
     for a in axes:
         for b in breakpoints(schedule):

@@ -253,6 +253,34 @@ def test_off_bottom_spin_up_is_a_rigid_rotation(scheduled):
     assert work == pytest.approx(gained + dissipated, rel=1e-5)
 
 
+# Slow: a model of its own (the mud's damping is in the layout): 15 s to build.
+@pytest.mark.slow
+def test_off_bottom_rotation_takes_the_viscous_torque_of_the_mud():
+    """With a torsional fluid damping c_t [N m s/rad per m] the rigid rotation
+    at Omega takes c_t L Omega (the absolute spin's damping integrated over the
+    string, note D5). (On the ramp the string is not rigid: the damping's
+    torque grows with the speed, so does the twist, and the bit lags the top
+    by about c_t alpha L^2 / (2 G I_p), 0.08 rad/s here.)"""
+    c_t = 0.2
+    model = drilling.load(torsional_fluid_damping=c_t,
+                          schedule=Schedule.constant(rpm=60, wob=0.0, off_bottom=0.5))
+    s = Schedule(t=[0], rpm=[0], wob=[0], off_bottom=0.5).ramp_to(60, rpm=60).hold(240)
+    res, case = _run(model, 240.0, schedule=s, points=20)
+    g = case.drive_gains
+    J = _string_inertia(case.layout) + g["I_td"] + g["K_d"]
+    v = res.evaluate(["e_drive.motor", "f_string.ds.theta"])
+    T, t, w = v["e_drive.motor"], res.t, v["f_string.ds.theta"]
+    L = case.layout.L
+    held = t >= 220             # the PI's slow pole (0.16 1/s) has settled
+    np.testing.assert_allclose(w[held], 2 * math.pi, rtol=1e-5)
+    np.testing.assert_allclose(T[held], c_t * L * 2 * math.pi, rtol=1e-4)
+    # On the ramp: more than the rigid string's viscous torque at the top's
+    # speed less the lag, less than at the top's speed, plus J alpha.
+    ramp = (t >= 40) & (t <= 60)
+    rigid = J * 2 * math.pi / 60 + c_t * L * w[ramp]
+    assert np.all(T[ramp] < rigid) and np.all(T[ramp] > rigid - c_t * L * 0.08)
+
+
 def _quasi_static_tag(layout, wob, ramp, clearance):
     """When a hanging string off bottom tags, its hook load falling by
     ``wob tau / ramp`` from the buoyed weight: the centre of mass falls
