@@ -22,7 +22,6 @@ Printed:
 
 import argparse
 import json
-import math
 import os
 import statistics
 import subprocess

@@ -56,7 +56,7 @@ DEFAULTS = dict(
     damping_ratios=(0.01, 0.01, 0.1, (0.1, 0.2)),
     n_x=4, n_y=4, n_z=4, n_r=2, shapes="layout", lateral_supports="stabilisers",
     basis_wob=None, I_td=90.0, K_factor=1.0, controller="pi",
-    rock_stiffness=1e8, rock_damping=1e6, band=1e-3, t_end=60.0,
+    rock_stiffness=1e8, rock_damping=1e6, band=1e-3, t_end=60.0, schedule=None,
     along_hole=None, along_hole_cells=40,
 )
 
@@ -233,6 +233,8 @@ def _convert(o):
     if o["along_hole_cells"] < 1:
         raise ParameterError(f"drilling: along_hole_cells={o['along_hole_cells']!r}; expected "
                              f"a whole number >= 1 of friction cells")
+    from .schedule import check_schedule
+    o["schedule"] = check_schedule(o["schedule"])
 
 
 def _lengths(name, value, what):

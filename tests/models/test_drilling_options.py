@@ -60,6 +60,10 @@ FROM_CLI = {
                     # The hole drilled, unless the path gives its own.
                     "hole_diameter": (drilling.DEFAULTS["hole_diameter"],) * 2}),
     "along_hole_cells": (["along_hole_cells=20"], 20),
+    "schedule": (['schedule={"t": [0, 10, 20], "rpm": [0, 60, 60], "wob": [0, 0, 5e4], '
+                  '"off_bottom": 0.5}'],
+                 {"t": (0.0, 10.0, 20.0), "rpm": (0.0, 60.0, 60.0), "wob": (0.0, 0.0, 5e4),
+                  "off_bottom": 0.5}),
 }
 
 
@@ -162,6 +166,10 @@ def test_a_conversion_is_idempotent_and_the_defaults_are_their_own_form():
      r"along_hole: inclination 4.0 rad at md 1.0 m; expected 0 <= inclination <= pi"),
     ('along_hole={"md": [0, 1]}', r"along_hole: keys \['md'\]; expected \['md', "),
     ("along_hole_cells=0", r"along_hole_cells=0; expected a whole number >= 1"),
+    ('schedule={"t": [0, 5, 3], "rpm": [0, 1, 2]}',
+     r"schedule\['t'\]\[2\] = 3; expected a time >= 5"),
+    ('schedule={"t": [0], "wob": [1], "hook_load": [2]}',
+     r"schedule has both 'wob' and 'hook_load'"),
 ])
 def test_bad_values_are_refused_naming_the_option(item, match, captured, tmp_path, capsys):
     status = main(["run", "drilling", "--out", str(tmp_path), "--set", item])
