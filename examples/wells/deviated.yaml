@@ -89,6 +89,13 @@ operating:
   rpm: 120 rpm
   wob: 15 klbf
   controller: pi
+  off_bottom: 1 cm               # the schedule starts with the bit above bottom
+
+schedule:                        # start rotating off bottom, then tag and apply weight
+  - {t: 0 s, rpm: 0 rpm, wob: 0 kN}
+  - {t: 10 s, rpm: 120 rpm, wob: 0 kN}
+  - {t: 15 s, rpm: 120 rpm, wob: 0 kN}
+  - {t: 35 s, rpm: 120 rpm, wob: 15 klbf}
 
 torque_drag:                     # bondgraph torque-drag
   bit_torque: 3500 ft*lbf        # on bottom: about mu WOB d / 3 with mu = 1 (a PDC)
