@@ -61,7 +61,7 @@ _SLIDING = {}
 
 
 def steady_drilling(case: DrillingCase, eqs: StateEquations, num: NumericModel,
-                    rpm: float) -> OperatingPoint:
+                    rpm: float, params: dict | None = None) -> OperatingPoint:
     """The relative equilibrium of steady drilling at ``rpm`` (an OperatingPoint of
     the sliding equations): from the static drilling equilibrium, the string's
     momenta for a rigid spin at ``Omega``, then Newton on the twist, the drive's
@@ -76,6 +76,9 @@ def steady_drilling(case: DrillingCase, eqs: StateEquations, num: NumericModel,
         The top-drive set-point [rev/min]; ``Omega = rpm 2 pi / 60`` [rad/s].
         A case whose options give ``omega`` keeps that speed instead
         (:func:`bondgraph_models.drilling.parameters`).
+    params : dict, optional
+        Parameter values over the case's (a controller's gains, by their
+        parameter names: ``Kp_drive.pid``, ...).
 
     Returns
     -------
@@ -89,7 +92,7 @@ def steady_drilling(case: DrillingCase, eqs: StateEquations, num: NumericModel,
     OperatingPointError
         Newton did not converge.
     """
-    params = drilling.parameters(case, rpm=rpm)
+    params = {**drilling.parameters(case, rpm=rpm), **(params or {})}
     omega = params["c_drive.setpoint"]
     x0 = drilling.initial_state(case, eqs, num, params)
     names = eqs.state_names
@@ -113,7 +116,8 @@ def _torsional_share(vec, names):
 
 
 def torsional_modes(case: DrillingCase, eqs: StateEquations, num: NumericModel, rpm: float,
-                    op: OperatingPoint | None = None) -> np.ndarray:
+                    op: OperatingPoint | None = None, params: dict | None = None
+                    ) -> np.ndarray:
     """The eigenvalues [1/s] of the torsional modes, linearised about steady
     drilling at ``rpm``, rightmost first: the modes with most of their weight
     in the torsional coordinates (twist, spin momenta, the drive's and the
@@ -130,13 +134,16 @@ def torsional_modes(case: DrillingCase, eqs: StateEquations, num: NumericModel, 
     op : OperatingPoint, optional
         Steady drilling (:func:`steady_drilling`) to linearise about; found
         at ``rpm`` when not given (``rpm`` is not used when it is).
+    params : dict, optional
+        Parameter values over the case's, for :func:`steady_drilling` (not
+        used with ``op``, which holds its own).
 
     Returns
     -------
     ndarray of complex
         The eigenvalues [1/s] with imaginary part >= 0, by decreasing real part.
     """
-    op = op or steady_drilling(case, eqs, num, rpm)
+    op = op or steady_drilling(case, eqs, num, rpm, params)
     lin = linearize(_sliding(eqs), x0=op, outputs=())
     vals, vecs = np.linalg.eig(lin.A)
     scale = np.max(np.abs(vals))
@@ -147,13 +154,14 @@ def torsional_modes(case: DrillingCase, eqs: StateEquations, num: NumericModel, 
 
 
 def torsional_stability(case: DrillingCase, eqs: StateEquations, num: NumericModel,
-                        rpm: float, op: OperatingPoint | None = None) -> complex:
+                        rpm: float, op: OperatingPoint | None = None,
+                        params: dict | None = None) -> complex:
     """The rightmost torsional eigenvalue (:func:`torsional_modes`): steady
     drilling at ``rpm`` is linearly stable when its real part is negative.
 
     Parameters
     ----------
-    case, eqs, num, rpm, op
+    case, eqs, num, rpm, op, params
         As for :func:`torsional_modes`.
 
     Returns
@@ -161,7 +169,7 @@ def torsional_stability(case: DrillingCase, eqs: StateEquations, num: NumericMod
     complex
         The eigenvalue [1/s].
     """
-    return complex(torsional_modes(case, eqs, num, rpm, op)[0])
+    return complex(torsional_modes(case, eqs, num, rpm, op, params)[0])
 
 
 def linear_onset(case: DrillingCase, eqs: StateEquations, num: NumericModel, lo: float,

@@ -17,7 +17,7 @@ from bondgraph_components.units import rad_s_to_rpm
 
 from .case import initial_state, load, parameters
 from .options import DEFAULTS, axial_bit_stiffness, check_run
-from .statistics import bit_speed_statistics, whirl
+from .statistics import bit_speed_statistics, breakaway_time, whirl
 
 def simulate_drilling(t_end=None, rtol=1e-6, atol=1e-8, backend="auto", points_per_s=50,
                       max_step=None, **options):
@@ -78,7 +78,8 @@ TIMESERIES = (
     ("bit_speed", "rpm", "bit rotary speed"),
     ("surface_speed", "rpm", "string's top (top-drive) rotary speed"),
     ("torque_on_bit", "kN m", "torque on bit"),
-    ("surface_torque", "kN m", "top-drive motor torque"),
+    ("surface_torque", "kN m", "top-drive motor torque (the torque into the string plus "
+                               "the drive's inertia times its acceleration)"),
     ("wob", "kN", "weight on bit"),
     ("hook_load", "kN", "hook load (buoyed weight less WOB: the auto-driller holds it)"),
     ("bit_depth", "m", "bit depth below the string's top (length plus the bit's axial "
@@ -102,7 +103,11 @@ UNITS = {
     "controller.gains.K": "N m s/rad", "controller.gains.K_i": "N m/rad",
     "controller.gains.K_d": "N m s^2/rad", "controller.gains.t_d": "s",
     "controller.gains.I_td": "kg m^2", "controller.gains.k_g": "-",
-    "controller.gains.R_d": "N m s/rad",
+    "controller.gains.R_d": "N m s/rad", "controller.gains.omega0": "rad/s",
+    "controller.gains.k_T": "rad/(N m s)", "controller.gains.zeta_f": "-",
+    "controller.gains.T_f": "s", "controller.gains.I_c": "kg m^2",
+    "controller.gains.K_s": "N m/rad", "controller.gains.window": "-",
+    "controller.gains.release": "-",
     "layout[].top": "m", "layout[].bottom": "m", "layout[].length": "m", "layout[].OD": "m",
     "layout[].ID": "m", "layout[].mass_per_length": "kg/m",
     "layout[].buoyed_weight_per_length": "N/m",
@@ -114,7 +119,7 @@ UNITS = {
     "frequencies.torsional": "rad/s",
     "bit_speed.mean": "rad/s", "bit_speed.min": "rad/s", "bit_speed.max": "rad/s",
     "bit_speed.stick_slip_severity": "-", "bit_speed.stick_time_fraction": "-",
-    "bit_speed.dominant_period": "s",
+    "bit_speed.dominant_period": "s", "bit_speed.breakaway_time": "s",
     "torque_on_bit.mean": "N m", "torque_on_bit.max": "N m",
     "weight_on_bit.mean": "N", "weight_on_bit.min": "N", "weight_on_bit.max": "N",
     "whirl.rate": "rad/s", "whirl.orbit_radius": "m", "whirl_rate": "rad/s",
@@ -168,6 +173,36 @@ def mechanical_specific_energy(wob: float, torque: float, rpm: float, rop: float
     return (wob / area + 2 * math.pi * n * torque / (area * r)) / 1e6
 
 
+def motor_torque(result, case, vals=None):
+    """The torque the top-drive motor delivers [N m].
+
+    A controller's derivative on the measured speed, ``-K_d dw/dt``, is
+    realised as the inertia ``K_d`` on the drive (:class:`StiffPI`), so the
+    signal ``e_drive.motor`` leaves it out; a real drive's motor delivers it.
+    It is put back here with ``dw/dt`` from the sampled drive speed (central
+    differences, second order in the sampling step), so that the motor torque
+    less ``I_td dw/dt`` is the torque passed on to the string, as on a real
+    drive.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A drilling run.
+    case : DrillingCase
+        Its case (the drive's gains).
+    vals : dict, optional
+        Outputs already evaluated (``e_drive.motor``, ``f_string.ds.theta``).
+    """
+    vals = vals or {}
+    get = lambda n: vals[n] if n in vals else result[n]          # noqa: E731
+    T = get("e_drive.motor")
+    K_d = float(case.drive_gains.get("K_d", 0.0))
+    if K_d > 0 and result.t.size > 2:
+        k_g = float(case.drive_gains.get("k_g", 1.0))
+        T = T - K_d * k_g * np.gradient(get("f_string.ds.theta"), result.t)
+    return T
+
+
 def _columns(result, case, vals):
     """The columns of ``timeseries.csv`` (:data:`TIMESERIES`), in their units."""
     o = case.options
@@ -180,7 +215,7 @@ def _columns(result, case, vals):
         time=result.t, bit_speed=vals["f_string.bit_friction"] * _RPM,
         surface_speed=vals["f_string.ds.theta"] * _RPM,
         torque_on_bit=vals["e_string.bit_friction"] / 1e3,
-        surface_torque=vals["e_drive.motor"] / 1e3, wob=wob / 1e3,
+        surface_torque=motor_torque(result, case, vals) / 1e3, wob=wob / 1e3,
         hook_load=-vals["e_string.hook"] / 1e3, bit_depth=case.layout.L + vals["bit_axial"])
 
 
@@ -258,6 +293,7 @@ def run(out_dir="out/drilling", t_end=None, backend="auto", **options):
     cols = _columns(result, case, vals)
     wob_t = cols["wob"] * 1e3
     stats = bit_speed_statistics(t, omega_b, band=o["band"])
+    stats["breakaway_time"] = breakaway_time(t, omega_b, band=o["band"])
     rate, radius = whirl(t, vals["bit_x"], vals["bit_y"])
     gains = dict(case.drive_gains)
     offset = float(np.max(np.hypot(vals["bit_x"], vals["bit_y"])))
@@ -384,7 +420,8 @@ def format_summary(s):
         f"  bit speed mean {bs['mean']:.3f} rad/s, min {bs['min']:.3f}, max {bs['max']:.3f}; "
         f"stick-slip severity {bs['stick_slip_severity']:.3f}, stuck "
         f"{100 * bs['stick_time_fraction']:.1f} % of the time"
-        + (f", period {bs['dominant_period']:.2f} s" if bs["dominant_period"] else ""),
+        + (f", period {bs['dominant_period']:.2f} s" if bs["dominant_period"] else "")
+        + _format_breakaway(bs),
         "  whirl rate of the bit: "
         + ("none (no lateral motion)" if s["whirl_rate"] is None
            else f"{s['whirl_rate']:.3f} rad/s (orbit radius {s['whirl']['orbit_radius']:.2e} m)"),
@@ -395,6 +432,14 @@ def format_summary(s):
         + ("" if s["figures"]["orbit.png"].startswith("the bit") else
            f" (orbit.png {s['figures']['orbit.png']})")]
     return "\n".join(lines)
+
+
+def _format_breakaway(bs):
+    if "breakaway_time" not in bs:
+        return ""
+    if bs["breakaway_time"] is None:
+        return "; the bit never broke free"
+    return f"; the bit broke free at t = {bs['breakaway_time']:.1f} s"
 
 
 def _format_drilling(d):

@@ -104,6 +104,31 @@ def _cycle_starts(t, x, lo, hi):
     return out
 
 
+def breakaway_time(t, omega, band=1e-3):
+    """The time [s] the bit first turns: its speed first above ``max(10 band,
+    0.01)`` rad/s (the stuck threshold of :func:`bit_speed_statistics`), at
+    the sample where it does; None when it never does (a bit that never broke
+    free, as against a stick-slip cycle).
+
+    Parameters
+    ----------
+    t, omega : array_like
+        Times [s] (increasing) and the bit speed [rad/s] there.
+    band : float, optional
+        The stick-slip band [rad/s].
+
+    Returns
+    -------
+    float or None
+    """
+    t, omega = np.asarray(t, dtype=float), np.asarray(omega, dtype=float)
+    if t.ndim != 1 or t.shape != omega.shape or t.size < 1:
+        raise ParameterError(f"breakaway_time: t and omega of shapes {t.shape} and "
+                             f"{omega.shape}; expected two 1-D arrays of the same length")
+    moving = np.nonzero(np.abs(omega) > max(10 * band, 1e-2))[0]
+    return float(t[moving[0]]) if moving.size else None
+
+
 def stick_slip_severity(result, case=None):
     """The stick-slip severity of a drilling run (a metric for parameter studies)."""
     return bit_speed_statistics(result.t, result["f_string.bit_friction"])[

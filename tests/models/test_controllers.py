@@ -56,9 +56,14 @@ def test_tuning_rules_from_the_string():
     pi = tune("pi", layout, I_td=90.0)
     assert (pi.K, pi.K_i, pi.gains()["K_d"]) == pytest.approx((10 * zeta, 450.0, zeta))
     st = tune("softtorque", layout, I_td=90.0)
-    assert (st.omega0, st.k_T, st.zeta_f) == pytest.approx((w0, 1.0 / zeta, 0.5))
+    assert (st.omega0, st.k_T, st.zeta_f) == pytest.approx((w0, 1.0 / zeta - 1.0 / st.K, 2.0))
+    assert st.I_c is None                        # the drive's own inertia
     imp = tune("impedance", layout, I_td=90.0)
-    assert (imp.K, imp.K_i, imp.I_c) == pytest.approx((zeta, zeta * w0 / 10.0, 90.0))
+    # k_s: the sections' torsional springs in series, by hand.
+    k_s = 1.0 / sum(s.L / (s.G * math.pi * (s.OD ** 4 - s.ID ** 4) / 32.0)
+                    for s in layout.sections)
+    assert (imp.K, imp.K_i, imp.K_s) == pytest.approx((zeta, zeta * w0 / 10.0, 2 * k_s))
+    assert imp.I_c is None and (imp.window, imp.release) == (0.3, 0.03)
     assert tune("impedance", layout, I_c=0.0).I_c == 0.0
 
 
