@@ -7,9 +7,10 @@ torque ``T_m`` is a signal, on the drive's inertia ``I_td``, geared to the
 string. Its controller reads what a real drive has: the drive speed ``omega``
 (a tachometer, 20-sim's ``Df``), its own motor torque, and the drive's
 inertia as a number; it sets ``T_m``. The torque in the string at the top is
-not measured: SoftTorque and impedance matching estimate it as
-``T_s = T_motor - I_td domega/dt``, the acceleration from a filtered
-derivative of the measured speed, ``s / (T_f s + 1)``.
+not measured: SoftTorque estimates it as ``T_s = T_motor - I_td domega/dt``,
+the acceleration from a filtered derivative of the measured speed,
+``s / (T_f s + 1)``, and the motor torque through the same filter; impedance
+matching compensates ``I_td domega/dt`` with the filtered derivative.
 
 Sign convention. The drive's impedance ``Z(s) = tau(s) / omega(s)`` is the
 torque ``tau`` the string must apply at the top joint to move it at
@@ -33,19 +34,28 @@ for a held top, ``0`` for a matched one.
 
       w_ref = w_sp - k_T BP(T_s),   BP = 2 z_f w0 s / (s^2 + 2 z_f w0 s + w0^2)
 
-  With an exact estimate the drive's impedance is
-  ``Z = (I s + C) / (1 + k_T C BP)``, ``C = K + K_i/s``, ``I = I_td + K_d``:
+  With the estimate the drive's impedance is
+  ``Z = (I s + C) / (1 + k_T C BP/(T_f s + 1))``, ``C = K + K_i/s``,
+  ``I = I_td + K_d``:
   stiff (``I s + C``) away from ``w0``, and at ``w0`` (``BP = 1``) a mobility
   ``1/Z = 1/K + k_T`` when ``K_i = I w0^2`` cancels the inertia there (the
   paper's ``K_i = 5 I_td`` is within 3 % of that for the default drive). The
   tuning rule ``k_T = 1/zeta - 1/K`` (derived here from that expression)
-  makes the top match the pipe at ``w0``.
+  makes the top match the pipe at ``w0``. Above the band the feedback's
+  phase lag turns the drive's inertia into a negative resistance: the top
+  reflects waves above about 6 rad/s (default well) by up to 1.2 times their
+  amplitude; the string's own damping (``xi = 0.2`` for the second mode)
+  outweighs it there. **Start-up**: the correction lowers the reference by at most
+  a share ``limit`` of the set-point (our decision; without it the torque
+  ramp of a stuck bit, which the band-pass's low side passes, slows the drive
+  to a crawl while it twists the string up).
 * :class:`ImpedanceMatching` — Z-Torque type (Dwars 2015, SPE/IADC-173037-MS,
   "Recent Advances in Soft Torque Rotary Systems"):
   ``T_m = zeta (w_sp - w) + K_i int (w_sp - w) dt + I_c dw_f/dt + x_s``, the
   proportional gain the pipe's impedance and the drive's inertia compensated
   (``I_c = I_td``), so that ``Z = I_td T_f s^2/(T_f s + 1) + zeta + K_i/s``:
-  a damper ``zeta`` over the band where the string's waves are. Its small
+  a damper ``zeta`` over the band where the string's waves are, passive at
+  every frequency for ``T_f >= I_c/zeta``. Its small
   ``K_i = zeta w0 / 10`` only holds the mean speed; on its own it would take
   a minute to wind up the torque that breaks a stuck bit free (the bit's
   static torque through a ``zeta`` damper). **Start-up** (our decision, as
@@ -91,7 +101,7 @@ if TYPE_CHECKING:
 
 __all__ = ["StiffPI", "SoftTorque", "ImpedanceMatching", "CONTROLLERS", "tune",
            "characteristic_impedance", "fundamental_frequency", "static_stiffness",
-           "reflection_coefficient", "SpeedWindow"]
+           "reflection_coefficient", "SpeedWindow", "ShareLimit"]
 
 
 def fundamental_frequency(layout: StringLayout | PipeSection | Sequence[PipeSection]) -> float:
@@ -187,6 +197,29 @@ class SpeedWindow(Block):
         half = self.share * u["ref"]
         e = u["in"]
         return {"out": sympy.Max(e - half, 0) + self.release * sympy.Min(e + half, 0)}, []
+
+
+class ShareLimit(Block):
+    """An upper limit that is a share of a reference: ``y = min(u, w r)``
+    (``u`` on ``in``, ``r`` on ``ref``; parameter ``w_<name>``). Inactive, with
+    unit slope, below the limit: a linearisation about ``u < w r`` does not
+    see it.
+
+    Parameters
+    ----------
+    name : str
+    share : float
+        ``w``, >= 0.
+    """
+    kind = "share-limit"
+    inputs = ("in", "ref")
+
+    def __init__(self, name, share):
+        super().__init__(name)
+        self.share = self._param(share, f"w_{name}", "share")
+
+    def signal_laws(self, u):
+        return {"out": sympy.Min(u["in"], self.share * u["ref"])}, []
 
 
 class _Controller:
@@ -286,11 +319,17 @@ class StiffPI(_Controller):
 
 
 def _string_torque(drive, inertia, T_f):
-    """``string_torque = pid - inertia s/(T_f s + 1) omega``: the torque in the
-    string at the top from the motor torque and the measured speed."""
-    drive.add(Derivative("acceleration", T_f, K=inertia), Sum("string_torque", "+-"))
+    """``string_torque = (pid - inertia s omega) / (T_f s + 1)``: the torque in
+    the string at the top from the motor torque and the measured speed, both
+    through the same first-order filter (the acceleration as a filtered
+    derivative), so that the estimate is the true torque delayed by the
+    filter, not the torque plus an error of the derivative's lag."""
+    from bondgraph import FirstOrder
+    drive.add(FirstOrder("motor_filter", T_f), Derivative("acceleration", T_f, K=inertia),
+              Sum("string_torque", "+-"))
+    drive.link("pid", "motor_filter.in")
     drive.link("tach", "acceleration.in")
-    drive.link("pid", "string_torque.in1")
+    drive.link("motor_filter", "string_torque.in1")
     drive.link("acceleration", "string_torque.in2")
 
 
@@ -299,9 +338,12 @@ class SoftTorque(StiffPI):
     """The stiff PI with band-pass feedback of the string torque to the speed
     reference (Kyllingstad & Nessjøen 2009; module docstring).
 
-    Blocks: those of :class:`StiffPI`; ``acceleration`` (Derivative of the
-    measured speed, gain ``I_c + K_d``: the drive's inertia and the inertia
-    its derivative term adds), ``string_torque`` (Sum: the PID's torque less
+    Blocks: those of :class:`StiffPI`; ``correction_limit``
+    (:class:`ShareLimit`, ``w_correction_limit``; none for ``limit=None``),
+    ``motor_filter`` (FirstOrder, ``T_f``,
+    on the PID's torque), ``acceleration`` (Derivative of the measured speed,
+    same ``T_f``, gain ``I_c + K_d``: the drive's inertia and the inertia its
+    derivative term adds), ``string_torque`` (Sum: the filtered torque less
     that, the torque the drive passes on to the string), ``torque_filter``
     (SecondOrder band-pass, parameters ``w_torque_filter``,
     ``zeta_torque_filter``), ``torque_gain`` (Gain, ``K_torque_gain``) and
@@ -328,8 +370,19 @@ class SoftTorque(StiffPI):
         The drive inertia [kg m^2] the string-torque estimate removes (the
         drive's own ``I_td`` when None, the default).
     T_f : float
-        The time constant [s] of the filtered derivative of the speed, > 0;
-        default 0.05 s (3 degrees of lag at 1 rad/s).
+        The time constant [s] of the filter of the string-torque estimate
+        (the motor torque low-passed, the speed's derivative filtered alike),
+        > 0; default 0.02 s (1.3 degrees of lag at 1 rad/s).
+    limit : float or None
+        The speed correction ``k_T BP(T_s)`` lowers the reference by at most
+        this share of the set-point (None: no limit); default 0.3. It is the
+        start-up logic: the torque ramp of a stuck bit passes the band-pass's
+        low-frequency side (``2 zeta_f s/omega0``) and, unlimited, would slow
+        the drive to a crawl while it twists the string up (to a tenth of the
+        set-point for the default well with ``zeta_f = 2``: the bit breaks
+        free after 43 s at 40 rpm, 17 s with the limit). Raising the
+        reference (an overspeeding top, after the bit breaks free) is not
+        limited, and steady drilling (no correction) does not see it.
 
     Raises
     ------
@@ -341,14 +394,16 @@ class SoftTorque(StiffPI):
     k_T: float = 0.0
     zeta_f: float = 2.0
     I_c: float | None = None
-    T_f: float = 0.05
+    T_f: float = 0.02
+    limit: float | None = 0.3
     name: str = field(default="softtorque", init=False)
 
     def __post_init__(self):
         super().__post_init__()
         _check("SoftTorque", dict(omega0=self.omega0, k_T=self.k_T, zeta_f=self.zeta_f,
                                   T_f=self.T_f, **({} if self.I_c is None else
-                                                   dict(I_c=self.I_c))))
+                                                   dict(I_c=self.I_c)),
+                                  **({} if self.limit is None else dict(limit=self.limit))))
         if not self.omega0 > 0 or not self.zeta_f > 0:
             raise ParameterError(f"SoftTorque: omega0={self.omega0!r}, zeta_f="
                                  f"{self.zeta_f!r}; expected a band-pass filter with a "
@@ -357,11 +412,12 @@ class SoftTorque(StiffPI):
 
     def gains(self) -> dict[str, float]:
         """Those of :meth:`StiffPI.gains`, and ``omega0``, ``k_T``, ``zeta_f``,
-        ``T_f`` and ``I_c`` (when given)."""
+        ``T_f``, ``I_c`` and ``limit`` (when given)."""
         out = dict(super().gains(), omega0=self.omega0, k_T=self.k_T, zeta_f=self.zeta_f,
                    T_f=self.T_f)
-        if self.I_c is not None:
-            out["I_c"] = self.I_c
+        for name in ("I_c", "limit"):
+            if getattr(self, name) is not None:
+                out[name] = getattr(self, name)
         return out
 
     def build(self, drive: BondGraph, setpoint: float) -> None:
@@ -385,7 +441,13 @@ class SoftTorque(StiffPI):
         _string_torque(drive, self._drive_inertia(drive) + self.derivative_inertia(),
                        self.T_f)
         drive.link("setpoint", "reference.in1")
-        drive.link("torque_gain", "reference.in2")
+        if self.limit is None:
+            drive.link("torque_gain", "reference.in2")
+        else:
+            drive.add(ShareLimit("correction_limit", self.limit))
+            drive.link("torque_gain", "correction_limit.in")
+            drive.link("setpoint", "correction_limit.ref")
+            drive.link("correction_limit", "reference.in2")
         drive.link("string_torque", "torque_filter.in")
         drive.link("torque_filter", "torque_gain.in")
         drive.link("reference", "error.in1")
@@ -419,7 +481,13 @@ class ImpedanceMatching(_Controller):
         derivative of the speed; None (the default) compensates the drive's
         own inertia ``I_td``.
     T_f : float
-        The derivative filter's time constant [s], > 0; default 0.05 s.
+        The derivative filter's time constant [s], > 0; default 0.3 s.
+        ``T_f >= I_c / K`` keeps the drive passive (``Re Z >= 0``, ``|r| <= 1``)
+        at every frequency: the compensation ``I_c s/(T_f s + 1)`` tends to a
+        negative damping ``-I_c/T_f`` at high frequency, which ``K`` must
+        outweigh; :func:`tune` sets ``I_td / zeta`` (0.30 s for the default
+        drive and pipe; 0.05 s would make the top reflect waves above 9 rad/s
+        by up to 1.8 times their amplitude).
     K_s : float
         The start-up integral gain [N m/rad], >= 0 (0: none); :func:`tune`
         sets twice the string's static stiffness (:func:`static_stiffness`).
@@ -442,7 +510,7 @@ class ImpedanceMatching(_Controller):
     K: float
     K_i: float
     I_c: float | None = None
-    T_f: float = 0.05
+    T_f: float = 0.3
     K_s: float = 0.0
     window: float = 0.3
     release: float = 0.03
@@ -504,9 +572,9 @@ def tune(kind: str, layout: StringLayout | PipeSection, I_td: float = 90.0,
 
     * ``"pi"``: ``K = 10 zeta``, ``K_i = 5 I_td``, ``t_d = 0.1 s``;
     * ``"softtorque"``: the same, and ``omega0 = w0``,
-      ``k_T = 1/zeta - 1/K``, ``zeta_f = 2``, ``T_f = 0.05 s`` (``I_c``
-      the drive's ``I_td``);
-    * ``"impedance"``: ``K = zeta``, ``K_i = zeta w0 / 10``, ``T_f = 0.05 s``,
+      ``k_T = 1/zeta - 1/K``, ``zeta_f = 2``, ``T_f = 0.02 s``, ``limit = 0.3``
+      (``I_c`` the drive's ``I_td``);
+    * ``"impedance"``: ``K = zeta``, ``K_i = zeta w0 / 10``, ``T_f = I_td / zeta``,
       ``K_s = 2 k_s``, ``window = 0.3``, ``release = 0.03`` (``I_c`` the
       drive's ``I_td``).
 
@@ -539,12 +607,12 @@ def tune(kind: str, layout: StringLayout | PipeSection, I_td: float = 90.0,
     elif kind == "softtorque":
         cls, g = SoftTorque, dict(K=10.0 * zeta, K_i=5.0 * I_td, t_d=0.1,
                                   omega0=fundamental_frequency(layout), zeta_f=2.0,
-                                  T_f=0.05, I_c=None)
+                                  T_f=0.02, I_c=None, limit=0.3)
         K = overrides.get("K", g["K"])
         g["k_T"] = max(1.0 / zeta - 1.0 / K, 0.0) if K > 0 else 1.0 / zeta
     else:
         cls, g = ImpedanceMatching, dict(K=zeta, K_i=zeta * fundamental_frequency(layout)
-                                         / 10.0, I_c=None, T_f=0.05,
+                                         / 10.0, I_c=None, T_f=I_td / zeta,
                                          K_s=2.0 * static_stiffness(layout), window=0.3,
                                          release=0.03)
     unknown = sorted(set(overrides) - set(g))

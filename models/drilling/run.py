@@ -107,7 +107,7 @@ UNITS = {
     "controller.gains.k_T": "rad/(N m s)", "controller.gains.zeta_f": "-",
     "controller.gains.T_f": "s", "controller.gains.I_c": "kg m^2",
     "controller.gains.K_s": "N m/rad", "controller.gains.window": "-",
-    "controller.gains.release": "-",
+    "controller.gains.release": "-", "controller.gains.limit": "-",
     "layout[].top": "m", "layout[].bottom": "m", "layout[].length": "m", "layout[].OD": "m",
     "layout[].ID": "m", "layout[].mass_per_length": "kg/m",
     "layout[].buoyed_weight_per_length": "N/m",
