@@ -20,7 +20,8 @@ if TYPE_CHECKING:
 
     from .graph import BondGraph
 
-__all__ = ["CaseModule", "GROUP", "OPTIONAL", "registered", "case_module", "feature"]
+__all__ = ["CaseModule", "GROUP", "OPTIONAL", "registered", "case_module", "feature",
+           "case_command"]
 
 #: The entry-point group case studies are registered in.
 GROUP = "bondgraph.cases"
@@ -37,6 +38,8 @@ OPTIONAL = {
                "the built model (swept without a rebuild)",
     "load": "load(backend=..., **options) -> (case, equations, numeric): a cached build "
             "a parameter study uses as it is",
+    "COMMANDS": "dict name -> main(argv) -> int: commands the case adds to the command "
+                "line (`bondgraph NAME ...`, the rest of the arguments to main)",
 }
 
 
@@ -160,3 +163,28 @@ def feature(module: ModuleType, name: str) -> Any:
     if name.isupper():
         return value if isinstance(value, dict) else None
     return value if callable(value) else None
+
+
+def case_command(name: str):
+    """The command ``name`` a registered case adds to the command line (its
+    ``COMMANDS``), or None; cases that cannot be imported offer none.
+
+    Parameters
+    ----------
+    name : str
+        The command (``"estimate"``).
+
+    Returns
+    -------
+    callable or None
+        ``main(argv) -> int``.
+    """
+    for case in sorted(registered()):
+        try:
+            module = case_module(case)
+        except ModelFileError:
+            continue
+        commands = feature(module, "COMMANDS") or {}
+        if callable(commands.get(name)):
+            return commands[name]
+    return None

@@ -74,8 +74,9 @@ def drive_linearisation(controller, I_td: float = 90.0, k_g: float = 1.0,
     g.connect("load", "drive.shaft")
     eqs = derive_equations(g)
     names = eqs.state_names
-    # Start Newton at the drive turning at the set-point with its filters
-    # settled: the inertias' momenta, every filter state at that speed.
+    # The drive turning at the set-point with its filters settled: the
+    # inertias' momenta, the derivative filter's state at that speed, every
+    # other state zero (no error to integrate, no torque to filter).
     x0 = {}
     for n in names:
         if n.startswith("p_drive."):
@@ -83,8 +84,11 @@ def drive_linearisation(controller, I_td: float = 90.0, k_g: float = 1.0,
             x0[n] = inertia * setpoint
         elif n == "x_drive.acceleration":
             x0[n] = setpoint
-    op = equilibrium(eqs, x0=x0)
-    lin = linearize(eqs, x0=op, outputs=["f_load"], param_inputs=["e_load"])
+    lin = linearize(eqs, x0=x0, outputs=["f_load"], param_inputs=["e_load"])
+    if not lin.is_equilibrium:
+        # A controller whose states settle elsewhere: Newton finds where.
+        lin = linearize(eqs, x0=equilibrium(eqs, x0=x0), outputs=["f_load"],
+                        param_inputs=["e_load"])
     if len(_CACHE) > 32:
         _CACHE.clear()
     _CACHE[key] = lin

@@ -8,6 +8,8 @@
     bondgraph draw MODEL -o FILE.svg|png|pdf [--expand]
     bondgraph sweep MODEL --grid NAME=START:STOP:COUNT ... --out DIR   (bondgraph.cli.sweep)
     bondgraph fmu MODEL -o FILE.fmu [--kind me|cs|both] [--fmi 2.0|3.0]
+    bondgraph COMMAND ...     a command a registered case adds (its COMMANDS:
+                              drilling's ``estimate``, :mod:`bondgraph.cases`)
 
 ``CASE`` is a registered case study (``case1``, ``case2``, ``case3``, ``drilling``), a
 ``module:function`` factory or a model file; ``MODEL`` is a model file
@@ -40,6 +42,22 @@ from .run import MAX_POINTS, METHODS
 __all__ = ["main", "resolve_model", "parse_settings", "did_you_mean", "MAX_POINTS", "METHODS"]
 
 
+def _case_command(parser, argv):
+    """A command a registered case adds (:func:`bondgraph.cases.case_command`)
+    when ``argv`` starts with a name that is not one of the built-in commands."""
+    import argparse
+    if not argv or argv[0].startswith("-"):
+        return None
+    builtin = set()
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            builtin |= set(action.choices)
+    if argv[0] in builtin:
+        return None
+    from ..cases import case_command
+    return case_command(argv[0])
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit status (130 on Ctrl-C, with one
     line on standard error, wherever it lands: see :mod:`bondgraph._interrupt`).
@@ -57,13 +75,20 @@ def main(argv: list[str] | None = None) -> int:
     """
     previous = _interrupt.raising()
     prog = "bondgraph"
+    argv = sys.argv[1:] if argv is None else list(argv)
     try:
         parser = _parser()
-        args = parser.parse_args(argv)
-        debug = getattr(args, "debug", False)
-        prog = f"bondgraph {args.command}"
+        command = _case_command(parser, argv)
+        if command is not None:
+            func, debug = command, "--debug" in argv
+            prog = f"bondgraph {argv[0]}"
+            rest = [a for a in argv[1:] if a != "--debug"]
+        else:
+            args = parser.parse_args(argv)
+            debug = getattr(args, "debug", False)
+            prog = f"bondgraph {args.command}"
         try:
-            return args.func(args)
+            return func(rest) if command is not None else args.func(args)
         except UsageError as exc:
             print(f"{prog}: error: {exc}", file=sys.stderr)
             return 2

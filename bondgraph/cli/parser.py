@@ -47,7 +47,9 @@ def _parser():
                             "state equations, draw graphs.",
                 epilog="MODEL is a model file (*.json), a registered case (case1, case2, "
                        "case3, drilling) or a module:function factory returning a "
-                       "BondGraph.")
+                       "BondGraph. A registered case may add commands of its own "
+                       "(drilling: 'bondgraph estimate FILE.csv', the bit speed from "
+                       "surface data; 'bondgraph estimate --help').")
     p.add_argument("--version", action="version",
                    version=f"bondgraph {__version__} (Python {sys.version.split()[0]})",
                    help="print the version and exit")

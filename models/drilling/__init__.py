@@ -46,8 +46,14 @@ from .case import DrillingCase, initial_state, load, loads_at, parameters
 from .options import DEFAULTS, IN, PRESET_SOURCES, SECTIONS, TUNABLE, layout_for
 from .run import format_summary, main, run, simulate_drilling, static_summary
 from .statistics import bit_speed_statistics, breakaway_time, stick_slip_severity, whirl
+from .estimate import main as _estimate
+
+#: Commands this case adds to the command line (:func:`bondgraph.cases.case_command`):
+#: ``bondgraph estimate FILE.csv`` (:mod:`bondgraph_models.drilling.estimate`).
+COMMANDS = {"estimate": _estimate}
 
 __all__ = ["build", "load", "run", "main", "DEFAULTS", "SECTIONS", "TUNABLE",
            "initial_state", "loads_at", "stick_slip_severity", "bit_speed_statistics",
            "layout_for", "parameters", "simulate_drilling", "static_summary", "whirl",
-           "format_summary", "DrillingCase", "PRESET_SOURCES", "IN", "breakaway_time"]
+           "format_summary", "DrillingCase", "PRESET_SOURCES", "IN", "breakaway_time",
+           "COMMANDS"]
