@@ -8,8 +8,9 @@ the bit-speed statistics over the whole cycles of the last 75 s (the settled
 window). Beside the three named controllers, SoftTorque and impedance
 matching tuned for the stability margin over 35-100 rpm
 (:func:`bondgraph_models.tuning.tune_for_margin`). For each controller it
-also finds, by bisection to 0.25 rpm, the lowest set-point from which the
-start from rest settles (severity < 0.3), and the linear onset (the rightmost
+also finds, by bisection to 0.25 rpm, the lowest set-point from which a
+600 s start from rest settles (severity < 0.3 over the last 300 s, the range
+not growing), and the linear onset (the rightmost
 torsional eigenvalue crossing the imaginary axis,
 :func:`bondgraph_models.stick_slip.linear_onset`).
 
@@ -60,8 +61,10 @@ def from_rest(model, rpm, t_end=150.0):
     return stats
 
 
-def settles(model, rpm):
-    s = from_rest(model, rpm)
+def settles(model, rpm, t_end=600.0):
+    # Longer than the table's runs: a controller with a small integral gain
+    # settles slowly, and an unstable steady state can take minutes to grow.
+    s = from_rest(model, rpm, t_end)
     return (s["breakaway_time"] is not None and s["stick_slip_severity"] < SETTLED
             and not s["growing"])
 

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 from .exceptions import ModelFileError
 
 if TYPE_CHECKING:
+    from collections.abc import Callable
     from types import ModuleType
 
     from .graph import BondGraph
@@ -165,7 +166,7 @@ def feature(module: ModuleType, name: str) -> Any:
     return value if callable(value) else None
 
 
-def case_command(name: str):
+def case_command(name: str) -> Callable[[list], int] | None:
     """The command ``name`` a registered case adds to the command line (its
     ``COMMANDS``), or None; cases that cannot be imported offer none.
 

@@ -144,11 +144,33 @@ def static_stiffness(layout: StringLayout | PipeSection | Sequence[PipeSection])
     return 1.0 / sum(s.L / (s.G * s.I_p) for s in layout.sections)
 
 
-def reflection_coefficient(controller, layout, omega, I_td: float = 90.0, k_g: float = 1.0,
-                           setpoint: float = 1.0) -> np.ndarray:
+def reflection_coefficient(controller: _Controller, layout: StringLayout | PipeSection,
+                           omega: float | Sequence[float], I_td: float = 90.0,
+                           k_g: float = 1.0, setpoint: float = 1.0) -> np.ndarray:
     """The reflection coefficient ``(zeta - Z(i w))/(zeta + Z(i w))`` of the top
     drive with ``controller``, seen from the string's top pipe
-    (:func:`bondgraph_components.reflection.reflection_coefficient`)."""
+    (:func:`bondgraph_components.reflection.reflection_coefficient`, which
+    this calls).
+
+    Parameters
+    ----------
+    controller : StiffPI, SoftTorque or ImpedanceMatching
+    layout : StringLayout or PipeSection
+        The string (its top section's characteristic impedance).
+    omega : float or array_like
+        Frequencies [rad/s], > 0.
+    I_td : float
+        The drive's inertia [kg m^2].
+    k_g : float
+        Gear ratio, drive speed / shaft speed.
+    setpoint : float
+        The speed [rad/s] the drive is linearised at.
+
+    Returns
+    -------
+    ndarray of complex
+        ``r``, one value per frequency.
+    """
     from .reflection import reflection_coefficient as _r
     return _r(controller, layout, omega, I_td=I_td, k_g=k_g, setpoint=setpoint)
 

@@ -176,14 +176,17 @@ def plot_reflection(controllers: dict, layout, path: str | None = None, I_td: fl
     w = np.logspace(math.log10(w0 / 30), math.log10(30 * w0), 200) if omega is None \
         else _frequencies(omega)
     fig, ax = plt.subplots(figsize=(6.5, 4), layout="constrained")
-    at = {}
+    at, top = {}, 1.0
     for label, c in controllers.items():
         r = np.abs(reflection_coefficient(c, layout, w, I_td=I_td))
         at[label] = float(np.abs(reflection_coefficient(c, layout, w0, I_td=I_td))[0])
+        top = max(top, float(r.max()))
         ax.semilogx(w, r, label=f"{label}: |r(ω0)| = {at[label]:.2f}")
     ax.axvline(w0, color="k", lw=0.7, ls="--")
+    # Above 1 the drive gives energy to the wave (an active top).
+    ax.axhline(1.0, color="gray", lw=0.6, ls=":")
     ax.text(w0 * 1.05, 0.02, f"ω0 = {w0:.3g} rad/s", fontsize=8)
-    ax.set_ylim(0, 1.02)
+    ax.set_ylim(0, 1.03 * top)
     ax.set_xlabel("frequency ω [rad/s]")
     ax.set_ylabel("|r(ω)| at the top drive")
     ax.set_title("Reflection of torsional waves by the top drive")

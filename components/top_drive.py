@@ -188,7 +188,7 @@ class ControlledTopDrive(BondGraph):
                  └──────────── controller blocks ◀──────────┘
 
     The motor torque ``T_m`` is the signal ``motor.torque`` (the controller's
-    output, also read by SoftTorque as the measured drive torque); the
+    output, also read by SoftTorque for its string-torque estimate); the
     tachometer ``tach`` reads the drive speed. With ``coupling=None`` the drive
     is geared rigidly to the pipe (the drive's inertias join the string's
     ``theta`` entry of ``M(q)``); a stiffness gives a torsional spring.

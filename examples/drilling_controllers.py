@@ -7,9 +7,9 @@ the bit stuck. The paper's stiff PI reflects the torsional waves the bit sends
 up the string, and the bit sticks and slips for as long as one cares to run;
 SoftTorque (band-pass torque feedback at the string's fundamental frequency)
 and impedance matching (a drive that looks like the pipe's characteristic
-impedance) absorb them, and the bit settles to steady drilling. The soft
-impedance drive takes long to break the bit free at start-up (its integral
-gain is small). Then the linearised view: the rightmost torsional eigenvalue
+impedance) absorb them, and the bit settles to steady drilling; their
+start-up logic (docs/physics.md, note D7) breaks the stuck bit free within
+20 s. Then the linearised view: the rightmost torsional eigenvalue
 about steady drilling against the set-point for each controller, with the
 set-point where it crosses into the right half-plane.
 

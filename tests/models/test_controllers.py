@@ -122,7 +122,8 @@ def test_softtorque_and_impedance_cure_the_stiff_pis_stick_slip(models):
     for c in ("softtorque", "impedance"):
         assert severity[c]["min"] > 0.5 * 2 * math.pi       # never near stuck
         # The mean over a window not cut at whole cycles of a still-decaying
-        # oscillation (impedance: severity 0.11) lies within half its band.
+        # oscillation lies within half its band (both settle by 75 s now:
+        # severities below 1e-4).
         band = max(0.02, severity[c]["stick_slip_severity"] / 2) * 2 * math.pi
         assert abs(severity[c]["mean"] - 2 * math.pi) <= band
 
@@ -164,7 +165,8 @@ def test_softtorque_keeps_the_torsional_modes_stable_where_the_pi_is_not(models)
     case, eqs, num = models["softtorque"]
     for rpm in (pi_onset, 40.0, 60.0, 120.0):
         assert stick_slip.torsional_stability(case, eqs, num, rpm).real < 0
-    # Its own onset is lower (measured 32.1 rpm linear, 30.6 simulated).
+    # Its own onset is lower (measured 30.6 rpm linear with the string-torque
+    # feedback; 32.3 with the motor torque fed back, before issue 20).
     assert stick_slip.linear_onset(case, eqs, num, 20.0, pi_onset, tol=0.5) < 0.92 * pi_onset
 
 
@@ -229,3 +231,31 @@ def test_tuning_refuses_gains_the_controller_does_not_have():
         tune("pi", layout, k_T=0.01)
     with pytest.raises(ParameterError, match=r"I_td=0.0; expected the drive's inertia > 0"):
         tune("impedance", layout, I_td=0.0)
+
+
+@pytest.mark.slow
+def test_from_rest_at_40_rpm_as_the_issue_runs_it(tmp_path):
+    """Issue 20: ``bondgraph run drilling --set rpm=40 --set controller=C
+    --set t_end=150`` (the default well, its lateral modes included): the
+    stiff PI stick-slips (severity >= 1; measured 1.73), SoftTorque and
+    impedance matching settle (< 0.3; measured 2e-4 and 2e-7), each after
+    breaking the bit free promptly (measured 10.8, 16.6, 15.0 s)."""
+    # The packages as this process imports them (an installed or a shimmed
+    # checkout), then the sources.
+    path = os.pathsep.join(p for p in (os.environ.get("PYTHONPATH"), ROOT) if p)
+    env = dict(os.environ, PYTHONPATH=path, MPLBACKEND="Agg")
+    got = {}
+    for c in ("pi", "softtorque", "impedance"):
+        out = tmp_path / c
+        res = subprocess.run([sys.executable, "-m", "bondgraph", "run", "drilling", "--set",
+                              "rpm=40", "--set", f"controller={c}", "--set", "t_end=150",
+                              "--out", str(out)], cwd=ROOT, env=env, capture_output=True,
+                             text=True, timeout=900)
+        assert res.returncode == 0, res.stderr
+        got[c] = json.loads((out / "summary.json").read_text())["bit_speed"]
+        assert "the bit broke free at t = " in res.stdout
+    assert got["pi"]["stick_slip_severity"] >= 1.0
+    assert got["softtorque"]["stick_slip_severity"] < 0.3
+    assert got["impedance"]["stick_slip_severity"] < 0.3
+    for c in got:
+        assert got[c]["breakaway_time"] < 20.0
