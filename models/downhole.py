@@ -47,7 +47,7 @@ from bondgraph.exceptions import ParameterError
 __all__ = ["TorsionalModel", "torsional_model", "estimate_bit_speed", "prepare",
            "stationary_covariance"]
 
-#: Defaults of the noise model, relative to the record's mean |speed| and |torque|.
+#: Defaults of the noise model, relative to the mean absolute speed and torque of the record.
 SPEED_NOISE = 0.01
 TORQUE_NOISE = 0.02
 #: The bit torque's random walk [share of the mean torque per sqrt(s)].
@@ -330,10 +330,10 @@ def estimate_bit_speed(t, speed, torque, layout, I_td: float = 90.0, elements: i
         As for :func:`torsional_model`.
     speed_noise, torque_noise : float, optional
         Standard deviations of the measurement noise [rad/s], [N m]; default
-        1 % of the mean |speed| and 2 % of the mean |torque|.
+        1 % of the mean absolute speed and 2 % of the mean absolute torque.
     bit_walk : float, optional
         The bit torque's random-walk intensity [N m/sqrt(s)]; default a
-        tenth of the mean |torque| per sqrt(s) (chosen on simulated runs:
+        tenth of the mean absolute torque per sqrt(s) (chosen on simulated runs:
         note D8 of docs/physics.md; larger follows the bit's stick-slip steps
         sooner and lets more noise through in steady drilling).
     window : float
