@@ -18,7 +18,7 @@ from bondgraph_components.units import rad_s_to_rpm
 from .case import initial_state, load, parameters
 from .options import DEFAULTS, axial_bit_stiffness, check_run
 from .schedule import UNITS as SCHEDULE_UNITS, value_at
-from .statistics import bit_speed_statistics, breakaway_time, whirl
+from .statistics import bit_speed_statistics, breakaway_time, verdict, whirl
 
 def simulate_drilling(t_end=None, rtol=1e-6, atol=1e-8, backend="auto", points_per_s=50,
                       max_step=None, **options):
@@ -410,8 +410,10 @@ def run(out_dir="out/drilling", t_end=None, backend="auto", **options):
                f"not written: no lateral motion (largest offset of the bit {offset:.1e} m)"}
     setpoint = _setpoint(case, info, t)
     sequence = None
+    stats["verdict"] = verdict(stats)
     if o["schedule"] is not None:
         sequence, scheduled = _sequence(case, result, cols, setpoint)
+        stats["verdict"] = sequence["verdict"]
         figures["sequence.png"] = ("the schedule (set-point [rpm], scheduled WOB, hook load "
                                    "or block speed) above the response: speeds [rpm], WOB "
                                    "[kN], torques [kN m]")
@@ -566,7 +568,8 @@ def _format_breakaway(bs):
         return ""
     if bs["breakaway_time"] is None:
         return "; the bit never broke free"
-    return f"; the bit broke free at t = {bs['breakaway_time']:.1f} s"
+    return (f"; the bit broke free at t = {bs['breakaway_time']:.1f} s"
+            + (f"; {bs['verdict']}" if "verdict" in bs else ""))
 
 
 def _format_sequence(q):

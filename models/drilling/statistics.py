@@ -129,6 +129,35 @@ def breakaway_time(t, omega, band=1e-3):
     return float(t[moving[0]]) if moving.size else None
 
 
+def verdict(stats: dict) -> str:
+    """How a run from rest ended, from its bit-speed statistics with the
+    ``breakaway_time``: ``"never broke free"`` (the bit never turned: its
+    severity is no stick-slip), ``"stuck"`` (stuck all the window),
+    ``"stick-slip limit cycle"`` (the bit stops in the window), ``"torsional
+    oscillation"`` (a period, severity above 0.05, no stop) or ``"steady"``,
+    as the operating sequences' verdict (note D8 of docs/physics.md).
+
+    Parameters
+    ----------
+    stats : dict
+        :func:`bit_speed_statistics` and ``breakaway_time``
+        (:func:`breakaway_time`).
+
+    Returns
+    -------
+    str
+    """
+    if stats.get("breakaway_time", 0.0) is None:
+        return "never broke free"
+    if stats["stick_time_fraction"] >= 0.999:
+        return "stuck"
+    if stats["stick_time_fraction"] > 0:
+        return "stick-slip limit cycle"
+    if stats["dominant_period"] is not None and stats["stick_slip_severity"] > 0.05:
+        return "torsional oscillation"
+    return "steady"
+
+
 def stick_slip_severity(result, case=None):
     """The stick-slip severity of a drilling run (a metric for parameter studies)."""
     return bit_speed_statistics(result.t, result["f_string.bit_friction"])[

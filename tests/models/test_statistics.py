@@ -110,3 +110,22 @@ def test_bad_arguments_are_refused_by_name(kw, match):
 def test_mismatched_arrays_are_refused():
     with pytest.raises(ParameterError, match=r"shapes \(7501,\) and \(3,\)"):
         bit_speed_statistics(T, np.ones(3))
+
+
+def test_breakaway_and_verdict_tell_a_stuck_start_from_a_limit_cycle():
+    from bondgraph_models.drilling import breakaway_time
+    from bondgraph_models.drilling.statistics import verdict
+
+    def judged(w):
+        s = bit_speed_statistics(T, w)
+        s["breakaway_time"] = breakaway_time(T, w)
+        return s["breakaway_time"], verdict(s)
+
+    # Never turning (a Karnopp bit creeps inside its band): no breakaway, and
+    # not a stick-slip cycle whatever the severity of the creep says.
+    assert judged(np.full(T.size, 5e-4)) == (None, "never broke free")
+    # Stuck until 12.35 s, then steady: free at the first sample above 0.01 rad/s.
+    w = np.where(T < 12.35, 0.0, 4.0)
+    assert judged(w) == (pytest.approx(12.36), "steady")
+    assert judged(stick_slip(T))[1] == "stick-slip limit cycle"
+    assert judged(4.0 + 0.5 * np.sin(2 * np.pi * T / P))[1] == "torsional oscillation"
