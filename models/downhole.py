@@ -353,7 +353,9 @@ def estimate_bit_speed(t, speed, torque, layout, I_td: float = 90.0, elements: i
         ones), ``bit_speed`` [rad/s], ``bit_torque`` [N m], ``string_torque``
         (at the top) [N m], ``statistics``
         (:func:`~bondgraph_models.drilling.bit_speed_statistics` of the
-        estimate, with ``breakaway_time``), ``dt`` [s], ``noise`` (the three
+        estimate, with ``breakaway_time`` and ``speed_sigma``, the estimate's
+        standard deviation at the bit [rad/s] from the smoother's covariance;
+        speeds within twice it of zero count as stuck), ``dt`` [s], ``noise`` (the three
         intensities used) and ``gaps`` (samples without a speed update).
     """
     from .drilling.statistics import bit_speed_statistics, breakaway_time
@@ -402,8 +404,17 @@ def estimate_bit_speed(t, speed, torque, layout, I_td: float = 90.0, elements: i
     for i in range(steps - 2, -1, -1):
         xs[i] = xf[i] + smooth @ (xs[i + 1] - xp[i + 1])
     bit = xs[:, model.speed_index(N)]
-    stats = bit_speed_statistics(grid, bit, band=band, window=window, steady=steady)
-    stats["breakaway_time"] = breakaway_time(grid, bit, band=band)
+    # The smoothed estimate's standard deviation at the bit (the stationary
+    # smoother's covariance, Ps = Pf + As (Ps - P) As^T): a stuck bit's
+    # estimate scatters by it about zero, so the stuck speed of the
+    # statistics is twice it (when that is above their own).
+    from scipy.linalg import solve_discrete_lyapunov
+    Ps = solve_discrete_lyapunov(smooth, Pf - smooth @ P @ smooth.T)
+    sigma = math.sqrt(max(float(Ps[model.speed_index(N), model.speed_index(N)]), 0.0))
+    stuck_band = max(band, 0.2 * sigma)          # the statistics' stuck speed is 10 band
+    stats = bit_speed_statistics(grid, bit, band=stuck_band, window=window, steady=steady)
+    stats["breakaway_time"] = breakaway_time(grid, bit, band=stuck_band)
+    stats["speed_sigma"] = sigma
     return dict(t=grid, bit_speed=bit, bit_torque=xs[:, -1],
                 string_torque=model.stiffness[0] * xs[:, 0], statistics=stats, dt=dt,
                 noise=dict(speed=sw, torque=sT, bit_walk=qb),

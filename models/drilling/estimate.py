@@ -196,7 +196,8 @@ def estimate_file(path: str, out_dir: str | None = None, **settings) -> dict:
         units={"dt": "s", "bit_speed.mean": "rad/s", "bit_speed.min": "rad/s",
                "bit_speed.max": "rad/s", "bit_speed.stick_slip_severity": "-",
                "bit_speed.stick_time_fraction": "-", "bit_speed.dominant_period": "s",
-               "bit_speed.breakaway_time": "s", "hook_load_mean": "N",
+               "bit_speed.breakaway_time": "s", "bit_speed.speed_sigma": "rad/s",
+               "hook_load_mean": "N",
                "noise.speed": "rad/s", "noise.torque": "N m", "noise.bit_walk": "N m/s^0.5"})
     if out_dir is not None:
         from bondgraph.results import atomic_write

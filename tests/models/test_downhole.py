@@ -81,7 +81,7 @@ def test_steady_rotation_is_an_equilibrium_of_the_model():
 def test_bit_speed_from_noisy_surface_data(controller, rpm, stick):
     """Over the run's last half: RMS error <= 10 % of the mean bit speed in
     stick-slip, <= 2 % in steady drilling; the severity within 0.1; the
-    stick-slip period within 1 %."""
+    stick-slip period within 1 % and the stuck share within 0.05."""
     t, w, T, bit = surface(controller, rpm)
     est = estimate_bit_speed(t, w, T, LAYOUT)
     assert np.array_equal(est["t"], t)                    # even data: not resampled
@@ -95,6 +95,9 @@ def test_bit_speed_from_noisy_surface_data(controller, rpm, stick):
     if stick:
         assert true["stick_slip_severity"] >= 1.0
         assert got["dominant_period"] == pytest.approx(true["dominant_period"], rel=0.01)
+        # Stuck: within twice the estimate's own scatter of zero (measured
+        # 0.398 for 0.427 at 50 rpm, 0.252 for 0.279 at 70 rpm).
+        assert abs(got["stick_time_fraction"] - true["stick_time_fraction"]) <= 0.05
     else:
         assert got["dominant_period"] is None
 
