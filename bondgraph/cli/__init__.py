@@ -8,6 +8,8 @@
     bondgraph draw MODEL -o FILE.svg|png|pdf [--expand]
     bondgraph sweep MODEL --grid NAME=START:STOP:COUNT ... --out DIR   (bondgraph.cli.sweep)
     bondgraph fmu MODEL -o FILE.fmu [--kind me|cs|both] [--fmi 2.0|3.0]
+    bondgraph COMMAND ...     a command a registered case adds (its COMMANDS:
+                              drilling's ``estimate``, :mod:`bondgraph.cases`)
 
 ``CASE`` is a registered case study (``case1``, ``case2``, ``case3``, ``drilling``), a
 ``module:function`` factory or a model file; ``MODEL`` is a model file
@@ -63,8 +65,8 @@ def main(argv: list[str] | None = None) -> int:
     """
     previous = _interrupt.raising()
     prog = "bondgraph"
+    argv = sys.argv[1:] if argv is None else list(argv)
     try:
-        argv = sys.argv[1:] if argv is None else list(argv)
         parser = _parser(argv)
         args = parser.parse_args(argv)
         debug = getattr(args, "debug", False)

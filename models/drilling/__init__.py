@@ -67,7 +67,7 @@ from .case import DrillingCase, initial_state, load, loads_at, parameters
 from .options import DEFAULTS, IN, PRESET_SOURCES, SECTIONS, TUNABLE, layout_for
 from .run import format_summary, main, run, simulate_drilling, static_summary
 from .schedule import Schedule
-from .statistics import bit_speed_statistics, stick_slip_severity, whirl
+from .statistics import bit_speed_statistics, breakaway_time, stick_slip_severity, whirl
 from .well import well_options
 
 #: ``bondgraph run drilling`` takes a well file (bondgraph.cases: RUN_ARGUMENTS).
@@ -82,11 +82,22 @@ def _add_torque_drag(subparsers, parents):
     return add_parser(subparsers, parents)
 
 
-#: Commands of the drilling case (bondgraph.cases: COMMANDS).
-COMMANDS = {"torque-drag": _add_torque_drag}
+def _add_estimate(subparsers, parents):
+    from . import estimate
+    p = subparsers.add_parser("estimate", parents=parents, help=estimate.DESCRIPTION,
+                              description=estimate.DESCRIPTION, epilog=estimate.EPILOG)
+    estimate.add_arguments(p)
+    p.set_defaults(func=estimate.command)
+    return p
+
+
+#: Commands of the drilling case (bondgraph.cases: COMMANDS): ``bondgraph
+#: torque-drag WELL`` and ``bondgraph estimate FILE.csv``
+#: (:mod:`bondgraph_models.drilling.estimate`).
+COMMANDS = {"torque-drag": _add_torque_drag, "estimate": _add_estimate}
 
 __all__ = ["build", "load", "run", "main", "DEFAULTS", "SECTIONS", "TUNABLE",
            "initial_state", "loads_at", "stick_slip_severity", "bit_speed_statistics",
            "layout_for", "parameters", "simulate_drilling", "static_summary", "whirl",
            "format_summary", "DrillingCase", "PRESET_SOURCES", "IN", "well_options",
-           "RUN_ARGUMENTS", "COMMANDS", "Schedule"]
+           "RUN_ARGUMENTS", "COMMANDS", "Schedule", "breakaway_time"]

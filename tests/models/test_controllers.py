@@ -56,9 +56,14 @@ def test_tuning_rules_from_the_string():
     pi = tune("pi", layout, I_td=90.0)
     assert (pi.K, pi.K_i, pi.gains()["K_d"]) == pytest.approx((10 * zeta, 450.0, zeta))
     st = tune("softtorque", layout, I_td=90.0)
-    assert (st.omega0, st.k_T, st.zeta_f) == pytest.approx((w0, 1.0 / zeta, 0.5))
+    assert (st.omega0, st.k_T, st.zeta_f) == pytest.approx((w0, 1.0 / zeta - 1.0 / st.K, 2.0))
+    assert st.I_c is None                        # the drive's own inertia
     imp = tune("impedance", layout, I_td=90.0)
-    assert (imp.K, imp.K_i, imp.I_c) == pytest.approx((zeta, zeta * w0 / 10.0, 90.0))
+    # k_s: the sections' torsional springs in series, by hand.
+    k_s = 1.0 / sum(s.L / (s.G * math.pi * (s.OD ** 4 - s.ID ** 4) / 32.0)
+                    for s in layout.sections)
+    assert (imp.K, imp.K_i, imp.K_s) == pytest.approx((zeta, zeta * w0 / 10.0, 2 * k_s))
+    assert imp.I_c is None and (imp.window, imp.release) == (0.3, 0.03)
     assert tune("impedance", layout, I_c=0.0).I_c == 0.0
 
 
@@ -117,7 +122,8 @@ def test_softtorque_and_impedance_cure_the_stiff_pis_stick_slip(models):
     for c in ("softtorque", "impedance"):
         assert severity[c]["min"] > 0.5 * 2 * math.pi       # never near stuck
         # The mean over a window not cut at whole cycles of a still-decaying
-        # oscillation (impedance: severity 0.11) lies within half its band.
+        # oscillation lies within half its band (both settle by 75 s now:
+        # severities below 1e-4).
         band = max(0.02, severity[c]["stick_slip_severity"] / 2) * 2 * math.pi
         assert abs(severity[c]["mean"] - 2 * math.pi) <= band
 
@@ -159,7 +165,8 @@ def test_softtorque_keeps_the_torsional_modes_stable_where_the_pi_is_not(models)
     case, eqs, num = models["softtorque"]
     for rpm in (pi_onset, 40.0, 60.0, 120.0):
         assert stick_slip.torsional_stability(case, eqs, num, rpm).real < 0
-    # Its own onset is lower (measured 32.1 rpm linear, 30.6 simulated).
+    # Its own onset is lower (measured 30.6 rpm linear with the string-torque
+    # feedback; 32.3 with the motor torque fed back, before issue 20).
     assert stick_slip.linear_onset(case, eqs, num, 20.0, pi_onset, tol=0.5) < 0.92 * pi_onset
 
 
@@ -175,7 +182,9 @@ def test_command_line_names_the_controller_and_its_gains(tmp_path):
     layout = drilling.layout_for(drilling.options._options({}))
     assert doc["controller"]["name"] == "impedance"
     assert doc["controller"]["gains"]["K"] == pytest.approx(characteristic_impedance(layout))
-    assert doc["controller"]["gains"]["T_f"] == 0.05
+    # The derivative filter that keeps the drive passive: T_f = I_td / zeta.
+    assert doc["controller"]["gains"]["T_f"] == pytest.approx(
+        drilling.DEFAULTS["I_td"] / characteristic_impedance(layout), rel=1e-12)
 
 
 @pytest.mark.parametrize("make,match", [
@@ -224,3 +233,31 @@ def test_tuning_refuses_gains_the_controller_does_not_have():
         tune("pi", layout, k_T=0.01)
     with pytest.raises(ParameterError, match=r"I_td=0.0; expected the drive's inertia > 0"):
         tune("impedance", layout, I_td=0.0)
+
+
+@pytest.mark.slow
+def test_from_rest_at_40_rpm_as_the_issue_runs_it(tmp_path):
+    """Issue 20: ``bondgraph run drilling --set rpm=40 --set controller=C
+    --set t_end=150`` (the default well, its lateral modes included): the
+    stiff PI stick-slips (severity >= 1; measured 1.73), SoftTorque and
+    impedance matching settle (< 0.3; measured 2e-4 and 2e-7), each after
+    breaking the bit free promptly (measured 10.8, 16.6, 15.0 s)."""
+    # The packages as this process imports them (an installed or a shimmed
+    # checkout), then the sources.
+    path = os.pathsep.join(p for p in (os.environ.get("PYTHONPATH"), ROOT) if p)
+    env = dict(os.environ, PYTHONPATH=path, MPLBACKEND="Agg")
+    got = {}
+    for c in ("pi", "softtorque", "impedance"):
+        out = tmp_path / c
+        res = subprocess.run([sys.executable, "-m", "bondgraph", "run", "drilling", "--set",
+                              "rpm=40", "--set", f"controller={c}", "--set", "t_end=150",
+                              "--out", str(out)], cwd=ROOT, env=env, capture_output=True,
+                             text=True, timeout=900)
+        assert res.returncode == 0, res.stderr
+        got[c] = json.loads((out / "summary.json").read_text())["bit_speed"]
+        assert "the bit broke free at t = " in res.stdout
+    assert got["pi"]["stick_slip_severity"] >= 1.0
+    assert got["softtorque"]["stick_slip_severity"] < 0.3
+    assert got["impedance"]["stick_slip_severity"] < 0.3
+    for c in got:
+        assert got[c]["breakaway_time"] < 20.0
