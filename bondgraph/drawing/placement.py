@@ -100,6 +100,8 @@ def _layered(sc):
         link.route = route
     sc.width = round(lay.width + 2 * pad, 1)
     sc.height = round(lay.height + 2 * pad + (20 if sc.note else 0), 1)
+    from .routing import route_around_boxes
+    route_around_boxes(sc)
 
 
 def _place_scaled(sc, pos):
