@@ -44,6 +44,12 @@ OPTIONAL = {
     "COMMANDS": "dict command -> add_parser(subparsers, parents): commands of the case's "
                 "own (`bondgraph COMMAND ...`); add_parser adds the sub-parser and sets "
                 "its func(args) -> exit status",
+    "VARIABLES": "dict name (or glob pattern) -> 'description [unit]' or (description, "
+                 "unit): what the model's parameters, states, outputs, options and "
+                 "metrics are (bondgraph.metadata): the labels of sweep plots, the units "
+                 "and descriptions of an FMU",
+    "default_out": "default_out(**options) -> str: the folder `bondgraph run` writes to "
+                   "without --out (else out/NAME), e.g. one per cross-section",
 }
 
 

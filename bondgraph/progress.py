@@ -7,6 +7,12 @@ is silent. ``progress=True`` asks for a bar in any case and raises
 :class:`~bondgraph.exceptions.MissingDependencyError` if tqdm is missing;
 ``progress=False`` never shows one.
 
+Builds report their stages without tqdm: inside :func:`build_stages`, each
+:func:`stage` the build passes (the graph, the derivation, code generation,
+compilation) prints one plain line on standard error with the time so far,
+and the end one line with the time of each stage; a warm start from the
+model cache passes none and prints nothing.
+
 :func:`simulate` wraps the numeric model so the bar follows the integrator's
 time; :mod:`bondgraph.simulate` itself is unchanged (a model object with
 ``rhs`` and ``parameter_vector`` is passed through as it is).
@@ -19,7 +25,10 @@ Examples
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import sys
+import time
 
 from .exceptions import MissingDependencyError, ParameterError
 
@@ -29,7 +38,11 @@ if TYPE_CHECKING:
     from collections.abc import Iterable, Iterator
     from .simulate import SimulationResult
 
-__all__ = ["simulate", "track", "bar", "DELAY"]
+__all__ = ["simulate", "track", "bar", "DELAY", "require_tqdm", "build_stages", "stage",
+           "INSTALL_HINT"]
+
+#: How to install what a progress bar needs.
+INSTALL_HINT = "pip install -e \".[progress]\" (or 'pip install tqdm')"
 
 #: Seconds of work before a bar appears.
 DELAY = 1.5
@@ -43,12 +56,29 @@ def _tqdm(progress):
     except ImportError:
         if progress:
             raise MissingDependencyError(
-                "a progress bar needs tqdm, which is not installed; install it with "
-                "'pip install tqdm' (or the 'progress' extra of this package)") from None
+                f"a progress bar (progress=True, --progress) needs tqdm, which is not "
+                f"installed; install the 'progress' extra: {INSTALL_HINT}") from None
         return None
     if progress is None and not _is_terminal():
         return None
     return tqdm
+
+
+def require_tqdm(progress: bool | None) -> None:
+    """Refuse ``progress=True`` without tqdm before any work starts (a study
+    would otherwise create its folder first).
+
+    Parameters
+    ----------
+    progress : bool or None
+
+    Raises
+    ------
+    MissingDependencyError
+        ``progress`` is True and tqdm cannot be imported.
+    """
+    if progress:
+        _tqdm(True)
 
 
 def _is_terminal():
@@ -181,3 +211,94 @@ def _numeric(model, backend):
         return _as_numeric(model, backend, numeric_model)
     except ParameterError:
         return model            # simulate() says what is wrong with it
+
+
+# -- build stages -------------------------------------------------------------------------
+_STAGES = contextvars.ContextVar("bondgraph_build_stages", default=None)
+
+
+class _StageReport:
+    """The lines :func:`build_stages` writes."""
+
+    def __init__(self, label, stream):
+        self.label, self.stream = label, stream
+        self.start = time.perf_counter()
+        self.current = None
+        self.done = []
+
+    def _write(self, text):
+        try:
+            self.stream.write(f"{self.label}: {text}\n")
+            self.stream.flush()
+        except (OSError, ValueError):
+            pass
+
+    def _close(self, now):
+        if self.current is not None:
+            name, since = self.current
+            self.done.append((name, now - since))
+            self.current = None
+
+    def begin(self, name):
+        now = time.perf_counter()
+        self._close(now)
+        self.current = (name, now)
+        self._write(f"{name} ... ({now - self.start:.1f} s so far)")
+
+    def finish(self):
+        now = time.perf_counter()
+        self._close(now)
+        if self.done:
+            parts = ", ".join(f"{name} {seconds:.1f} s" for name, seconds in self.done)
+            self._write(f"built in {now - self.start:.1f} s ({parts})")
+
+
+@contextlib.contextmanager
+def build_stages(label: str, progress: bool | None = None, stream: object = None):
+    """Report the stages of the builds inside the ``with`` block (see the
+    module docstring): with ``progress=True``, or None and standard error a
+    terminal. Needs no tqdm.
+
+    Parameters
+    ----------
+    label : str
+        What is built (``"case1 (paper section)"``), the start of every line.
+    progress : bool or None
+        True: report; False: never; None: when standard error is a terminal.
+    stream : file, optional
+        Where the lines go (default ``sys.stderr``).
+
+    Examples
+    --------
+    >>> import io
+    >>> out = io.StringIO()
+    >>> with build_stages("demo", progress=True, stream=out):
+    ...     stage("graph")
+    >>> out.getvalue().splitlines()[0]
+    'demo: graph ... (0.0 s so far)'
+    """
+    show = _is_terminal() if progress is None else bool(progress)
+    if not show:
+        yield None
+        return
+    report = _StageReport(label, stream if stream is not None else sys.stderr)
+    token = _STAGES.set(report)
+    try:
+        yield report
+    finally:
+        _STAGES.reset(token)
+        report.finish()
+
+
+def stage(name: str) -> None:
+    """Mark the start of a build stage (it ends where the next one starts);
+    nothing unless inside :func:`build_stages`.
+
+    Parameters
+    ----------
+    name : str
+        ``"graph"``, ``"derivation"``, ``"code generation"``, ``"compilation"``.
+    """
+    report = _STAGES.get()
+    if report is not None:
+        report.begin(name)

@@ -7,7 +7,9 @@ the target path, and a previous file there stays intact until the new one is
 complete.
 
 pandas is an optional dependency (``pip install bondgraph-drillstring[pandas]``),
-imported only by :func:`to_dataframe`.
+imported only by :func:`to_dataframe`; so is pyarrow (the ``parquet`` extra),
+imported only by :func:`write_parquet`, which keeps each column's unit and
+description in the Parquet schema's field metadata.
 
 Examples
 --------
@@ -37,7 +39,10 @@ if TYPE_CHECKING:
     from .simulate import SimulationResult
 
 __all__ = ["atomic_write", "columns", "to_dataframe", "to_csv", "to_npz", "read_csv",
-           "read_npz"]
+           "read_npz", "write_parquet", "require_parquet", "PARQUET_HINT"]
+
+#: How to install what Parquet files need.
+PARQUET_HINT = 'pip install -e ".[parquet]" (or \'pip install pyarrow\')'
 
 
 def columns(result: SimulationResult, names: Sequence[str] | None = None,
@@ -169,3 +174,74 @@ def read_npz(path: str | os.PathLike) -> dict:
     """
     with np.load(os.fspath(path), allow_pickle=False) as data:
         return {k: data[k] for k in data.files}
+
+
+def require_parquet(what: str = "a Parquet file") -> None:
+    """Refuse early (before a simulation runs or a folder is made) when
+    pyarrow, which writes Parquet files, is not installed.
+
+    Parameters
+    ----------
+    what : str
+        What needs it, for the message.
+
+    Raises
+    ------
+    MissingDependencyError
+        Naming the ``parquet`` extra.
+    """
+    try:
+        import pyarrow  # noqa: F401
+        import pyarrow.parquet  # noqa: F401
+    except ImportError:
+        raise MissingDependencyError(
+            f"{what} needs pyarrow, which is not installed; install the 'parquet' extra: "
+            f"{PARQUET_HINT}") from None
+
+
+def write_parquet(path: str | os.PathLike, cols: dict, units: dict | None = None,
+                  descriptions: dict | None = None) -> str | os.PathLike:
+    """Write columns of numbers to a Parquet file, atomically; each column's
+    unit and description go into its field's metadata (keys ``unit`` and
+    ``description``), where ``pyarrow.parquet.read_schema(path).field(name).metadata``
+    reads them back.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+    cols : dict
+        Name -> 1-D array, all of one length.
+    units, descriptions : dict, optional
+        Name -> text.
+
+    Returns
+    -------
+    str or os.PathLike
+        ``path``.
+
+    Raises
+    ------
+    MissingDependencyError
+        pyarrow is not installed (:func:`require_parquet`).
+    ParameterError
+        Columns of different lengths.
+    """
+    require_parquet("write_parquet")
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+    arrays = {k: np.asarray(v, dtype=float).reshape(-1) for k, v in cols.items()}
+    lengths = {k: v.size for k, v in arrays.items()}
+    if len(set(lengths.values())) > 1:
+        raise ParameterError(f"write_parquet: columns of different lengths {lengths}; "
+                             f"expected one length")
+    units, descriptions = dict(units or {}), dict(descriptions or {})
+    fields = []
+    for name in arrays:
+        meta = {k: v for k, v in (("unit", units.get(name)),
+                                  ("description", descriptions.get(name))) if v}
+        fields.append(pa.field(name, pa.float64(), metadata=meta or None))
+    table = pa.Table.from_arrays([pa.array(v) for v in arrays.values()],
+                                 schema=pa.schema(fields))
+    with atomic_write(path, "wb") as fh:
+        pq.write_table(table, fh)
+    return path

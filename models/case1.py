@@ -14,6 +14,8 @@ import sys
 import numpy as np
 
 from .drillstring import build, load, simulate_case, source_hash
+from .report import default_out as _default_out
+from .variables import DRILLSTRING as _VARIABLES
 from .report import case_main, modal_rms, save_figure, spin_speeds, twist_field, write_csv
 
 __all__ = ["build", "load", "run", "main", "source_hash"]
@@ -33,9 +35,31 @@ METHODS = {"ring": "RK45", "paper": "BDF"}
 JACOBIANS = {"paper": "analytic"}
 
 
-def run(out_dir="out/case1", t_end=20.0, cross_section="ring", method=None, backend="auto",
+#: What the model's names mean (bondgraph.cases: VARIABLES).
+VARIABLES = _VARIABLES
+
+
+def default_out(cross_section="ring", **options):
+    """The folder ``run`` and ``bondgraph run case1`` write to when none is given
+    (bondgraph.cases: default_out): one per cross-section.
+
+    Parameters
+    ----------
+    cross_section : {"ring", "paper"} or float
+    **options
+        The other options (they share the folder).
+    """
+    return _default_out("case1", cross_section)
+
+
+def run(out_dir=None, t_end=20.0, cross_section="ring", method=None, backend="auto",
         **options):
-    """Simulate Case 1, write its figures and tables to ``out_dir``; return a summary."""
+    """Simulate Case 1, write its figures and tables to ``out_dir``; return a summary.
+
+    ``out_dir`` defaults to :func:`default_out` of the section (``out/case1``,
+    ``out/case1-paper``).
+    """
+    out_dir = out_dir or default_out(cross_section)
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

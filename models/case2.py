@@ -22,6 +22,8 @@ from bondgraph.simulate import simulate
 
 from .case1 import METHODS
 from .drillstring import build, load, source_hash
+from .report import default_out as _default_out
+from .variables import DRILLSTRING as _VARIABLES
 from .report import case_main, lateral_tip, save_figure, spin_speeds, twist_field, write_csv
 
 __all__ = ["build", "run", "main", "SETPOINTS", "source_hash", "ritz_twist"]
@@ -72,9 +74,31 @@ def drive_torque(result, model, top_speed):
     return pi - gains["K_d"] * np.gradient(omega, result.t)
 
 
-def run(out_dir="out/case2", t_end=20.0, cross_section="ring", method=None, backend="auto",
+#: What the model's names mean (bondgraph.cases: VARIABLES).
+VARIABLES = _VARIABLES
+
+
+def default_out(cross_section="ring", **options):
+    """The folder ``run`` and ``bondgraph run case2`` write to when none is given
+    (bondgraph.cases: default_out): one per cross-section.
+
+    Parameters
+    ----------
+    cross_section : {"ring", "paper"} or float
+    **options
+        The other options (they share the folder).
+    """
+    return _default_out("case2", cross_section)
+
+
+def run(out_dir=None, t_end=20.0, cross_section="ring", method=None, backend="auto",
         setpoints=SETPOINTS, **options):
-    """Simulate the four spin-ups, write figures and tables; return a summary."""
+    """Simulate the four spin-ups, write figures and tables; return a summary.
+
+    ``out_dir`` defaults to :func:`default_out` of the section (``out/case2``,
+    ``out/case2-paper``).
+    """
+    out_dir = out_dir or default_out(cross_section)
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

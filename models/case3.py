@@ -19,6 +19,8 @@ import numpy as np
 
 from .case1 import METHODS
 from .drillstring import build, simulate_case, source_hash
+from .report import default_out as _default_out
+from .variables import DRILLSTRING as _VARIABLES
 from .report import case_main, lateral_tip, save_figure, spin_speeds, write_csv
 
 __all__ = ["build", "run", "main", "MODELS", "CASE3_OPTIONS", "source_hash", "elastic_deflection"]
@@ -29,9 +31,31 @@ MODELS = {18: (4, 2), 14: (3, 1), 12: (2, 2)}
 CASE3_OPTIONS = dict(K_factor=10.0, I_td=80.0, bottom_damping=80.0, setpoint=5.0)
 
 
-def run(out_dir="out/case3", t_end=5.0, cross_section="ring", method=None, backend="auto",
+#: What the model's names mean (bondgraph.cases: VARIABLES).
+VARIABLES = _VARIABLES
+
+
+def default_out(cross_section="ring", **options):
+    """The folder ``run`` and ``bondgraph run case3`` write to when none is given
+    (bondgraph.cases: default_out): one per cross-section.
+
+    Parameters
+    ----------
+    cross_section : {"ring", "paper"} or float
+    **options
+        The other options (they share the folder).
+    """
+    return _default_out("case3", cross_section)
+
+
+def run(out_dir=None, t_end=5.0, cross_section="ring", method=None, backend="auto",
         models=tuple(MODELS), **options):
-    """Simulate the three models, write the Fig. 9 analogue; return a summary."""
+    """Simulate the three models, write the Fig. 9 analogue; return a summary.
+
+    ``out_dir`` defaults to :func:`default_out` of the section (``out/case3``,
+    ``out/case3-paper``).
+    """
+    out_dir = out_dir or default_out(cross_section)
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

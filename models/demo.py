@@ -16,7 +16,32 @@ from __future__ import annotations
 
 from bondgraph import GY, C, BondGraph, I, One, R, Se, Zero
 
-__all__ = ["msd", "dc_motor", "conflict", "spring_mass", "linked"]
+__all__ = ["msd", "dc_motor", "conflict", "spring_mass", "linked", "VARIABLES"]
+
+#: What the names of these models mean (:mod:`bondgraph.metadata`): the
+#: labels of a parameter study's plots, the units and descriptions of an FMU.
+#: The mass-spring-damper is mechanical, the motor electrical and rotary.
+VARIABLES = {
+    # msd and the spring-mass sub-models
+    "e_F": ("force on the mass", "N"), "I_mass": ("mass", "kg"),
+    "C_spring": ("spring compliance 1/k", "m/N"), "R_damper": ("damping", "N s/m"),
+    "p_mass": ("momentum of the mass", "kg m/s"), "q_spring": ("spring extension", "m"),
+    "x": ("spring extension", "m"),
+    # dc_motor
+    "e_V": ("supply voltage", "V"), "V": ("supply voltage", "V"),
+    "R_Ra": ("armature resistance", "Ohm"), "I_La": ("armature inductance", "H"),
+    "r_k": ("motor constant", "N m/A"), "I_J": ("rotor inertia", "kg m^2"),
+    "R_b": ("bearing friction", "N m s/rad"), "p_La": ("flux linkage", "Wb"),
+    "p_J": ("angular momentum of the rotor", "N m s"), "omega": ("rotor speed", "rad/s"),
+    "current": ("armature current", "A"),
+    "H": ("stored energy", "J"),
+    # the factories' build options
+    "msd": {"m": ("mass", "kg"), "k": ("spring stiffness", "N/m"), "b": ("damping", "N s/m"),
+            "F": ("force on the mass", "N")},
+    "dc_motor": {"Ra": ("armature resistance", "Ohm"), "La": ("armature inductance", "H"),
+                 "k": ("motor constant", "N m/A"), "J": ("rotor inertia", "kg m^2"),
+                 "b": ("bearing friction", "N m s/rad"), "V": ("supply voltage", "V")},
+}
 
 
 def msd(m: float = 1.0, k: float = 4.0, b: float = 0.5, F: float = 1.0) -> BondGraph:

@@ -7,7 +7,26 @@ import numpy as np
 from bondgraph_components.drillstring.modes import sine_shapes
 
 __all__ = ["case_main", "coordinate_names", "modal_rms", "twist_field", "spin_speeds", "write_csv",
-           "save_figure", "lateral_tip"]
+           "save_figure", "lateral_tip", "default_out"]
+
+
+def default_out(case, cross_section="ring"):
+    """The folder a case writes to when none is given: ``out/<case>`` for the
+    ring section, ``out/<case>-paper`` for the paper's, ``out/<case>-e<m>``
+    for an eccentricity in metres, so that runs of two sections do not
+    overwrite each other's figures.
+
+    Parameters
+    ----------
+    case : str
+        ``"case1"``, ...
+    cross_section : {"ring", "paper"} or float
+    """
+    import os
+    if cross_section in (None, "ring"):
+        return os.path.join("out", case)
+    tag = cross_section if isinstance(cross_section, str) else f"e{float(cross_section):g}"
+    return os.path.join("out", f"{case}-{tag}")
 
 
 def coordinate_names(eqs):
@@ -118,8 +137,9 @@ def case_main(module, argv=None):
     name = (spec.name if spec else module.__name__).rsplit(".", 1)[-1]
     parser = argparse.ArgumentParser(prog=f"python -m bondgraph_models.{name}", description=module.__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--out", default=defaults["out_dir"].default,
-                        help="output folder (default %(default)s)")
+    parser.add_argument("--out", default=None,
+                        help=f"output folder (default {default_out(name)}, "
+                             f"{default_out(name, 'paper')} for the paper section)")
     parser.add_argument("--t-end", type=float, default=defaults["t_end"].default,
                         help="simulated time [s] (default %(default)s)")
     parser.add_argument("--cross-section", default="ring", choices=["ring", "paper"],
@@ -128,8 +148,14 @@ def case_main(module, argv=None):
                              "whirls; docs/physics.md note 5)")
     parser.add_argument("--backend", default="auto", choices=["auto", "compiled", "numpy"],
                         help="auto: compiled if a C compiler is found, else numpy")
+    parser.add_argument("--progress", action="store_true", default=None,
+                        help="report the build's stages (graph, derivation, code generation, "
+                             "compilation) on standard error even off a terminal")
     args = parser.parse_args(argv)
-    summary = module.run(args.out, t_end=args.t_end, cross_section=args.cross_section,
-                         backend=args.backend)
+    from bondgraph.progress import build_stages
+    with build_stages(f"{name} ({args.cross_section} section)", args.progress):
+        summary = module.run(args.out or default_out(name, args.cross_section),
+                             t_end=args.t_end, cross_section=args.cross_section,
+                             backend=args.backend)
     sys.stdout.write(module.format_summary(summary) + "\n")
     return 0

@@ -235,13 +235,16 @@ def cached_build(factory, options=None, *, sources=(), backend="auto", payload=N
                                 "options"))
 
     def build_payload():
+        from ..progress import stage
         t = time.perf_counter()
+        stage("graph")
         graph = factory(**options)
         if not hasattr(graph, "flatten"):
             raise ParameterError(f"the factory {_factory_name(factory, strict=False)} "
                                  f"returned {type(graph).__name__}; expected a BondGraph")
         times["graph"] = time.perf_counter() - t
         t = time.perf_counter()
+        stage("derivation")
         eqs = derive_equations(graph)
         times["derive"] = time.perf_counter() - t
         return dict(equations=eqs, payload=payload(graph) if payload else None,

@@ -130,8 +130,18 @@ def _cmd_fmu(args):
     from ..export.fmu import export_fmu
     if not args.output.endswith(".fmu"):
         raise UsageError(f"-o {args.output!r}: expected a file name ending in .fmu")
+    from ..equations import derive_equations
+    from ..metadata import describe, for_spec, from_graph
     graph = resolve_model(args.model, parse_settings(args.set))
-    info = export_fmu(graph, args.output, kind=args.kind, fmi_version=args.fmi)
+    # The units and descriptions the model's module declares, then what its
+    # elements say (no units: a graph does not know its domain).
+    eqs = derive_equations(graph)
+    names = [*eqs.state_names, *eqs.input_names, *eqs.parameter_names,
+             *graph.flatten().outputs, "H"]
+    known = describe(names, for_spec(args.model), from_graph(graph))
+    info = export_fmu(eqs, args.output, kind=args.kind, fmi_version=args.fmi,
+                      units={n: m.unit for n, m in known.items() if m.unit},
+                      descriptions={n: m.description for n, m in known.items()})
     print(f"wrote {info.path} (FMI {info.fmi_version}, {_KIND_TEXT[args.kind]}, "
           f"{len(info.variables)} variables, built in {info.build_time:.2f} s)")
     return 0

@@ -70,8 +70,13 @@ def _parser(argv=None):
                                    "and states.png.")
     r.add_argument("case", metavar="CASE", help="case1, case2, case3, drilling, "
                                                 "module:function or a model file")
-    r.add_argument("--out", metavar="DIR", help="output directory (default out/<name>)")
+    r.add_argument("--out", metavar="DIR", help="output directory (default out/<name>; "
+                                                "out/case1-paper for --set "
+                                                "cross_section=paper)")
     r.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
+    r.add_argument("--progress", action="store_true", default=None,
+                   help="report a cold build's stages (graph, derivation, code generation, "
+                        "compilation) on standard error even off a terminal")
     r.set_defaults(func=_cmd_run, case_arguments=())
     r.epilog = ("A registered case may take arguments of its own (the drilling case: "
                 "--well FILE); 'bondgraph run CASE --help' lists them.")

@@ -16,7 +16,6 @@ def _cmd_run(args):
     if ":" in spec or is_file_spec(spec):
         return _run_graph(spec, settings, args.out)
     module = case_module(spec)
-    out = args.out or os.path.join("out", spec)
     t_end = settings.pop("t_end", None)
     kwargs = dict(settings)
     for dest in getattr(args, "case_arguments", ()):
@@ -29,7 +28,13 @@ def _cmd_run(args):
     if t_end is not None:
         kwargs["t_end"] = _t_end(t_end)
     known = known_options(module.run) | known_options(module.build) | {"t_end"}
-    summary = call_with_options(lambda **kw: module.run(out, **kw), kwargs, spec, known - {"out_dir"})
+    default_out = feature(module, "default_out")
+    out = args.out or (default_out(**kwargs) if default_out else None) \
+        or os.path.join("out", spec)
+    from ..progress import build_stages
+    with build_stages(f"bondgraph run {spec}", getattr(args, "progress", None)):
+        summary = call_with_options(lambda **kw: module.run(out, **kw), kwargs, spec,
+                                    known - {"out_dir"})
     formatter = feature(module, "format_summary")
     if formatter is not None and isinstance(summary, dict):
         print(formatter(summary))

@@ -6,7 +6,8 @@
                     --sample NAME=KIND:ARGS ...] [--points FILE.csv]
                     [--metric SPEC ...] [--keep NAME ...] [--set NAME=VALUE ...]
                     --out DIR [--scheduler ADDRESS | --jobs N] [--resume]
-                    [--level METRIC=VALUE ...] [--no-batch] [--progress]
+                    [--level METRIC=VALUE ...] [--label NAME=TEXT ...]
+                    [--no-batch] [--progress]
 
 ``--grid`` makes a full grid (``NAME=V1,V2,...`` lists values), ``--samples``
 draws Monte Carlo points from the ``--sample`` distributions (with ``--grid``,
@@ -15,7 +16,9 @@ names). ``--set`` fixes run settings (``t_end``, ``points``, ``method``,
 ``rtol``, ``atol``, ``max_step``, ``first_step``), parameter, state or input
 values, or build options, as for ``bondgraph run``. After the study, a map
 (two grid names), a curve (one) or a histogram (samples) of each metric is
-written next to the data, with the contour / threshold of ``--level``.
+written next to the data, with the contour / threshold of ``--level``; the
+axes carry the labels and units the model declares (``VARIABLES``,
+:mod:`bondgraph.metadata`), or ``--label NAME=TEXT``.
 
 Bad designs exit with status 2 before any point runs, naming the entry.
 """
@@ -64,6 +67,10 @@ def add_parser(sub, parents):
                    help="continue the study in --out; finished points are not rerun")
     s.add_argument("--level", action="append", default=[], metavar="METRIC=VALUE",
                    help="threshold of a metric: contour on maps, exceedance on histograms")
+    s.add_argument("--label", action="append", default=[], metavar="NAME=TEXT",
+                   help="axis label of a swept name or metric in the plots, e.g. "
+                        "'R_damper=damping [N s/m]' (default: the model's own, with units); "
+                        "may repeat")
     s.add_argument("--max-points", type=int, default=None, metavar="N",
                    help="refuse a design of more than N points (default 1000000)")
     s.add_argument("--no-batch", action="store_true",
@@ -149,6 +156,19 @@ def _design(args):
     return design
 
 
+def _label_options(items):
+    from ..exceptions import DesignError
+    out = {}
+    for item in items:
+        name, sep, text = item.partition("=")
+        if not sep or not name.strip() or not text.strip():
+            raise DesignError(f"--label {item!r}: expected NAME=TEXT")
+        if name.strip() in out:
+            raise DesignError(f"--label {item!r}: '{name.strip()}' is given twice")
+        out[name.strip()] = text.strip()
+    return out
+
+
 def _levels(items):
     from ..exceptions import DesignError
     out = {}
@@ -198,6 +218,7 @@ def _run(args):
     try:
         design = _design(args)
         levels = _levels(args.level)
+        labels = _label_options(args.label)
         split = split_settings(args.model, settings)
         if not args.metric and not args.keep:
             raise DesignError("no --metric (or --keep) given; e.g. --metric final:NAME")
@@ -207,7 +228,7 @@ def _run(args):
         result = sweep(args.model, design, metrics=args.metric, keep=args.keep,
                        executor=executor, jobs=args.jobs, out=args.out, resume=args.resume,
                        batch=False if args.no_batch else "auto", progress=args.progress,
-                       max_points=args.max_points, **split)
+                       max_points=args.max_points, labels=labels, **split)
     except DesignError as exc:
         raise _usage(exc) from None
     except Terminated:

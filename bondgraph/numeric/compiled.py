@@ -103,14 +103,17 @@ def build_library(eqs, cflags=DEFAULT_CFLAGS, use_cache=True, cache_root=None,
             return SimpleNamespace(path=path, source=source, from_cache=True, key=key,
                                    build_time=0.0, use_cache=True, cache_root=cache_root,
                                    image=image, identity=meta["library_hmac"])
+    from ..progress import stage
     from .ccode import c_source            # SymPy: only when a library is generated
     start = time.perf_counter()
     loops, loops_key, loops_object = _loops_object(cc, cflags, use_cache, cache_root)
     generated = []
 
     def model_source():
+        stage("code generation")
         generated.append(c_source(eqs, prefix="bg", jacobian=jacobian, mass_solve=mass_solve)
                          + loops_glue(eqs, jacobian=jacobian not in (False, None)))
+        stage("compilation")
         return generated[0]
 
     def keep(obj):

@@ -18,6 +18,7 @@ an :class:`xarray.Dataset` with the swept names as coordinates (the
 """
 
 import csv
+import dataclasses
 import io
 import json
 import os
@@ -64,6 +65,10 @@ class SweepResult:
     stats : dict
         ``computed`` (points run by this call), ``resumed`` (found finished),
         ``seconds`` (wall time of this call), ``paths`` (``batch``/``point``).
+    labels : dict
+        Swept or metric name -> axis label with its unit (what the model
+        declares, :mod:`bondgraph.metadata`, and ``labels=`` of the study);
+        the plots use them.
     """
     design: object
     metrics: dict
@@ -74,6 +79,22 @@ class SweepResult:
     trajectories: dict = field(default_factory=dict)
     out: object = None
     stats: dict = field(default_factory=dict)
+    labels: dict = field(default_factory=dict)
+
+    def __repr__(self):
+        d = self.design
+        shape = " x ".join(map(str, d.shape))
+
+        def span(v):
+            v = np.asarray(v, dtype=float)
+            v = v[np.isfinite(v)]
+            return f"{v.min():.4g} .. {v.max():.4g}" if v.size else "no finite value"
+        metrics = ", ".join(f"{n} {span(v)}" for n, v in self.metrics.items())
+        swept = ", ".join(f"{n} {span(d.columns[n])}" for n in d.names)
+        kept = f", trajectories {list(self.trajectories)}" if self.trajectories else ""
+        return (f"SweepResult({d.size} points ({shape}) over {swept}; metrics {metrics}; "
+                f"{int(np.sum(self.done))} done, {self.n_failed} failed{kept}"
+                + (f"; in {self.out!r}" if self.out else "") + ")")
 
     @property
     def n_failed(self):
@@ -273,5 +294,11 @@ def load_sweep(out):
         raise ModelFileError(f"'{out}' holds no parameter study (no {FILES['manifest']})")
     check_manifest(out, manifest)
     if os.path.exists(npz) and manifest.get("complete"):
-        return _from_npz(npz, out)
-    return collect(out, manifest, read_design(out, manifest))
+        result = _from_npz(npz, out)
+    else:
+        result = collect(out, manifest, read_design(out, manifest))
+    labels = manifest.get("labels")
+    if isinstance(labels, dict):
+        result = dataclasses.replace(result, labels={str(k): str(v)
+                                                     for k, v in labels.items()})
+    return result

@@ -9,7 +9,9 @@
 * :func:`plot_curve`: a metric along one swept name.
 
 All return the :class:`matplotlib.figure.Figure` and save it atomically when
-given ``path`` (:func:`bondgraph.plotting.save_figure`).
+given ``path`` (:func:`bondgraph.plotting.save_figure`). Axes and titles use
+the study's labels (:attr:`SweepResult.labels <bondgraph.sweep.dataset.SweepResult>`:
+what the model declares, with units), and ``labels=`` over them.
 """
 
 import numpy as np
@@ -24,6 +26,19 @@ def _metric(result, metric):
     if metric not in result.metrics:
         raise ParameterError(f"no metric {metric!r}; the study has {list(result.metrics)}")
     return np.asarray(result.metrics[metric], dtype=float)
+
+
+def _labels(result, labels):
+    """The study's labels, and the caller's over them."""
+    return {**(getattr(result, "labels", None) or {}), **(labels or {})}
+
+
+def _words(name, labels):
+    """A label without its unit, for a title."""
+    text = labels.get(name, name)
+    if text.endswith("]") and " [" in text:
+        return text[:text.rindex(" [")]
+    return text
 
 
 def _grid_axes(result, names, count):
@@ -73,7 +88,7 @@ def plot_map(result, metric, x=None, y=None, level=None, path=None, title=None,
     d = result.design
     values = _reduce_other_dims(_metric(result, metric), list(d.dims), [x, y])
     xs, ys = np.asarray(d.coords[x]), np.asarray(d.coords[y])
-    labels = labels or {}
+    labels = _labels(result, labels)
     fig = Figure(figsize=(7.0, 5.2))
     ax = fig.subplots()
     mesh = ax.pcolormesh(xs, ys, values.T, shading="nearest", cmap=cmap)
@@ -83,7 +98,7 @@ def plot_map(result, metric, x=None, y=None, level=None, path=None, title=None,
         if finite.min() < level < finite.max():
             cs = ax.contour(xs, ys, values.T, levels=[level], colors="white",
                             linewidths=2.0, linestyles="solid")
-            ax.clabel(cs, fmt={level: f"{metric} = {level:g}"}, fontsize=8)
+            ax.clabel(cs, fmt={level: f"{level:g}"}, fontsize=8)
     failed = ~np.asarray(result.ok)
     if failed.any():
         mask = _reduce_other_dims(failed.astype(float), list(d.dims), [x, y]) > 0
@@ -92,7 +107,8 @@ def plot_map(result, metric, x=None, y=None, level=None, path=None, title=None,
         ax.legend(loc="upper right", fontsize="small")
     ax.set_xlabel(labels.get(x, x))
     ax.set_ylabel(labels.get(y, y))
-    ax.set_title(title or f"{metric} over {x} × {y}")
+    ax.set_title(title or f"{_words(metric, labels)} over {_words(x, labels)} × "
+                          f"{_words(y, labels)}", fontsize="medium")
     fig.tight_layout()
     if path is not None:
         save_figure(fig, path)
@@ -122,7 +138,7 @@ def plot_histogram(result, metric, level=None, bins=None, path=None, title=None,
     # Infinite values (a bit that never turned: severity inf) are counted, not
     # binned; they still count as above any level.
     finite = v[np.isfinite(v)]
-    labels = labels or {}
+    labels = _labels(result, labels)
     fig = Figure(figsize=(7.0, 4.2))
     ax = fig.subplots()
     if finite.size:
@@ -131,12 +147,12 @@ def plot_histogram(result, metric, level=None, bins=None, path=None, title=None,
     if level is not None:
         p, lo, hi = exceedance(result, metric, level)
         ax.axvline(level, color="tab:red", lw=2,
-                   label=f"P({metric} > {level:g}) = {p:.3f} [{lo:.3f}, {hi:.3f}]")
+                   label=f"P(> {level:g}) = {p:.3f} [{lo:.3f}, {hi:.3f}]")
         ax.legend(loc="best", fontsize="small")
     ax.set_xlabel(labels.get(metric, metric))
     ax.set_ylabel("points")
     n_failed = result.n_failed
-    ax.set_title(title or f"{metric}: {v.size} points" +
+    ax.set_title(title or f"{_words(metric, labels)}: {v.size} points" +
                  (f" ({n_failed} failed)" if n_failed else "") +
                  (f", {v.size - finite.size} infinite" if finite.size < v.size else ""))
     fig.tight_layout()
@@ -151,17 +167,18 @@ def plot_curve(result, metric, x=None, level=None, path=None, title=None, labels
     (x,) = _grid_axes(result, None if x is None else [x], 1)
     d = result.design
     values = _reduce_other_dims(_metric(result, metric), list(d.dims), [x])
-    labels = labels or {}
+    labels = _labels(result, labels)
     fig = Figure(figsize=(7.0, 4.2))
     ax = fig.subplots()
     ax.plot(d.coords[x], values, "o-")
     if level is not None:
-        ax.axhline(level, color="tab:red", lw=1.5, ls="--", label=f"{metric} = {level:g}")
+        ax.axhline(level, color="tab:red", lw=1.5, ls="--", label=f"level {level:g}")
         ax.legend(loc="best", fontsize="small")
     ax.set_xlabel(labels.get(x, x))
     ax.set_ylabel(labels.get(metric, metric))
     ax.grid(True, alpha=0.3)
-    ax.set_title(title or f"{metric} over {x}")
+    ax.set_title(title or f"{_words(metric, labels)} over {_words(x, labels)}",
+                 fontsize="medium")
     fig.tight_layout()
     if path is not None:
         save_figure(fig, path)

@@ -39,6 +39,7 @@ handles it) and die with the driver even when it is killed with SIGKILL
 """
 
 import concurrent.futures as cf
+import dataclasses
 import hashlib
 import json
 import math
@@ -314,7 +315,7 @@ def sweep(model, design, metrics=(), keep=(), *, t_end=None, t_span=None, t_eval
           points=501, params=None, x0=None, inputs=None, options=None, method="RK45",
           rtol=1e-6, atol=1e-9, solver_options=None, executor=None, jobs=None, out=None,
           resume=False, batch="auto", chunk_size=None, progress=None, backend="auto",
-          max_points=None):
+          max_points=None, labels=None):
     """Run a parameter study: integrate ``model`` at every point of ``design``.
 
     Parameters
@@ -365,6 +366,11 @@ def sweep(model, design, metrics=(), keep=(), *, t_end=None, t_span=None, t_eval
         larger one, or one whose results would not fit in half the memory
         this process may use (:mod:`bondgraph.sweep.budget`), is refused
         before any work.
+    labels : dict, optional
+        Swept or metric name -> axis label of the plots, over those the
+        model's module declares (``VARIABLES``, :mod:`bondgraph.metadata`:
+        "top-drive set-point [rad/s]" for ``c_drive.setpoint``); kept in
+        :attr:`SweepResult.labels` and the study's manifest.
 
     Returns
     -------
@@ -374,6 +380,8 @@ def sweep(model, design, metrics=(), keep=(), *, t_end=None, t_span=None, t_eval
     ------
     DesignError
         Before any point runs, for anything in the request that cannot work.
+    MissingDependencyError
+        ``progress=True`` without tqdm, before anything is built or written.
     """
     start = time.perf_counter()
     if not isinstance(design, Design):
@@ -387,6 +395,9 @@ def sweep(model, design, metrics=(), keep=(), *, t_end=None, t_span=None, t_eval
                                    not isinstance(chunk_size, int) or chunk_size < 1):
         raise DesignError(f"chunk_size = {chunk_size!r}; expected an integer >= 1")
     metrics, keep = tuple(metrics), tuple(keep)
+    # Before anything is built or written: a bar asked for needs tqdm.
+    from ..progress import require_tqdm
+    require_tqdm(progress)
     t_span, t_eval = _resolve_time(t_end, t_span, t_eval, points)
     _budget.check(design, len(metrics), len(keep), t_eval.size,
                   _design.MAX_POINTS if max_points is None else max_points)
@@ -434,6 +445,7 @@ def sweep(model, design, metrics=(), keep=(), *, t_end=None, t_span=None, t_eval
                               f"output of that name")
     if not metric_list and not keep:
         raise DesignError("nothing to keep: give metrics (e.g. 'final:NAME') or keep=[names]")
+    labels = _labels(base, design, metric_list, labels, src)
     job = Job(source=src, names=tuple(design.names), kinds=kinds, t_span=t_span,
               t_eval=t_eval, metrics=metric_list, keep=keep, options=options, params=params,
               x0=x0, inputs=inputs, method=method, rtol=float(rtol), atol=atol,
@@ -457,13 +469,33 @@ def sweep(model, design, metrics=(), keep=(), *, t_end=None, t_span=None, t_eval
         raise
     try:
         return _run(handle, job, design, groups, done, fp, out, chunk_size, progress,
-                    base, start)
+                    base, start, labels)
     finally:
         if lock is not None:
             lock.release()
 
 
-def _run(handle, job, design, groups, done, fp, out, chunk_size, progress, base, start):
+def _labels(base, design, metrics, given, src):
+    """Axis labels of the swept names and metrics: the model module's table
+    (:func:`bondgraph.metadata.declared`), then ``given`` over it."""
+    from .. import metadata
+    factory = src.spec.partition(":")[2] if src.kind == "factory" else \
+        getattr(src.factory, "__name__", None)
+    names = set(design.names) | {m.name for m in metrics}
+    given = dict(given or {})
+    for name, text in given.items():
+        if name not in names or not isinstance(text, str):
+            raise DesignError(f"label {name}={text!r}: expected a swept name or a metric "
+                              f"({sorted(names)}) and a text")
+    table = metadata.declared(base.module, factory)
+    out = {n: metadata.label(n, table) for n in design.names}
+    out.update({m.name: metadata.metric_label(m, table) for m in metrics})
+    out.update(given)
+    return {k: v for k, v in out.items() if v != k}
+
+
+def _run(handle, job, design, groups, done, fp, out, chunk_size, progress, base, start,
+         labels):
     """Steps 3 and 4 of :func:`sweep`: the blocks, then the dataset."""
     from .. import progress as _progress
     todo = [idx[~np.isin(idx, list(done))] if done else idx for idx in groups.values()]
@@ -516,10 +548,11 @@ def _run(handle, job, design, groups, done, fp, out, chunk_size, progress, base,
         result.to_npz(os.path.join(out, _dataset.FILES["npz"]))
         result.to_csv(os.path.join(out, _dataset.FILES["csv"]))
         manifest = _dataset.read_manifest(os.fspath(out))
-        manifest["complete"] = True
+        manifest.update(complete=True, labels=labels)
         _write_manifest(os.fspath(out), manifest)
     else:
         result = memory.result()
+    result = dataclasses.replace(result, labels=dict(labels))
     stats["paths"] = sorted(stats["paths"])
     stats["seconds"] = time.perf_counter() - start
     result.stats.update(stats)

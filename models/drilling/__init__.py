@@ -55,12 +55,19 @@ from .options import DEFAULTS, IN, PRESET_SOURCES, SECTIONS, TUNABLE, layout_for
 from .run import format_summary, main, run, simulate_drilling, static_summary
 from .statistics import bit_speed_statistics, stick_slip_severity, whirl
 from .well import well_options
+from ..variables import DRILLING as VARIABLES
 
-#: ``bondgraph run drilling`` takes a well file (bondgraph.cases: RUN_ARGUMENTS).
+#: ``bondgraph run drilling`` takes a well file and the time series' format
+#: (bondgraph.cases: RUN_ARGUMENTS).
 RUN_ARGUMENTS = {"--well": dict(metavar="FILE", default=None,
                                 help="a well file (YAML, docs/wellfile.md): its trajectory, hole, "
                                      "string, mud, bit law and operating point as the "
-                                     "options; --set wins over the file")}
+                                     "options; --set wins over the file"),
+                 "--format": dict(dest="timeseries_format", choices=["csv", "parquet"],
+                                  default=None,
+                                  help="the time series as timeseries.csv (default) or "
+                                       "timeseries.parquet (units in the column metadata; "
+                                       "the 'parquet' extra: pip install -e \".[parquet]\")")}
 
 
 def _add_torque_drag(subparsers, parents):
@@ -75,4 +82,4 @@ __all__ = ["build", "load", "run", "main", "DEFAULTS", "SECTIONS", "TUNABLE",
            "initial_state", "loads_at", "stick_slip_severity", "bit_speed_statistics",
            "layout_for", "parameters", "simulate_drilling", "static_summary", "whirl",
            "format_summary", "DrillingCase", "PRESET_SOURCES", "IN", "well_options",
-           "RUN_ARGUMENTS", "COMMANDS"]
+           "RUN_ARGUMENTS", "COMMANDS", "VARIABLES"]

@@ -241,7 +241,8 @@ def _write_timeseries(path, cols):
             fh.write(",".join(f"{v:.10g}" for v in row) + "\n")
 
 
-def run(out_dir="out/drilling", t_end=None, backend="auto", well=None, **options):
+def run(out_dir="out/drilling", t_end=None, backend="auto", well=None,
+        timeseries_format="csv", **options):
     """Simulate the drilling model; write ``summary.json``, ``timeseries.csv``
     and figures to ``out_dir``; return the summary.
 
@@ -257,14 +258,26 @@ def run(out_dir="out/drilling", t_end=None, backend="auto", well=None, **options
     under ``"drilling"`` the means a driller reads, the rate of penetration
     [m/h] and the mechanical specific energy [MPa]. The orbit plot is written
     only when the bit moves laterally (``figures`` says why not).
+
+    ``timeseries_format="parquet"`` (``bondgraph run drilling --format
+    parquet``) writes ``timeseries.parquet`` instead, each column's unit and
+    description in its field metadata; it needs pyarrow (the ``parquet``
+    extra), checked before anything runs.
     """
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from bondgraph.results import atomic_write
+    from bondgraph.exceptions import ParameterError
+    from bondgraph.results import atomic_write, require_parquet
     from ..report import save_figure
 
+    if timeseries_format not in ("csv", "parquet"):
+        raise ParameterError(f"timeseries_format={timeseries_format!r}; expected 'csv' or "
+                             f"'parquet'")
+    if timeseries_format == "parquet":
+        require_parquet("the Parquet time series (--format parquet)")
+    series = f"timeseries.{timeseries_format}"
     result, info = simulate_drilling(t_end=t_end, backend=backend, well=well, **options)
     case, num = info["case"], info["numeric"]
     o = dict(case.options, t_end=info["t_end"])
@@ -300,6 +313,7 @@ def run(out_dir="out/drilling", t_end=None, backend="auto", well=None, **options
         whirl_rate=rate,
         drilling=_drilling_summary(case, cols),
         timeseries={c: f"{what} [{u}]" for c, u, what in TIMESERIES},
+        timeseries_file=series,
         figures=figures,
         run=dict(t_end=info["t_end"], t_rt=info["t_rt"], run_time=info["run_time"],
                  build_time=info["build_time"], backend=info["backend"],
@@ -310,7 +324,13 @@ def run(out_dir="out/drilling", t_end=None, backend="auto", well=None, **options
     if "well" in info:
         summary["well"] = info["well"].describe()
     os.makedirs(out_dir, exist_ok=True)
-    _write_timeseries(os.path.join(out_dir, "timeseries.csv"), cols)
+    if timeseries_format == "parquet":
+        from bondgraph.results import write_parquet
+        write_parquet(os.path.join(out_dir, series), {c: cols[c] for c, _, _ in TIMESERIES},
+                      units={c: u for c, u, _ in TIMESERIES},
+                      descriptions={c: what for c, _, what in TIMESERIES})
+    else:
+        _write_timeseries(os.path.join(out_dir, series), cols)
     with atomic_write(os.path.join(out_dir, "summary.json")) as fh:
         # Strict JSON: a severity of a bit that never turns is null, not Infinity.
         json.dump(_finite(summary), fh, indent=2, default=_json_default, allow_nan=False)
@@ -417,7 +437,8 @@ def format_summary(s):
         _format_drilling(s["drilling"]),
         f"  {s['run']['states']} states, t_rt = {s['run']['t_rt']:.3g} "
         f"({s['run']['backend']}), build {s['run']['build_time']:.2f} s",
-        f"  summary.json, timeseries.csv and figures in {s['out_dir']}/"
+        f"  summary.json, {s.get('timeseries_file', 'timeseries.csv')} and figures in "
+        f"{s['out_dir']}/"
         + ("" if s["figures"]["orbit.png"].startswith("the bit") else
            f" (orbit.png {s['figures']['orbit.png']})")]
     return "\n".join(lines)

@@ -140,3 +140,63 @@ def test_algebraic_loop_model_with_an_input(tmp_path, fmi_version):
         res = simulate(eqs, (0.0, 3.0), t_eval=r["time"], inputs={"e": 2.0}, rtol=TIGHT,
                        atol=1e-12)
         assert_agree(res, r, ["q_cap", "f_R1"])
+
+
+GENERIC = {"state", "parameter", "input", "output"}
+
+
+def test_cli_fmu_carries_the_units_and_descriptions_the_model_declares(tmp_path, capsys):
+    from bondgraph.cli import main
+    out = tmp_path / "msd.fmu"
+    assert main(["fmu", "bondgraph_models.demo:msd", "-o", str(out), "--kind", "cs"]) == 0
+    capsys.readouterr()
+    assert validate_fmu(str(out)) == []
+    md = fmpy.read_model_description(str(out))
+    units = {v.name: v.unit for v in md.modelVariables}
+    assert units == {"p_mass": "kg m/s", "q_spring": "m", "der(p_mass)": "kg m/s^2",
+                     "der(q_spring)": "m/s", "C_spring": "m/N", "I_mass": "kg",
+                     "R_damper": "N s/m", "e_F": "N", "x": "m", "H": "J"}
+    assert {u.name for u in md.unitDefinitions} == set(units.values())
+    text = {v.name: v.description for v in md.modelVariables}
+    assert text["C_spring"] == "spring compliance 1/k" and text["e_F"] == "force on the mass"
+    assert text["der(q_spring)"] == "time derivative of q_spring"
+    assert not GENERIC & set(text.values())
+
+
+def test_undeclared_models_are_described_by_their_elements(tmp_path):
+    # No table: the graph says what each name is, and gives no unit.
+    from bondgraph import C, BondGraph, I, One, Se
+    bg = BondGraph("plain")
+    bg.add(Se("push", 2.0), One("v"), I("block", 3.0), C("coil", 0.5))
+    for a, b in (("push", "v"), ("v", "block"), ("v", "coil")):
+        bg.connect(a, b)
+    bg.output("stretch", bg["coil"].state)
+    path = str(tmp_path / "plain.fmu")
+    export_fmu(bg, path, kind="me")
+    md = fmpy.read_model_description(path)
+    text = {v.name: v.description for v in md.modelVariables}
+    assert text == {"p_block": "momentum of I:block", "q_coil": "displacement of C:coil",
+                    "der(p_block)": "time derivative of p_block",
+                    "der(q_coil)": "time derivative of q_coil",
+                    "C_coil": "compliance of C:coil", "I_block": "inertance of I:block",
+                    "e_push": "effort of Se:push", "stretch": "output: q_coil",
+                    "H": "stored energy"}
+    assert all(v.unit is None for v in md.modelVariables) and not md.unitDefinitions
+
+
+@pytest.mark.slow
+def test_cli_case1_fmu_has_a_unit_and_a_description_for_every_variable(tmp_path, capsys):
+    from bondgraph.cli import main
+    out = tmp_path / "case1.fmu"
+    assert main(["fmu", "case1", "-o", str(out), "--kind", "cs"]) == 0
+    capsys.readouterr()
+    md = fmpy.read_model_description(str(out))
+    missing = [v.name for v in md.modelVariables if not v.unit]
+    assert missing == [] and len(md.modelVariables) == 110
+    by = {v.name: v for v in md.modelVariables}
+    assert (by["c_drive.setpoint"].unit, by["c_drive.setpoint"].description) == \
+        ("rad/s", "top-drive set-point")
+    assert by["q_string.ds.qpsi1"].unit == "rad" and by["p_string.ds.theta"].unit == "N m s"
+    assert by["der(q_string.ds.qx2)"].unit == "m/s"
+    assert by["R_string.bottom_damping"].description == "bottom damping R_f"
+    assert not GENERIC & {v.description for v in md.modelVariables}

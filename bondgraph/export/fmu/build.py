@@ -170,7 +170,7 @@ def _check_destination(path):
 
 def export_fmu(model, path, kind="both", outputs=None, params=None, x0=None, units=None,
                description=None, cc=None, cflags=("-O2", "-std=c99", "-fPIC", "-shared"),
-               stop_time=None, fmi_version="2.0"):
+               stop_time=None, fmi_version="2.0", descriptions=None):
     """Export a model as an FMI 2.0 or FMI 3.0 FMU for this platform.
 
     Parameters
@@ -194,6 +194,12 @@ def export_fmu(model, path, kind="both", outputs=None, params=None, x0=None, uni
         inputs, parameters, outputs; a derivative gets ``unit/s`` unless
         given).
     description : str, optional
+        The model's description.
+    descriptions : dict, optional
+        ``{variable name: text}``: each variable's ``description``. A
+        variable not given one is described by what its element says it is
+        (:func:`bondgraph.metadata.from_graph`: "compliance of C:spring",
+        "momentum of I:mass", an output's expression).
     cc : str, optional
         C compiler (default :func:`bondgraph.numeric.compiled.find_compiler`).
     stop_time : float, optional
@@ -254,6 +260,7 @@ def export_fmu(model, path, kind="both", outputs=None, params=None, x0=None, uni
     model_name = check_xml_text(eqs.name, "the model name")
     for k, u in units.items():
         check_xml_text(u, f"units[{k!r}]")
+    texts = _descriptions(eqs, descriptions)
     if description is not None:
         check_xml_text(description, "description")
 
@@ -279,25 +286,29 @@ def export_fmu(model, path, kind="both", outputs=None, params=None, x0=None, uni
     variables, vr = [], 0
     for i, s in enumerate(eqs.state_names):
         variables.append(Variable(s, vr, "local", initial="exact", start=x_start[i],
-                                  unit=units.get(s), description="state"))
+                                  unit=units.get(s), description=texts.get(s, "state")))
         vr += 1
     for s in eqs.state_names:
-        u = units.get(f"der({s})") or (f"{units[s]}/s" if s in units else None)
-        variables.append(Variable(f"der({s})", vr, "local", derivative=s, unit=u))
+        u = units.get(f"der({s})") or (_per_second(units[s]) if s in units else None)
+        desc = texts.get(f"der({s})", f"time derivative of {s}")
+        variables.append(Variable(f"der({s})", vr, "local", derivative=s, unit=u,
+                                  description=desc))
         vr += 1
     carried = {d.name: u.name for u, d in getattr(eqs, "input_derivatives", {}).items()}
     for s in eqs.input_names:
-        desc = f"time derivative of the input '{carried[s]}'" if s in carried else "input"
+        desc = f"time derivative of the input '{carried[s]}'" if s in carried \
+            else texts.get(s, "input")
         variables.append(Variable(s, vr, "input", start=0.0, unit=units.get(s),
                                   description=desc))
         vr += 1
     for s, value in zip(eqs.parameter_names, p_values):
         variables.append(Variable(s, vr, "parameter", variability="tunable", initial="exact",
-                                  start=value, unit=units.get(s), description="parameter"))
+                                  start=value, unit=units.get(s),
+                                  description=texts.get(s, "parameter")))
         vr += 1
     for s in out_names:
         variables.append(Variable(s, vr, "output", initial="calculated", unit=units.get(s),
-                                  description="stored energy" if s == "H" else "output"))
+                                  description=texts.get(s, "output")))
         vr += 1
     names = [v.name for v in variables]
     deps = dict(zip([f"der({s})" for s in eqs.state_names] + out_names,
@@ -352,6 +363,25 @@ def export_fmu(model, path, kind="both", outputs=None, params=None, x0=None, uni
     return FMUInfo(path=path, kind=kind, fmi_version=fmi_version, identifier=identifier,
                    guid=guid,
                    variables=tuple(names), build_time=time.perf_counter() - start)
+
+
+def _per_second(unit):
+    """The unit of a rate of change: ``m`` -> ``m/s``, ``m/s`` -> ``m/s^2``."""
+    if unit.endswith("/s"):
+        return unit + "^2"
+    return "1/s" if unit in ("-", "1") else f"{unit}/s"
+
+
+def _descriptions(eqs, given):
+    """Variable name -> description: ``given``, then what the graph's
+    elements say (:func:`bondgraph.metadata.from_graph`)."""
+    from ...metadata import from_graph
+    flat = getattr(getattr(eqs, "causality", None), "graph", None)
+    out = {k: m.description for k, m in from_graph(flat).items()} if flat is not None \
+        else {"H": "stored energy"}
+    for k, text in (given or {}).items():
+        out[k] = check_xml_text(text, f"descriptions[{k!r}]")
+    return out
 
 
 #: Longest model identifier: it names the C file and the library in a
