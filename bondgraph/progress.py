@@ -10,8 +10,9 @@ is silent. ``progress=True`` asks for a bar in any case and raises
 Builds report their stages without tqdm: inside :func:`build_stages`, each
 :func:`stage` the build passes (the graph, the derivation, code generation,
 compilation) prints one plain line on standard error with the time so far,
-and the end one line with the time of each stage; a warm start from the
-model cache passes none and prints nothing.
+and the build's end (``stage(None)``, or the end of the block) one line with
+the time of each stage; a warm start from the model cache passes none and
+prints nothing.
 
 :func:`simulate` wraps the numeric model so the bar follows the integrator's
 time; :mod:`bondgraph.simulate` itself is unchanged (a model object with
@@ -222,7 +223,7 @@ class _StageReport:
 
     def __init__(self, label, stream):
         self.label, self.stream = label, stream
-        self.start = time.perf_counter()
+        self.start = self.first = time.perf_counter()
         self.current = None
         self.done = []
 
@@ -242,6 +243,8 @@ class _StageReport:
     def begin(self, name):
         now = time.perf_counter()
         self._close(now)
+        if not self.done:
+            self.first = now
         self.current = (name, now)
         self._write(f"{name} ... ({now - self.start:.1f} s so far)")
 
@@ -250,11 +253,13 @@ class _StageReport:
         self._close(now)
         if self.done:
             parts = ", ".join(f"{name} {seconds:.1f} s" for name, seconds in self.done)
-            self._write(f"built in {now - self.start:.1f} s ({parts})")
+            self._write(f"built in {now - self.first:.1f} s ({parts})")
+        self.done = []
 
 
 @contextlib.contextmanager
-def build_stages(label: str, progress: bool | None = None, stream: object = None):
+def build_stages(label: str, progress: bool | None = None,
+                 stream: object = None) -> Iterator[object]:
     """Report the stages of the builds inside the ``with`` block (see the
     module docstring): with ``progress=True``, or None and standard error a
     terminal. Needs no tqdm.
@@ -290,15 +295,21 @@ def build_stages(label: str, progress: bool | None = None, stream: object = None
         report.finish()
 
 
-def stage(name: str) -> None:
-    """Mark the start of a build stage (it ends where the next one starts);
+def stage(name: str | None) -> None:
+    """Mark the start of a build stage (it ends where the next one starts), or
+    with None the end of the build (then the line with each stage's time);
     nothing unless inside :func:`build_stages`.
 
     Parameters
     ----------
-    name : str
-        ``"graph"``, ``"derivation"``, ``"code generation"``, ``"compilation"``.
+    name : str or None
+        ``"graph"``, ``"derivation"``, ``"code generation"``, ``"compilation"``;
+        None: the build is complete.
     """
     report = _STAGES.get()
-    if report is not None:
+    if report is None:
+        return
+    if name is None:
+        report.finish()
+    else:
         report.begin(name)

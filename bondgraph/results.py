@@ -242,6 +242,10 @@ def write_parquet(path: str | os.PathLike, cols: dict, units: dict | None = None
         fields.append(pa.field(name, pa.float64(), metadata=meta or None))
     table = pa.Table.from_arrays([pa.array(v) for v in arrays.values()],
                                  schema=pa.schema(fields))
+    # Written to an Arrow buffer (a NativeFile, what write_table takes), then
+    # through the atomic writer.
+    sink = pa.BufferOutputStream()
+    pq.write_table(table, sink)
     with atomic_write(path, "wb") as fh:
-        pq.write_table(table, fh)
+        fh.write(sink.getvalue().to_pybytes())
     return path

@@ -4,6 +4,12 @@ import argparse
 import os
 
 
+def first_paragraph(doc):
+    """The first paragraph of a docstring as one line: the ``--help`` text (its
+    first line alone stops mid-sentence)."""
+    return " ".join((doc or "").strip().split("\n\n")[0].split())
+
+
 def output_dir(name, description, argv=None):
     """Parse ``--out`` and return the (created) output directory."""
     parser = argparse.ArgumentParser(description=description)

@@ -16,7 +16,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from _common import output_dir  # noqa: E402
+from _common import first_paragraph, output_dir  # noqa: E402
 
 from bondgraph import assign_causality, derive_equations  # noqa: E402
 from bondgraph.drawing import draw  # noqa: E402
@@ -33,7 +33,7 @@ def build():
 
 
 def main(argv=None):
-    out = output_dir("dc_motor", __doc__.splitlines()[0], argv)
+    out = output_dir("dc_motor", first_paragraph(__doc__), argv)
     bg = build()
     print(assign_causality(bg).report())
     eqs = derive_equations(bg)

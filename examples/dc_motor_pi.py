@@ -33,7 +33,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from _common import output_dir  # noqa: E402
+from _common import first_paragraph, output_dir  # noqa: E402
 
 from bondgraph import (GY, PID, BondGraph, Constant, FlowSensor, I, Input, MSe,  # noqa: E402
                        One, R, Se, Signal, Sum, assign_causality, derive_equations)
@@ -84,7 +84,7 @@ def inputs(t_step=3.0, T_load=0.02):
 
 
 def main(argv=None):
-    out = output_dir("dc_motor_pi", __doc__.splitlines()[0], argv)
+    out = output_dir("dc_motor_pi", first_paragraph(__doc__), argv)
     bg = build()
     print(assign_causality(bg).report())
     eqs = derive_equations(bg)

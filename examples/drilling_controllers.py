@@ -39,7 +39,8 @@ CONTROLLERS = {"pi": "stiff PI", "softtorque": "SoftTorque", "impedance": "imped
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        description=" ".join(__doc__.split("\n\n")[0].split()))
     parser.add_argument("--out", default=os.path.join("out", "drilling_controllers"),
                         help="output directory (default out/drilling_controllers)")
     parser.add_argument("--t-end", type=float, default=150.0, help="simulated time [s]")

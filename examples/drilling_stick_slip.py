@@ -26,7 +26,8 @@ from bondgraph_models.report import save_figure  # noqa: E402
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        description=" ".join(__doc__.split("\n\n")[0].split()))
     parser.add_argument("--out", default=os.path.join("out", "drilling_stick_slip"),
                         help="output directory (default out/drilling_stick_slip)")
     parser.add_argument("--t-end", type=float, default=60.0, help="simulated time [s]")

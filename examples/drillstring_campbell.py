@@ -42,7 +42,8 @@ def _options(pairs, parser):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        description=" ".join(__doc__.split("\n\n")[0].split()))
     parser.add_argument("--case", choices=("drilling", "case1"), default="drilling")
     parser.add_argument("--out", default=os.path.join("out", "campbell"))
     parser.add_argument("--min-speed", type=float, default=None,

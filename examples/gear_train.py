@@ -17,7 +17,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from _common import output_dir  # noqa: E402
+from _common import first_paragraph, output_dir  # noqa: E402
 
 from bondgraph import TF, BondGraph, C, I, One, R, Se, Zero, derive_equations  # noqa: E402
 from bondgraph.drawing import draw  # noqa: E402
@@ -44,7 +44,7 @@ def build():
 
 
 def main(argv=None):
-    out = output_dir("gear_train", __doc__.splitlines()[0], argv)
+    out = output_dir("gear_train", first_paragraph(__doc__), argv)
     bg = build()
     eqs = derive_equations(bg)
     print(eqs)

@@ -17,7 +17,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from _common import output_dir  # noqa: E402
+from _common import first_paragraph, output_dir  # noqa: E402
 
 from bondgraph import C, BondGraph, I, One, R, Se, assign_causality, derive_equations  # noqa: E402
 from bondgraph.export import to_latex  # noqa: E402
@@ -39,7 +39,7 @@ def build(m=1.0, k=4.0, b=0.8, F=2.0):
 
 
 def main(argv=None):
-    out = output_dir("mass_spring_damper", __doc__.splitlines()[0], argv)
+    out = output_dir("mass_spring_damper", first_paragraph(__doc__), argv)
     bg = build()
     print(assign_causality(bg).report())
     eqs = derive_equations(bg)

@@ -24,7 +24,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from _common import study_arguments  # noqa: E402
+from _common import first_paragraph, study_arguments  # noqa: E402
 
 from bondgraph.sweep import Grid, linspace, sweep  # noqa: E402
 from bondgraph.sweep.plots import plot_map  # noqa: E402
@@ -51,7 +51,7 @@ def drilling_model():
 
 
 def main(argv=None):
-    args = study_arguments("stick_slip_map", __doc__.splitlines()[0], argv, extra=[
+    args = study_arguments("stick_slip_map", first_paragraph(__doc__), argv, extra=[
         ("--t-end", dict(type=float, default=30.0, help="simulated time [s] (default 30)")),
         ("--level", dict(type=float, default=1.0,
                          help="severity of the stick-slip boundary (default 1)"))])

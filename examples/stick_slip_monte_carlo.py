@@ -19,7 +19,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from _common import study_arguments  # noqa: E402
+from _common import first_paragraph, study_arguments  # noqa: E402
 from stick_slip_map import MODEL, drilling_model  # noqa: E402
 
 from bondgraph.sweep import Samples, Uniform, sweep  # noqa: E402
@@ -34,7 +34,7 @@ FRICTION = {
 
 
 def main(argv=None):
-    args = study_arguments("stick_slip_monte_carlo", __doc__.splitlines()[0], argv,
+    args = study_arguments("stick_slip_monte_carlo", first_paragraph(__doc__), argv,
                            size=500, extra=[
         ("--rpm", dict(type=float, default=60.0, help="top-drive speed [rev/min]")),
         ("--wob", dict(type=float, default=1e5, help="weight on bit [N]")),

@@ -21,7 +21,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from _common import study_arguments  # noqa: E402
+from _common import first_paragraph, study_arguments  # noqa: E402
 
 from bondgraph.sweep import Grid, linspace, sweep  # noqa: E402
 from bondgraph.sweep.plots import plot_map  # noqa: E402
@@ -43,7 +43,7 @@ def bit_twist(result):
 
 
 def main(argv=None):
-    args = study_arguments("sweep_case1", __doc__.splitlines()[0], argv)
+    args = study_arguments("sweep_case1", first_paragraph(__doc__), argv)
     design = Grid({"c_drive.setpoint": linspace(2.0, 8.0, args.size),
                    "R_string.bottom_damping": linspace(20.0, 110.0, args.size)})
     res = sweep("bondgraph_models.drillstring:load", design, [("bit_twist", bit_twist)], t_end=20.0,

@@ -334,6 +334,20 @@ class Linearization:
         G = self.frequency_response(input, output, omega)
         return BodeData(omega=omega, response=G, input=str(input), output=str(output))
 
+    def __repr__(self):
+        # A summary: A alone is n x n (1296 numbers for the 18-DOF string).
+        def few(names):
+            return ", ".join(names[:4]) + (", ..." if len(names) > 4 else "")
+        n, m, k = len(self.state_names), len(self.input_names), len(self.output_names)
+        text = (f"Linearization({self.name!r} at t = {self.t0:g}: {n} states "
+                f"({few(self.state_names)}), {m} inputs ({few(self.input_names)}), {k} "
+                f"outputs ({few(self.output_names)})")
+        if n:
+            lam = np.linalg.eigvals(self.A)
+            text += (f"; Re(eigenvalues) in [{lam.real.min():.4g}, {lam.real.max():.4g}], "
+                     f"|dx/dt| at the point {np.max(np.abs(self.dx0)):.3g}")
+        return text + ")"
+
     def __str__(self):
         n, m, k = len(self.state_names), len(self.input_names), len(self.output_names)
         eq = "an equilibrium" if self.is_equilibrium else "not an equilibrium"
@@ -542,6 +556,12 @@ class OperatingPoint:
         out = dict(zip(self.state_names, self.x.tolist()))
         out.update(zip(self.input_names, self.u.tolist()))
         return out
+
+    def __repr__(self):
+        n, m = len(self.state_names), len(self.input_names)
+        span = f", states in [{np.min(self.x):.4g}, {np.max(self.x):.4g}]" if n else ""
+        return (f"OperatingPoint({n} states, {m} inputs{span}; residual {self.residual:.3g} "
+                f"after {self.iterations} iterations)")
 
 
 def _newton_step(J, F):

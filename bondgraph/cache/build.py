@@ -281,6 +281,8 @@ def cached_build(factory, options=None, *, sources=(), backend="auto", payload=N
                 kw.setdefault("structure_key", digest("cached_build.numeric", key))
         num = numeric_model(eqs, backend=backend, **kw)
     times["numeric"] = time.perf_counter() - t1
+    from ..progress import stage
+    stage(None)                 # the build is complete: its stages' times
     build_info = getattr(num, "build", None)
     return CachedBuild(equations=eqs, numeric=num, payload=stored_payload, graph=graph,
                        from_cache=hit, backend=getattr(num, "backend", backend),

@@ -10,8 +10,9 @@
 
 All return the :class:`matplotlib.figure.Figure` and save it atomically when
 given ``path`` (:func:`bondgraph.plotting.save_figure`). Axes and titles use
-the study's labels (:attr:`SweepResult.labels <bondgraph.sweep.dataset.SweepResult>`:
-what the model declares, with units), and ``labels=`` over them.
+the study's labels (the ``labels`` of
+:class:`~bondgraph.sweep.dataset.SweepResult`: what the model declares, with
+units), and ``labels=`` over them.
 """
 
 import numpy as np

@@ -370,7 +370,7 @@ def sweep(model, design, metrics=(), keep=(), *, t_end=None, t_span=None, t_eval
         Swept or metric name -> axis label of the plots, over those the
         model's module declares (``VARIABLES``, :mod:`bondgraph.metadata`:
         "top-drive set-point [rad/s]" for ``c_drive.setpoint``); kept in
-        :attr:`SweepResult.labels` and the study's manifest.
+        the result's ``labels`` and the study's manifest.
 
     Returns
     -------

@@ -276,3 +276,22 @@ def test_reprs_of_empty_results():
     # An unstable real pole and a zero eigenvalue (damping ratio 1 by convention).
     text = repr(modes(np.diag([0.5, 0.0]), ["a", "b"]))
     assert "0 oscillatory pairs, 1 unstable" in text and "damping ratio in [-1, 1]" in text
+
+
+def test_reprs_of_linearizations_and_operating_points_summarise():
+    # msd at rest with F = 1 N: eigenvalues -b/(2m) +- j..., so both real
+    # parts are -b/(2m); dp/dt = F there; the equilibrium is q = F/k, p = 0.
+    from bondgraph.analysis.linearize import equilibrium
+    m, k, b = 2.0, 4.0, 0.5
+    eqs = derive_equations(msd(m=m, k=k, b=b))
+    text = repr(linearize(eqs))
+    assert text.startswith("Linearization('msd' at t = 0: 2 states (p_mass, q_spring), "
+                           "0 inputs (), 1 outputs (x)")
+    assert "array" not in text and len(text) < 200
+    re_lo, re_hi, rate = _numbers(text.partition(";")[2])
+    assert re_lo == re_hi == pytest.approx(-b / (2 * m), rel=1e-4) and rate == 1.0
+    point = equilibrium(eqs)
+    text = repr(point)
+    lo, hi = _numbers(text.partition("states in")[2])[:2]
+    assert abs(lo) < 1e-12 and hi == pytest.approx(1.0 / k, rel=1e-4)
+    assert text.startswith("OperatingPoint(2 states, 0 inputs") and "array" not in text

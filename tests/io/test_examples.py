@@ -69,3 +69,24 @@ def test_pi_speed_loop_holds_the_set_point_under_load_and_has_the_designed_poles
     i, v, q = ex.steady_state(10.0, 0.02)
     x = np.array([La * i, J * 10.0, q])
     np.testing.assert_allclose(num.rhs(0.0, x, u, p), 0.0, atol=1e-12)
+
+
+SCRIPTS = sorted(f[:-3] for f in os.listdir(os.path.join(ROOT, "examples"))
+                 if f.endswith(".py") and not f.startswith("_"))
+
+
+@pytest.mark.parametrize("name", SCRIPTS)
+def test_example_help_gives_the_docstrings_whole_first_paragraph(name, capsys):
+    import importlib
+    ex = _load_example(name)
+    # A wrapper of a case module (drillstring_case1) shows the case's own help.
+    doc = (ex if ex.main.__module__ == ex.__name__
+           else importlib.import_module(ex.main.__module__)).__doc__
+    first = " ".join(doc.strip().split("\n\n")[0].split())
+    assert first.endswith((".", ":", ")"))        # a paragraph ends a sentence
+    with pytest.raises(SystemExit) as stop:
+        ex.main(["--help"])
+    assert stop.value.code == 0
+    # argparse re-wraps the text: compare it with the whitespace folded.
+    text = " ".join(capsys.readouterr().out.split())
+    assert first in text, (first, text)
