@@ -33,6 +33,10 @@ Layouts (``layout=``):
   ``"layered"``;
 * ``"kamada_kawai"``, ``"spring"``: force-directed layouts from networkx.
 
+In the layered and dot layouts a link whose straight route would pass
+through a box it does not connect is routed around it
+(:mod:`bondgraph.drawing.routing`).
+
 Strokes, half-arrows and labels carry SVG classes (``causal-stroke``,
 ``half-arrow``, ``signal``, ``label``, ...) so tools and tests can find them.
 

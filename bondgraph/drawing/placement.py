@@ -36,6 +36,11 @@ def _layout(sc, layout):
     if pos is None:
         pos = _nx_positions(sc, layout)
     _place_scaled(sc, pos)
+    if sc.layout == "dot":
+        # dot ranks left to right in columns too (its own splines are not
+        # drawn): the same routes around the boxes.
+        from .routing import route_around_boxes
+        route_around_boxes(sc)
 
 
 def _edges(sc):
