@@ -216,10 +216,27 @@ def route_around_boxes(sc):
         sides.setdefault((p["a"], side_a), []).append(((j, 0), ys[0] if ys else node[p["b"]].y))
         sides.setdefault((p["b"], side_b), []).append(((j, 1), ys[-1] if ys else node[p["a"]].y))
         p["sides"] = (side_a, side_b)
+    # Links that keep their straight route and leave a box on a side push the
+    # rerouted ones of that side aside (towards where they go), so that the
+    # two do not share their first piece.
+    rerouted = {id(link) for link, _, _ in todo}
+    kept = set()
+    for link, a, b in links:
+        if id(link) in rerouted or a == b:
+            continue
+        for n, other in ((a, link.route[0] if link.route else (node[b].x, node[b].y)),
+                         (b, link.route[-1] if link.route else (node[a].x, node[a].y))):
+            if other[0] != node[n].x:
+                kept.add((n, "right" if other[0] > node[n].x else "left"))
     ends = {}
-    for (n, _), items in sides.items():
+    for (n, side), items in sides.items():
         lo, hi = _slot(cols[col_of[n]], n, boxes)
-        ends.update(_spread(items, lo + 1.0, hi - 1.0, node[n].y))
+        centre = node[n].y
+        if (n, side) in kept:
+            wanted = sum(y for _, y in items) / len(items)
+            away = (boxes[n][3] - boxes[n][1]) / 2 + (len(items) + 1) * SPACING / 2
+            centre += away if wanted > centre else -away
+        ends.update(_spread(items, lo + 1.0, hi - 1.0, centre))
 
     # 3. the routes; links within one column run down the gap on its right,
     # each on a track of its own
