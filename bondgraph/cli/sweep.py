@@ -213,22 +213,28 @@ def run(args):
 def _run(args):
     from ..resolve import parse_settings
     from ..exceptions import DesignError
+    from ..progress import build_stages, require_tqdm
     from ..sweep.study import split_settings, sweep
+    require_tqdm(args.progress)          # before the model is built or --out made
     settings = parse_settings(args.set)
     try:
         design = _design(args)
         levels = _levels(args.level)
         labels = _label_options(args.label)
-        split = split_settings(args.model, settings)
-        if not args.metric and not args.keep:
-            raise DesignError("no --metric (or --keep) given; e.g. --metric final:NAME")
-        executor = args.scheduler
-        if executor is not None and args.jobs is not None:
-            raise DesignError("--scheduler and --jobs exclude each other")
-        result = sweep(args.model, design, metrics=args.metric, keep=args.keep,
-                       executor=executor, jobs=args.jobs, out=args.out, resume=args.resume,
-                       batch=False if args.no_batch else "auto", progress=args.progress,
-                       max_points=args.max_points, labels=labels, **split)
+        # A cold build of the model (here, or in sweep(): the driver builds
+        # every option combination before any point runs) reports its stages.
+        with build_stages(f"bondgraph sweep {args.model}", args.progress):
+            split = split_settings(args.model, settings)
+            if not args.metric and not args.keep:
+                raise DesignError("no --metric (or --keep) given; e.g. --metric final:NAME")
+            executor = args.scheduler
+            if executor is not None and args.jobs is not None:
+                raise DesignError("--scheduler and --jobs exclude each other")
+            result = sweep(args.model, design, metrics=args.metric, keep=args.keep,
+                           executor=executor, jobs=args.jobs, out=args.out,
+                           resume=args.resume, batch=False if args.no_batch else "auto",
+                           progress=args.progress, max_points=args.max_points,
+                           labels=labels, **split)
     except DesignError as exc:
         raise _usage(exc) from None
     except Terminated:
