@@ -14,9 +14,9 @@ import sys
 import numpy as np
 
 from .drillstring import build, load, simulate_case, source_hash
+from .report import case_main, modal_rms, save_figure, spin_speeds, twist_field, write_csv
 from .report import default_out as _default_out
 from .variables import DRILLSTRING as _VARIABLES
-from .report import case_main, modal_rms, save_figure, spin_speeds, twist_field, write_csv
 
 __all__ = ["build", "load", "run", "main", "source_hash"]
 

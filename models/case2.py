@@ -22,9 +22,9 @@ from bondgraph.simulate import simulate
 
 from .case1 import METHODS
 from .drillstring import build, load, source_hash
+from .report import case_main, lateral_tip, save_figure, spin_speeds, twist_field, write_csv
 from .report import default_out as _default_out
 from .variables import DRILLSTRING as _VARIABLES
-from .report import case_main, lateral_tip, save_figure, spin_speeds, twist_field, write_csv
 
 __all__ = ["build", "run", "main", "SETPOINTS", "source_hash", "ritz_twist"]
 

@@ -19,9 +19,9 @@ import numpy as np
 
 from .case1 import METHODS
 from .drillstring import build, simulate_case, source_hash
+from .report import case_main, lateral_tip, save_figure, spin_speeds, write_csv
 from .report import default_out as _default_out
 from .variables import DRILLSTRING as _VARIABLES
-from .report import case_main, lateral_tip, save_figure, spin_speeds, write_csv
 
 __all__ = ["build", "run", "main", "MODELS", "CASE3_OPTIONS", "source_hash", "elastic_deflection"]
 

@@ -2,6 +2,8 @@
 fields, speeds along the string, and CSV/PNG writing through the library's
 atomic writers."""
 
+import os
+
 import numpy as np
 
 from bondgraph_components.drillstring.modes import sine_shapes
@@ -22,7 +24,6 @@ def default_out(case, cross_section="ring"):
         ``"case1"``, ...
     cross_section : {"ring", "paper"} or float
     """
-    import os
     if cross_section in (None, "ring"):
         return os.path.join("out", case)
     tag = cross_section if isinstance(cross_section, str) else f"e{float(cross_section):g}"
