@@ -27,7 +27,7 @@ from bondgraph_models import drilling  # noqa: E402
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=" ".join(__doc__.split("\n\n")[0].split()))
     parser.add_argument("--out", default=os.path.join("out", "drilling_reflection"),
                         help="output directory (default out/drilling_reflection)")
     parser.add_argument("--tuned", action="store_true",
