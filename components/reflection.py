@@ -171,8 +171,11 @@ def plot_reflection(controllers: dict, layout, path: str | None = None, I_td: fl
     if path is not None:
         matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from .controllers import fundamental_frequency
-    w0 = fundamental_frequency(layout)
+    # The first torsional root (what controllers.fundamental_frequency gives;
+    # read here from the reference, which the controllers build on).
+    from .drillstring.layout import as_layout
+    from .drillstring.reference import torsional_frequencies
+    w0 = float(torsional_frequencies(as_layout(layout), 1)[0])
     w = np.logspace(math.log10(w0 / 30), math.log10(30 * w0), 200) if omega is None \
         else _frequencies(omega)
     fig, ax = plt.subplots(figsize=(6.5, 4), layout="constrained")

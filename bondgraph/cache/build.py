@@ -235,7 +235,7 @@ def cached_build(factory, options=None, *, sources=(), backend="auto", payload=N
                                 "options"))
 
     def build_payload():
-        from ..progress import stage
+        from ..build_stages import stage
         t = time.perf_counter()
         stage("graph")
         graph = factory(**options)
@@ -281,7 +281,7 @@ def cached_build(factory, options=None, *, sources=(), backend="auto", payload=N
                 kw.setdefault("structure_key", digest("cached_build.numeric", key))
         num = numeric_model(eqs, backend=backend, **kw)
     times["numeric"] = time.perf_counter() - t1
-    from ..progress import stage
+    from ..build_stages import stage
     stage(None)                 # the build is complete: its stages' times
     build_info = getattr(num, "build", None)
     return CachedBuild(equations=eqs, numeric=num, payload=stored_payload, graph=graph,

@@ -103,7 +103,7 @@ def build_library(eqs, cflags=DEFAULT_CFLAGS, use_cache=True, cache_root=None,
             return SimpleNamespace(path=path, source=source, from_cache=True, key=key,
                                    build_time=0.0, use_cache=True, cache_root=cache_root,
                                    image=image, identity=meta["library_hmac"])
-    from ..progress import stage
+    from ..build_stages import stage
     from .ccode import c_source            # SymPy: only when a library is generated
     start = time.perf_counter()
     loops, loops_key, loops_object = _loops_object(cc, cflags, use_cache, cache_root)
