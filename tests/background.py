@@ -43,6 +43,16 @@ def job(name, module, argv, env=None, cwd=None, timeout=900):
     _JOBS[name] = (module, list(argv), env, cwd, timeout)
 
 
+def share_session_cache():
+    """Let the jobs use the session's model cache (and key) from now on: under
+    pytest-xdist a job runs in place, when its result is asked for, and by
+    then the session's tests have built most of what it loads (a warm
+    cache, as a user's)."""
+    for k in SHARED_CACHE:
+        if os.environ.get(k):
+            SHARED_CACHE[k] = os.environ[k]
+
+
 def _run(name):
     _, argv, env, cwd, timeout = _JOBS[name]
     # One model cache and signing key for every job (they run one after the

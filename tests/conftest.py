@@ -38,6 +38,8 @@ def _private_cache(tmp_path_factory):
                 "BONDGRAPH_CACHE_KEY": str(base / "cache.key")}
     old = {k: os.environ.get(k) for k in settings}
     os.environ.update(settings)
+    if _worker() is not None:
+        background.share_session_cache()
     yield root
     for k, v in old.items():
         if v is None:
