@@ -15,6 +15,12 @@ import os
 import sys
 
 import pytest
+from hypothesis import settings
+
+# Property tests draw the same examples on every run and machine (a failure
+# is found again; the time of a run does not depend on the draw).
+settings.register_profile("bondgraph", derandomize=True)
+settings.load_profile("bondgraph")
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import background  # noqa: E402

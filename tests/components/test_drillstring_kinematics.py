@@ -24,8 +24,15 @@ def energy(cross_section="ring", rotation="exact", counts=COUNTS, quad_nodes=Non
     return _CACHE[key]
 
 
+_MASS = {}
+
+
 def mass_function(e):
-    return sp.lambdify([e.q], e.mass_matrix, "numpy")
+    # The energies are cached (energy()); so are their mass functions: an
+    # 18-DOF lambdify costs seconds and several tests read the same one.
+    if id(e) not in _MASS:
+        _MASS[id(e)] = (e, sp.lambdify([e.q], e.mass_matrix, "numpy"))
+    return _MASS[id(e)][1]
 
 
 def random_q(rng, counts=COUNTS, twist=1.0):

@@ -100,7 +100,9 @@ def ends_by_element(bonds):
     return ends
 
 
-SETTINGS = settings(max_examples=40, deadline=None,
+# Derandomised: the same 40 graphs on every run and machine (their symbolic
+# checks cost 1 to 10 s depending on the draw), found again when one fails.
+SETTINGS = settings(max_examples=40, deadline=None, derandomize=True,
                     suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
 
 
