@@ -35,6 +35,7 @@ checked (:mod:`bondgraph.cache.library`), so that a cache file truncated or
 replaced later cannot touch a process that has it loaded.
 """
 
+import contextlib
 import hashlib
 import json
 import os
@@ -50,7 +51,7 @@ from .trust import (CacheWarning, ensure_private_dir, read_trusted, sign_entry,
 
 __all__ = ["cache_dir", "CacheWarning", "equations_key", "graph_key", "digest",
            "cached_model", "load_entry", "store_entry", "load_library_entry",
-           "store_library_entry", "library_tag"]
+           "store_library_entry", "library_tag", "building"]
 
 #: Version of the cache layout; bump to invalidate every entry.
 #: 2: HMAC-SHA256 tags under the user's key instead of plain SHA-256.
@@ -161,6 +162,34 @@ def _folder(root, *parts):
         if problem is not None:
             raise CacheError(f"the model cache folder {path} {problem}")
     return path
+
+
+@contextlib.contextmanager
+def building(key, root=None, folder="equations"):
+    """Hold the build of cache entry ``key`` (a string key, in ``folder``)
+    against other processes: one builds, the others wait and then load what
+    it stored (two workers of a sweep, two test workers, two terminals that
+    start the same model). An exclusive :func:`fcntl.flock` on a lock file
+    in the cache's ``locks`` folder, released by the kernel if the holder
+    dies; where
+    there is no flock, or the cache cannot be written, nothing is held (each
+    process builds, as before).
+    """
+    try:
+        import fcntl
+        fd = os.open(_folder(root, "locks") / f"{folder}-{key}.lock",
+                     os.O_RDWR | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0), 0o600)
+    except (ImportError, OSError, CacheError):
+        yield
+        return
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX)
+        except OSError:
+            pass
+        yield
+    finally:
+        os.close(fd)            # closing releases the lock
 
 
 def _atomic_write(path, data):
@@ -386,15 +415,22 @@ def cached_model(key_parts, build_fn, root=None, use_cache=True):
     >>> eqs = cached_model(("torsional_chain", 50), lambda: derive_equations(
     ...     torsional_chain(50)))                                  # doctest: +SKIP
     """
-    if use_cache:
-        hit, value = load_entry(key_parts, root)
-        if hit:
-            cached_model.last_hit = True
-            return value
-    value = build_fn()
-    cached_model.last_hit = False
-    if use_cache:
-        store_entry(key_parts, value, root)
+    if not use_cache:
+        cached_model.last_hit = False
+        return build_fn()
+    hit, value = load_entry(key_parts, root)
+    if not hit:
+        try:
+            key = _entry_paths(key_parts, root)[0]
+        except (OSError, CacheError):
+            key = None
+        with building(key, root) if key else contextlib.nullcontext():
+            # Another process may have built it while this one waited.
+            hit, value = load_entry(key_parts, root)
+            if not hit:
+                value = build_fn()
+                store_entry(key_parts, value, root)
+    cached_model.last_hit = hit
     return value
 
 

@@ -98,11 +98,23 @@ def build_library(eqs, cflags=DEFAULT_CFLAGS, use_cache=True, cache_root=None,
                         {"jacobian": jacobian, "mass_solve": mass_solve})
     if use_cache:
         hit = _cache.load_library_entry(key, cache_root)
-        if hit is not None:
-            path, source, meta, image = hit
-            return SimpleNamespace(path=path, source=source, from_cache=True, key=key,
-                                   build_time=0.0, use_cache=True, cache_root=cache_root,
-                                   image=image, identity=meta["library_hmac"])
+        if hit is None:
+            # One process compiles a library; another that wants it waits and
+            # loads it (_cache.building).
+            with _cache.building(key, cache_root, "compiled"):
+                hit = _cache.load_library_entry(key, cache_root)
+                if hit is None:
+                    return _build_library(eqs, cflags, use_cache, cache_root, jacobian,
+                                          mass_solve, cc, key)
+        path, source, meta, image = hit
+        return SimpleNamespace(path=path, source=source, from_cache=True, key=key,
+                               build_time=0.0, use_cache=True, cache_root=cache_root,
+                               image=image, identity=meta["library_hmac"])
+    return _build_library(eqs, cflags, use_cache, cache_root, jacobian, mass_solve, cc, key)
+
+
+def _build_library(eqs, cflags, use_cache, cache_root, jacobian, mass_solve, cc, key):
+    from ..version import __version__
     from ..build_stages import stage
     from .ccode import c_source            # SymPy: only when a library is generated
     start = time.perf_counter()

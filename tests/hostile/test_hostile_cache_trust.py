@@ -260,6 +260,9 @@ def test_concurrent_builds_of_one_model_agree(private_cache):
     procs = [python(BUILD) for _ in range(2)]
     outs = [p.communicate(timeout=120) for p in procs]
     assert [p.returncode for p in procs] == [0, 0], [o[1][-500:] for o in outs]
+    # One compiled it; the other waited for it (cache.store.building) and
+    # loaded it.
+    assert sorted(o[0].split()[-1] for o in outs) == ["False", "True"], outs
     model = compiled_model(derive_equations(msd()))
     assert model.build.from_cache
     [entry] = (private_cache / "compiled").iterdir()
