@@ -1,4 +1,4 @@
-"""Benchmark: the drilling model along a deviated hole (``along_hole``, note D8 of
+"""Benchmark: the drilling model along a deviated hole (``along_hole``, note W6 of
 docs/physics.md) against the default vertical well, on the C loop.
 
 The deviated example is the default string (2620 m: drill pipe, heavy-weight

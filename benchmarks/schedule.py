@@ -1,5 +1,5 @@
 """Benchmark: the cost of an operating sequence (the drilling option
-``schedule``, note D9 of docs/physics.md) on the C loop.
+``schedule``, note D8 of docs/physics.md) on the C loop.
 
 t_rt = wall time / simulated time of the default well (60 s, stiff PI, C RK45
 loop, rtol 1e-6, atol 1e-8; the minimum over ``--repeat`` runs), each row

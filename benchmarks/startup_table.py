@@ -1,5 +1,5 @@
 """The start-up of each top-drive controller, from rest on bottom and with the
-standard operating sequence (note D9 of docs/physics.md, the start-up table).
+standard operating sequence (note D8 of docs/physics.md, the start-up table).
 
 For each controller (the three of the drilling option ``controller`` and the
 two tuned for the stability margin, :func:`bondgraph_models.tuning.tune_for_margin`)

@@ -1,5 +1,5 @@
 """Coulomb friction of the hole's wall along the whole string (docs/physics.md,
-note D8).
+note W6).
 
 A string lying on the wall of a deviated hole presses on it with the static
 side force ``N(z)`` per length of the soft-string solution

@@ -1,5 +1,5 @@
 """The bit's speed from surface data: a Kalman filter and smoother on a lumped
-torsional model of the string (note D10 of docs/physics.md).
+torsional model of the string (note D9 of docs/physics.md).
 
 What a rig records at the surface, the top drive's speed ``w_t(t)`` and its
 motor torque ``T_m(t)``, is enough to reconstruct the speed along the string
@@ -334,7 +334,7 @@ def estimate_bit_speed(t, speed, torque, layout, I_td: float = 90.0, elements: i
     bit_walk : float, optional
         The bit torque's random-walk intensity [N m/sqrt(s)]; default a
         tenth of the mean absolute torque per sqrt(s) (chosen on simulated runs:
-        note D10 of docs/physics.md; larger follows the bit's stick-slip steps
+        note D9 of docs/physics.md; larger follows the bit's stick-slip steps
         sooner and lets more noise through in steady drilling).
     window : float
         The share of the record at its end the statistics are taken over.

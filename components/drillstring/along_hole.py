@@ -1,5 +1,5 @@
 """The drill string along a deviated hole: the static soft-string state the
-dynamics move about (docs/physics.md, note D8).
+dynamics move about (docs/physics.md, note W6).
 
 The string's axial coordinate ``z`` is read as the measured depth (MD) along
 the well path from the string's top (0) to the bit (``L``). What the path
@@ -28,7 +28,7 @@ product of two linear functions is quadratic).
 The transverse part of gravity and the tension in the bends do not enter the
 lateral equations as forces: at the reference they are balanced by the wall's
 static reaction ``N``; to second order they leave the support ``N / r_c``
-(note D8 says why, and what that leaves out).
+(note W6 says why, and what that leaves out).
 """
 
 from __future__ import annotations

@@ -117,7 +117,7 @@ class DrillString(BondGraph):
     bit_stiffness : float
         The rock's axial stiffness [N/m] at the bit in the axial shapes.
     along_hole : AlongHole or dict, optional
-        The deviated hole the string follows (note D8): ``z`` is the measured
+        The deviated hole the string follows (note W6): ``z`` is the measured
         depth, gravity acts along the path; None (default): vertical.
     """
 
@@ -147,7 +147,7 @@ class DrillString(BondGraph):
 
     @property
     def along_hole(self):
-        """The deviated hole the string follows (note D8), or None."""
+        """The deviated hole the string follows (note W6), or None."""
         return self.energy.along_hole
 
     @property

@@ -281,7 +281,7 @@ class BeamModes:
               + np.einsum("ieg,jeg,eg->eij", H[1], H[1], wl * T))
         if self.along_hole is not None and self.along_hole.supports:
             # The wall's support of a string pressed on it, N / r_c per length
-            # (an elastic foundation; note D8).
+            # (an elastic foundation; note W6).
             kf = self.along_hole.support_per_length(lay, a[:, None] + x[None, :] * le[:, None])
             ke = ke + np.einsum("ieg,jeg,eg->eij", H[0], H[0], wl * kf)
         ndof = 2 * len(z)
@@ -398,7 +398,7 @@ def critical_load(layout, supports=(), elements: int = 1200, along_hole=None) ->
         About this many elements before the grading.
     along_hole : AlongHole, optional
         A deviated hole: the tension of the axial component of the weight,
-        and with a hole diameter the wall's support ``N / r_c`` (note D8): a
+        and with a hole diameter the wall's support ``N / r_c`` (note W6): a
         long string in a straight inclined hole then buckles at Dawson and
         Paslay's ``2 sqrt(EI w sin i / r_c)``.
     """

@@ -23,7 +23,7 @@ straight may in truth have buckled: a weight on bit above the continuous
 critical load is refused by name (:class:`BucklingError`), as is a model
 whose own lateral stiffness is not positive at the equilibrium.
 
-Along a deviated hole (note D8) ``W_below`` is the component of the weight
+Along a deviated hole (note W6) ``W_below`` is the component of the weight
 along the path, ``int_z^L w cos i + W_bha cos i(L)``, and the hook carries
 ``W_a - WOB`` with ``W_a`` that component of the whole string's weight: the
 friction-free static state, which a rotating string approaches (its wall
@@ -71,7 +71,7 @@ class AxialLoads:
     neutral_section : str
         The section holding the neutral point.
     along_hole : AlongHole or None
-        The deviated hole (note D8): ``buoyed_weight`` is then the component
+        The deviated hole (note W6): ``buoyed_weight`` is then the component
         along the path.
     """
     wob: float
@@ -108,7 +108,7 @@ class AxialLoads:
 
 def axial_loads(layout: StringLayout, wob: float, along_hole=None) -> AxialLoads:
     """Hook load and neutral point of ``layout`` with ``wob`` [N] on the bit,
-    in a vertical hole or along ``along_hole`` (note D8: the neutral point is
+    in a vertical hole or along ``along_hole`` (note W6: the neutral point is
     then the shallowest depth where the axial tension vanishes).
 
     Raises

@@ -69,7 +69,7 @@ model stays Hamiltonian: the foreshortening is part of the potential and of
 the point maps, not of the kinetic energy (its axial velocity is second order
 in the deflection).
 
-Along a deviated hole (``along_hole``, note D8): ``z`` is the measured depth
+Along a deviated hole (``along_hole``, note W6): ``z`` is the measured depth
 along the path and gravity acts on the axial motion with its component along
 the path, ``w(s) cos i(s)`` (and ``W_b cos i(1)`` at the bit), in ``V_g`` and
 so in ``W_below`` of ``K_g``::
@@ -150,7 +150,7 @@ class StringEnergy:
         The Hessian of the gravity potential's foreshortening part: the
         lateral stiffness from the weight below each point [N/m]; zero without
         foreshortening. Along a hole with a diameter it includes the wall's
-        support ``K_w = L int (N / r_c) N N^T ds`` (note D8).
+        support ``K_w = L int (N / r_c) N N^T ds`` (note W6).
     strain_energy : sympy.Expr
         ``V_strain = 1/2 q^T K q`` [J].
     shapes : {"clamped-free", "layout"}
@@ -164,7 +164,7 @@ class StringEnergy:
     gravity_potential : sympy.Expr
         ``V_g(q)`` [J], zero at ``z = q_z = 0`` (with the foreshortening term).
     along_hole : AlongHole or None
-        The deviated hole the string follows (note D8); None: vertical.
+        The deviated hole the string follows (note W6); None: vertical.
     """
 
     section: object
@@ -443,7 +443,7 @@ def _stiffness(basis: ModalBasis, counts, layout: StringLayout, foreshortening: 
         Kg[np.ix_(iy, iy)] = kg[:n_y, :n_y]
     if along_hole is not None and along_hole.supports and max(n_x, n_y):
         # The wall's support of the string pressed on it, K_w = L int k_w N N^T
-        # with k_w = N / r_c (note D8): the second-order part of the side
+        # with k_w = N / r_c (note W6): the second-order part of the side
         # force about the contact line, as K_g is of the weight.
         kw = L * basis.weighted(along_hole.support_per_length(layout, basis.s * L),
                                 basis.N[0], basis.N[0])
@@ -517,7 +517,7 @@ def string_energy(section: PipeSection | StringLayout | None = None, n_x: int = 
         An axial spring [N/m] at the bit in that eigenproblem (the rock under
         the bit); default 0.
     along_hole : AlongHole or dict, optional
-        The deviated hole the string follows (note D8,
+        The deviated hole the string follows (note W6,
         :mod:`~bondgraph_components.drillstring.along_hole`): gravity along
         the path on the axial motion and in the tension, and with its hole
         diameter the wall's lateral support. None (default): a vertical hole.
@@ -622,7 +622,7 @@ def string_energy(section: PipeSection | StringLayout | None = None, n_x: int = 
         total = L * basis.total(w) + layout.bha_buoyed_weight
         f_z = L * basis.sine_mean(w, n_z) + layout.bha_buoyed_weight * basis.Z_tip
     else:
-        # The component along the path (note D8); the rigid z's share exact on
+        # The component along the path (note W6); the rigid z's share exact on
         # the path's pieces, so that the hook's value balances it to rounding.
         total = along_hole.axial_buoyed_weight(layout)
         w_a = along_hole.axial_weight_per_length(layout, basis.s * L)

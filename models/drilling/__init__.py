@@ -31,12 +31,12 @@ note D3 of docs/physics.md; ``"clamped-free"`` with ``lateral_supports="none"``)
 ``along_hole`` (None: a vertical well; or the path over measured depth, a dict
 of arrays ``md``, ``inclination``, ``side_force``, ``friction`` and optionally
 ``hole_diameter``, e.g. ``from_torque_drag(...).as_option()``: gravity along the
-path, the wall's support and its friction along the string, note D8),
+path, the wall's support and its friction along the string, note W6),
 ``along_hole_cells`` (the friction cells, 40),
 ``schedule`` (an operating sequence: the set-point, weight on bit, hook load
 or block speed against time and the bit's clearance off bottom at the start,
 a dict or a :class:`Schedule`; None: the set-point and WOB constant, the bit
-on bottom; :mod:`bondgraph_models.drilling.schedule`, note D9),
+on bottom; :mod:`bondgraph_models.drilling.schedule`, note D8),
 and the rest of :data:`DEFAULTS`. The set-point, weight on bit and the bit
 and wall friction coefficients are parameters of the built model
 (:data:`TUNABLE`): a parameter study changes them without a rebuild.

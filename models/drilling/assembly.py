@@ -11,7 +11,7 @@ from .options import (_options, _stations, axial_bit_stiffness, bit_radius, late
                       layout_for, rpm_to_rad_s)
 from .schedule import LINE_DAMPING, LINE_STIFFNESS, structure
 
-#: The inputs of a scheduled model (note D9): the set-point [rad/s], the hook
+#: The inputs of a scheduled model (note D8): the set-point [rad/s], the hook
 #: force [N] (up) and the block's speed [m/s] (down); and the parameter of the
 #: RGD law's rock surface before the start [m below the bit].
 SETPOINT_INPUT, HOOK_INPUT, FEED_INPUT = "omega_sp", "hook_load", "block_speed"
@@ -39,7 +39,7 @@ def build(**options):
         raise ParameterError(f"drilling: controller={o['controller']!r}; expected one of "
                              f"{list(CONTROLLERS)} or a controller object")
     layout = layout_for(o)
-    # Along a deviated hole (note D8) z is the measured depth and the hook
+    # Along a deviated hole (note W6) z is the measured depth and the hook
     # carries the weight's component along the path less the weight on bit.
     along = as_along_hole(o["along_hole"])
     if along is not None:

@@ -491,7 +491,7 @@ def run(out_dir="out/drilling", t_end=None, backend="auto", well=None,
                                       out_dir=td["out_dir"])
     if o.get("along_hole") is not None:
         # The wall's friction along the string, over the run's second half
-        # (note D8): its torque on the rotation, its force on the axial motion.
+        # (note W6): its torque on the rotation, its force on the axial motion.
         # A hole without friction has no such field: nothing to report but 0.
         names = ["e_string.hole_friction.theta", "e_string.hole_friction.z"]
         fr = result.evaluate(names) if eq["friction_capacity"] > 0 else \

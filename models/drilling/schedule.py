@@ -1,6 +1,6 @@
 """Operating sequences of the drilling model: the option ``schedule``, its
 checks and canonical form, the :class:`Schedule` builder with the usual
-sequences, and the input tables a scheduled model runs on (note D9 of
+sequences, and the input tables a scheduled model runs on (note D8 of
 docs/physics.md).
 
 A schedule is a dict (what ``--set schedule=JSON`` and a well file give)::
@@ -265,7 +265,7 @@ class Schedule:
         weight on it; at ``t_spin`` the auto-driller starts to ramp the weight
         on bit from 0 to ``wob`` over ``ramp``, and holds both after. Under the
         auto-driller's force control the string falls under the weight it is
-        asked to put on the bit until it tags bottom (note D9: the tagging
+        asked to put on the bit until it tags bottom (note D8: the tagging
         speed grows with the clearance and falls with the ramp's length).
 
         Parameters

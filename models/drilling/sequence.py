@@ -1,4 +1,4 @@
-"""The response of a drilling run to its operating sequence (note D9 of
+"""The response of a drilling run to its operating sequence (note D8 of
 docs/physics.md): the events (tagging bottom, the first weight on the bit, the
 stall and the break-free of the bit), the response over each phase of the
 schedule, and the figure of the schedule above the response."""

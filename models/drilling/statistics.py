@@ -135,7 +135,7 @@ def verdict(stats: dict) -> str:
     severity is no stick-slip), ``"stuck"`` (stuck all the window),
     ``"stick-slip limit cycle"`` (the bit stops in the window), ``"torsional
     oscillation"`` (a period, severity above 0.05, no stop) or ``"steady"``,
-    as the operating sequences' verdict (note D9 of docs/physics.md).
+    as the operating sequences' verdict (note D8 of docs/physics.md).
 
     Parameters
     ----------

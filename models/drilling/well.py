@@ -68,7 +68,7 @@ VERTICAL = 1.745e-4
 
 
 def along_hole_of(well: Well, wob: float | None = None) -> dict | None:
-    """The drilling case's ``along_hole`` option of ``well`` (note D8): the
+    """The drilling case's ``along_hole`` option of ``well`` (note W6): the
     soft-string state of drilling on bottom at ``wob`` (default the well's)
     along its trajectory; None for a vertical well (the vertical model).
 

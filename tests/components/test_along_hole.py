@@ -1,4 +1,4 @@
-"""The drill string along a deviated hole (note D8 of docs/physics.md): gravity
+"""The drill string along a deviated hole (note W6 of docs/physics.md): gravity
 along the path, the wall's support of the string pressed on it, and Coulomb
 friction along the whole string, against hand formulas (soft-string torque
 and drag of a straight inclined hole, Dawson and Paslay's buckling load), the

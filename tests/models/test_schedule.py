@@ -1,4 +1,4 @@
-"""Operating sequences of the drilling model (the option ``schedule``, note D9
+"""Operating sequences of the drilling model (the option ``schedule``, note D8
 of docs/physics.md): the schedule's checks and builders, and runs checked
 against what can be derived by hand: a constant schedule is the run without
 one, a rigid spin-up off bottom takes the torque of its inertia and the

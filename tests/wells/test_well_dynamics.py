@@ -1,5 +1,5 @@
 """A well file's trajectory reaches the dynamics: the drilling case's
-``along_hole`` is the soft-string state of drilling on bottom (note D8), and
+``along_hole`` is the soft-string state of drilling on bottom (note W6), and
 a run on a well file carries the torque and drag in its summary."""
 
 import json
