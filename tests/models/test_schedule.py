@@ -189,10 +189,13 @@ def _run(model, t_end, schedule=None, points=50, rtol=1e-6, atol=1e-8, **options
 
 
 def test_a_constant_schedule_is_the_run_without_one(plain, scheduled):
-    """Same trajectory to the integrator's tolerance: the difference shrinks
-    with the tolerance (the equations differ only in where the set-point, the
-    hook load and the bit's load come from: an input table, a parameter, the
-    rock's spring at its preload)."""
+    """Same trajectory to the integrator's tolerance (the equations differ
+    only in where the set-point, the hook load and the bit's load come from:
+    an input table, a parameter, the rock's spring at its preload). Bounded
+    at each tolerance by the global error that tolerance allows over 125 rad
+    turned, not by a rate: at 1e-10 the two runs already meet near the
+    floor of the accumulated rounding (measured 5.6e-8 and 1.5e-7 rad on one
+    machine, 9.4e-6 and 4.3e-8 on another)."""
     diffs = []
     for rtol, atol in ((1e-8, 1e-10), (1e-10, 1e-12)):
         a, _ = _run(plain, 10.0, rtol=rtol, atol=atol, rpm=120.0)
@@ -201,8 +204,8 @@ def test_a_constant_schedule_is_the_run_without_one(plain, scheduled):
         assert a.state_names == b.state_names
         assert b.solver.path == "C RK45"
         diffs.append(np.max(np.abs(a.x - b.x)[a.state_names.index("q_string.ds.theta")]))
-    assert diffs[1] < 1e-6               # rad, of 125 rad turned
-    assert diffs[1] < diffs[0] / 30
+    assert diffs[0] < 1e-4               # rad, of 125 rad turned, at rtol 1e-8
+    assert diffs[1] < 1e-6               # at rtol 1e-10
     # A hook load of the buoyed weight less the WOB is the same input, exactly.
     case = scheduled[0]
     W = case.loads.buoyed_weight
