@@ -20,7 +20,7 @@ from .exceptions import ParameterError
 from .language.atoms import Input, Signal
 from .checks import is_number
 
-__all__ = ["t", "Input", "Signal", "inputs", "as_parameter", "as_expression"]
+__all__ = ["t", "Input", "Signal", "inputs", "as_parameter", "as_expression", "substitute"]
 
 #: Time.
 t = sympy.Symbol("t")
@@ -129,3 +129,48 @@ def as_expression(value: sympy.Basic | float | str, where: str) -> sympy.Basic:
             raise ParameterError(str(exc)) from None
     raise ParameterError(f"{where}: got {value!r:.60} ({type(value).__name__}); expected a "
                          f"SymPy expression, a number or an expression as text")
+
+
+def substitute(expr: sympy.Basic, mapping: dict, unevaluated: tuple = (sympy.Max, sympy.Min),
+               memo: dict | None = None) -> sympy.Basic:
+    """``expr.xreplace(mapping)``, sharing the rebuilt subtrees and rebuilding
+    the nodes of the classes ``unevaluated`` without evaluation.
+
+    Their constructors simplify the arguments (Max and Min compare every
+    pair: SymPy's ``_find_localzeros``); the arguments were compared when the
+    node was first built, and a substitution of symbols finds nothing there
+    a number would not show (it took 49 of the RGD drilling model's 70 s of
+    profiled derivation).
+
+    Parameters
+    ----------
+    expr : sympy.Basic
+    mapping : dict
+        What replaces what (as for ``xreplace``).
+    unevaluated : tuple of type
+        The node classes rebuilt with ``evaluate=False``.
+    memo : dict, optional
+        Subtrees already rebuilt (shared between calls with one mapping).
+    """
+    memo = {} if memo is None else memo
+
+    def walk(e):
+        found = memo.get(e)
+        if found is not None:
+            return found
+        if e in mapping:
+            out = mapping[e]
+        elif not e.args:
+            out = e
+        else:
+            args = tuple(walk(a) for a in e.args)
+            if all(a is b for a, b in zip(args, e.args)):
+                out = e
+            elif isinstance(e, unevaluated):
+                out = e.func(*args, evaluate=False)
+            else:
+                out = e.func(*args)
+        memo[e] = out
+        return out
+
+    return walk(expr)

@@ -15,7 +15,7 @@ import numpy as np
 
 from .drillstring import build, load, simulate_case, source_hash
 from .report import case_main, modal_rms, save_figure, spin_speeds, twist_field, write_csv
-from .report import default_out as _default_out
+from .report import default_out_of as _default_out_of
 from .variables import DRILLSTRING as _VARIABLES
 
 __all__ = ["build", "load", "run", "main", "source_hash"]
@@ -39,17 +39,8 @@ JACOBIANS = {"paper": "analytic"}
 VARIABLES = _VARIABLES
 
 
-def default_out(cross_section="ring", **options):
-    """The folder ``run`` and ``bondgraph run case1`` write to when none is given
-    (bondgraph.cases: default_out): one per cross-section.
-
-    Parameters
-    ----------
-    cross_section : {"ring", "paper"} or float
-    **options
-        The other options (they share the folder).
-    """
-    return _default_out("case1", cross_section)
+#: The folder ``run`` writes to when none is given, one per cross-section.
+default_out = _default_out_of("case1")
 
 
 def run(out_dir=None, t_end=20.0, cross_section="ring", method=None, backend="auto",

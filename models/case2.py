@@ -23,7 +23,7 @@ from bondgraph.simulate import simulate
 from .case1 import METHODS
 from .drillstring import build, load, source_hash
 from .report import case_main, lateral_tip, save_figure, spin_speeds, twist_field, write_csv
-from .report import default_out as _default_out
+from .report import default_out_of as _default_out_of
 from .variables import DRILLSTRING as _VARIABLES
 
 __all__ = ["build", "run", "main", "SETPOINTS", "source_hash", "ritz_twist"]
@@ -78,17 +78,8 @@ def drive_torque(result, model, top_speed):
 VARIABLES = _VARIABLES
 
 
-def default_out(cross_section="ring", **options):
-    """The folder ``run`` and ``bondgraph run case2`` write to when none is given
-    (bondgraph.cases: default_out): one per cross-section.
-
-    Parameters
-    ----------
-    cross_section : {"ring", "paper"} or float
-    **options
-        The other options (they share the folder).
-    """
-    return _default_out("case2", cross_section)
+#: The folder ``run`` writes to when none is given, one per cross-section.
+default_out = _default_out_of("case2")
 
 
 def run(out_dir=None, t_end=20.0, cross_section="ring", method=None, backend="auto",

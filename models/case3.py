@@ -20,7 +20,7 @@ import numpy as np
 from .case1 import METHODS
 from .drillstring import build, simulate_case, source_hash
 from .report import case_main, lateral_tip, save_figure, spin_speeds, write_csv
-from .report import default_out as _default_out
+from .report import default_out_of as _default_out_of
 from .variables import DRILLSTRING as _VARIABLES
 
 __all__ = ["build", "run", "main", "MODELS", "CASE3_OPTIONS", "source_hash", "elastic_deflection"]
@@ -35,17 +35,8 @@ CASE3_OPTIONS = dict(K_factor=10.0, I_td=80.0, bottom_damping=80.0, setpoint=5.0
 VARIABLES = _VARIABLES
 
 
-def default_out(cross_section="ring", **options):
-    """The folder ``run`` and ``bondgraph run case3`` write to when none is given
-    (bondgraph.cases: default_out): one per cross-section.
-
-    Parameters
-    ----------
-    cross_section : {"ring", "paper"} or float
-    **options
-        The other options (they share the folder).
-    """
-    return _default_out("case3", cross_section)
+#: The folder ``run`` writes to when none is given, one per cross-section.
+default_out = _default_out_of("case3")
 
 
 def run(out_dir=None, t_end=5.0, cross_section="ring", method=None, backend="auto",

@@ -9,7 +9,7 @@ import numpy as np
 from bondgraph_components.drillstring.modes import sine_shapes
 
 __all__ = ["case_main", "coordinate_names", "modal_rms", "twist_field", "spin_speeds", "write_csv",
-           "save_figure", "lateral_tip", "default_out"]
+           "save_figure", "lateral_tip", "default_out", "default_out_of"]
 
 
 def default_out(case, cross_section="ring"):
@@ -28,6 +28,18 @@ def default_out(case, cross_section="ring"):
         return os.path.join("out", case)
     tag = cross_section if isinstance(cross_section, str) else f"e{float(cross_section):g}"
     return os.path.join("out", f"{case}-{tag}")
+
+
+def default_out_of(case):
+    """A case module's ``default_out`` (bondgraph.cases: default_out): the
+    folder of :func:`default_out` for ``case``, one per cross-section."""
+    def folder(cross_section="ring", **options):
+        return default_out(case, cross_section)
+    folder.__name__ = folder.__qualname__ = "default_out"
+    folder.__doc__ = (f"The folder ``run`` and ``bondgraph run {case}`` write to when none "
+                      f"is given: one per cross-section (:func:`bondgraph_models.report."
+                      f"default_out`); the other options share it.")
+    return folder
 
 
 def coordinate_names(eqs):

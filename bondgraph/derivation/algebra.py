@@ -5,6 +5,7 @@ from __future__ import annotations
 import sympy
 
 from ..exceptions import UnresolvableError
+from ..symbols import substitute
 
 __all__ = ["replace", "solve_linear", "sub"]
 
@@ -26,39 +27,12 @@ def sub(expr, values):
 
 def replace(expr, table):
     """``expr.xreplace(table)``, except that the Min and Max it rebuilds stay
-    unevaluated.
-
-    Their arguments were compared when they were first built; evaluating
-    them again after a substitution repeats SymPy's pairwise comparisons of
-    the arguments (``_find_localzeros``), which took 49 of the RGD drilling
-    model's 70 s of derivation, to find nothing a number would not show.
-    """
+    unevaluated (:func:`bondgraph.symbols.substitute`)."""
     if not isinstance(expr, sympy.Basic):
         if isinstance(expr, sympy.MatrixBase):
-            return expr.applyfunc(lambda e: replace(e, table))
+            return expr.applyfunc(lambda e: substitute(e, table))
         return expr.xreplace(table)
-    memo = {}
-
-    def walk(e):
-        found = memo.get(e)
-        if found is not None:
-            return found
-        if e in table:
-            out = table[e]
-        elif not e.args:
-            out = e
-        else:
-            args = tuple(walk(a) for a in e.args)
-            if all(a is b for a, b in zip(args, e.args)):
-                out = e
-            elif isinstance(e, (sympy.Max, sympy.Min)):
-                out = e.func(*args, evaluate=False)
-            else:
-                out = e.func(*args)
-        memo[e] = out
-        return out
-
-    return walk(expr)
+    return substitute(expr, table)
 
 
 def solve_linear(A, b, message, names):

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import sympy
 
 from ..exceptions import InvalidPortError, ParameterError
-from ..symbols import Signal
+from ..symbols import Signal, substitute
 
 __all__ = ["Port", "Element", "Fixed", "Preferred", "Free", "Transfer", "Gyrate",
            "ExactlyOne", "check_name"]
@@ -286,23 +286,6 @@ _UNEVALUATED = (sympy.Max, sympy.Min, sympy.Piecewise)
 
 
 def _rename(expr, mapping, memo):
-    """``expr.xreplace(mapping)`` for a renaming of symbols, sharing the
-    rebuilt subtrees (``memo``) and without re-running the simplifying
-    constructors of :data:`_UNEVALUATED`."""
-    hit = memo.get(expr)
-    if hit is not None:
-        return hit
-    if expr in mapping:
-        out = mapping[expr]
-    elif not expr.args:
-        out = expr
-    else:
-        args = tuple(_rename(a, mapping, memo) for a in expr.args)
-        if all(a is b for a, b in zip(args, expr.args)):
-            out = expr
-        elif isinstance(expr, _UNEVALUATED):
-            out = expr.func(*args, evaluate=False)
-        else:
-            out = expr.func(*args)
-    memo[expr] = out
-    return out
+    """``expr.xreplace(mapping)`` for a renaming of symbols (see
+    :func:`bondgraph.symbols.substitute`)."""
+    return substitute(expr, mapping, _UNEVALUATED, memo)

@@ -175,9 +175,10 @@ def test_the_analysis_api_documents_its_parameters():
     assert missing == [], "\n".join(missing)
 
 
-def test_public_functions_carry_type_hints():
+def _unhinted(modules=PUBLIC):
+    """The public callables of ``modules`` missing a parameter's or the return's hint."""
     unhinted = []
-    for qualname, obj in _public_callables():
+    for qualname, obj in _public_callables(modules):
         if inspect.isclass(obj) or qualname.rsplit(".", 1)[-1] in PROTOCOL:
             continue
         sig = inspect.signature(obj)
@@ -186,6 +187,11 @@ def test_public_functions_carry_type_hints():
         if any(p.annotation is p.empty for p in params) or (
                 sig.return_annotation is sig.empty and obj.__name__ != "__init__"):
             unhinted.append(qualname)
+    return unhinted
+
+
+def test_public_functions_carry_type_hints():
+    unhinted = _unhinted()
     assert unhinted == [], "\n".join(unhinted)
 
 

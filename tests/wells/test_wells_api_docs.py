@@ -2,7 +2,6 @@
 type hints: the checks of ``tests/io/test_docs.py``, run on these modules."""
 
 import importlib.util
-import inspect
 import os
 
 _SPEC = importlib.util.spec_from_file_location(
@@ -24,16 +23,7 @@ def test_wells_functions_document_their_parameters():
 
 
 def test_wells_functions_carry_type_hints():
-    unhinted = []
-    for qualname, obj in docs._public_callables(MODULES):
-        if inspect.isclass(obj):
-            continue
-        sig = inspect.signature(obj)
-        params = [p for p in sig.parameters.values() if p.name not in ("self", "cls")
-                  and p.kind not in (p.VAR_POSITIONAL, p.VAR_KEYWORD)]
-        if any(p.annotation is p.empty for p in params) or (
-                sig.return_annotation is sig.empty and obj.__name__ != "__init__"):
-            unhinted.append(qualname)
+    unhinted = docs._unhinted(MODULES)
     assert unhinted == [], "\n".join(unhinted)
 
 
